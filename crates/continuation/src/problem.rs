@@ -1,0 +1,153 @@
+//! The interface a dynamical system implements to be continued: `x' = f(x, p)`.
+//!
+//! A problem writes its right-hand side once, generic over [`Scalar`], so that the engine
+//! can evaluate it with plain `f64` and with forward-mode dual numbers (exact Jacobians,
+//! second and third directional derivatives for normal forms). [`DynProblem`] is the
+//! object-safe view of the same problem that the engine and the command line use.
+
+use num_dual::{Dual64, DualNum, HyperDual64, HyperHyperDual64};
+
+/// A number type a right-hand side can be evaluated with: `f64` or a num-dual dual number.
+///
+/// Arithmetic with `f64` works on the right-hand side only (`x * 2.0`, not `2.0 * x`);
+/// constants are made with `S::from(2.0)`.
+pub trait Scalar: DualNum<Primitive = f64> + Copy {}
+impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
+
+/// A named parameter with its default value and a one-line description.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    /// Name used on the command line (`--set NAME=VALUE`) and in branch files.
+    pub name: String,
+    /// Default value.
+    pub default: f64,
+    /// Meaning and unit, for `bifurcar problems`.
+    pub description: String,
+}
+
+impl Parameter {
+    /// A parameter with a name, a default value and a description.
+    pub fn new(name: &str, default: f64, description: &str) -> Self {
+        Parameter {
+            name: name.to_owned(),
+            default,
+            description: description.to_owned(),
+        }
+    }
+}
+
+/// Names, defaults and documentation of a problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProblemInfo {
+    /// Name used on the command line, e.g. `duffing`.
+    pub name: String,
+    /// One-paragraph description (equations, source).
+    pub description: String,
+    /// State variable names, in the order of `x`.
+    pub variables: Vec<String>,
+    /// Parameters, in the order of `p`.
+    pub parameters: Vec<Parameter>,
+    /// Names of derived output quantities (amplitudes, phases), in the order of
+    /// [`Problem::derived`]'s output.
+    pub derived: Vec<String>,
+    /// Default initial guess of the state for the default parameters.
+    pub start: Vec<f64>,
+}
+
+impl ProblemInfo {
+    /// Dimension of the state.
+    pub fn dim(&self) -> usize {
+        self.variables.len()
+    }
+
+    /// Index of a parameter by name.
+    pub fn parameter_index(&self, name: &str) -> Option<usize> {
+        self.parameters.iter().position(|p| p.name == name)
+    }
+
+    /// Index of a state variable by name.
+    pub fn variable_index(&self, name: &str) -> Option<usize> {
+        self.variables.iter().position(|v| v == name)
+    }
+
+    /// The default parameter vector.
+    pub fn default_parameters(&self) -> Vec<f64> {
+        self.parameters.iter().map(|p| p.default).collect()
+    }
+}
+
+/// A system `x' = f(x, p)` written once, generic over the scalar type.
+///
+/// Implement this for your own systems; the engine uses it through [`DynProblem`], which
+/// every `Problem` implements automatically.
+pub trait Problem: Send + Sync {
+    /// Names, defaults and documentation.
+    fn info(&self) -> &ProblemInfo;
+
+    /// Writes `f(x, p)` into `f`. `x` has `info().dim()` entries, `p` one per parameter.
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]);
+
+    /// Writes the derived quantities named in `info().derived` into `out`.
+    fn derived(&self, _x: &[f64], _p: &[f64], _out: &mut [f64]) {}
+
+    /// Checks a parameter vector before a run; the message names the offending parameter.
+    fn validate(&self, _p: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// Object-safe view of a [`Problem`]: the right-hand side at each scalar type the engine
+/// needs. Implemented for every `Problem`; implement it directly only for systems whose
+/// right-hand side is not generic (then derivatives must still be exact).
+pub trait DynProblem: Send + Sync {
+    /// Names, defaults and documentation.
+    fn info(&self) -> &ProblemInfo;
+    /// `f(x, p)` in `f64`.
+    fn rhs_f64(&self, x: &[f64], p: &[f64], f: &mut [f64]);
+    /// `f` with first-order dual numbers (one directional derivative).
+    fn rhs_dual(&self, x: &[Dual64], p: &[Dual64], f: &mut [Dual64]);
+    /// `f` with hyper-dual numbers (second mixed directional derivative).
+    fn rhs_hyperdual(&self, x: &[HyperDual64], p: &[HyperDual64], f: &mut [HyperDual64]);
+    /// `f` with hyper-hyper-dual numbers (third mixed directional derivative).
+    fn rhs_hyperhyperdual(
+        &self,
+        x: &[HyperHyperDual64],
+        p: &[HyperHyperDual64],
+        f: &mut [HyperHyperDual64],
+    );
+    /// Derived output quantities.
+    fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// Parameter check before a run.
+    fn validate(&self, p: &[f64]) -> Result<(), String>;
+}
+
+impl<P: Problem> DynProblem for P {
+    fn info(&self) -> &ProblemInfo {
+        Problem::info(self)
+    }
+    #[inline]
+    fn rhs_f64(&self, x: &[f64], p: &[f64], f: &mut [f64]) {
+        self.rhs(x, p, f)
+    }
+    #[inline]
+    fn rhs_dual(&self, x: &[Dual64], p: &[Dual64], f: &mut [Dual64]) {
+        self.rhs(x, p, f)
+    }
+    fn rhs_hyperdual(&self, x: &[HyperDual64], p: &[HyperDual64], f: &mut [HyperDual64]) {
+        self.rhs(x, p, f)
+    }
+    fn rhs_hyperhyperdual(
+        &self,
+        x: &[HyperHyperDual64],
+        p: &[HyperHyperDual64],
+        f: &mut [HyperHyperDual64],
+    ) {
+        self.rhs(x, p, f)
+    }
+    fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        Problem::derived(self, x, p, out)
+    }
+    fn validate(&self, p: &[f64]) -> Result<(), String> {
+        Problem::validate(self, p)
+    }
+}

@@ -1,0 +1,234 @@
+//! Textbook problems whose special points are known in closed form. They serve the tests,
+//! the documentation and `bifurcar problems`.
+
+use continuation::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
+
+fn info(
+    name: &str,
+    description: &str,
+    variables: &[&str],
+    parameters: Vec<Parameter>,
+    derived: &[&str],
+    start: Vec<f64>,
+) -> ProblemInfo {
+    ProblemInfo {
+        name: name.to_owned(),
+        description: description.to_owned(),
+        variables: variables.iter().map(|v| v.to_string()).collect(),
+        parameters,
+        derived: derived.iter().map(|v| v.to_string()).collect(),
+        start,
+    }
+}
+
+/// Forced Duffing oscillator, primary-resonance slow flow in Cartesian variables:
+/// `p' = -mu p - (sigma - 3 alpha r^2/8) q`, `q' = -mu q + (sigma - 3 alpha r^2/8) p - k/2`,
+/// with `r^2 = p^2 + q^2`. Derived: amplitude `a = r`.
+pub struct Duffing {
+    info: ProblemInfo,
+}
+
+impl Default for Duffing {
+    fn default() -> Self {
+        Duffing {
+            info: info(
+                "duffing",
+                "Forced Duffing oscillator, primary-resonance slow flow (Nayfeh & Mook): \
+                 p' = -mu p - (sigma - 3 alpha (p^2+q^2)/8) q, \
+                 q' = -mu q + (sigma - 3 alpha (p^2+q^2)/8) p - k/2",
+                &["p", "q"],
+                vec![
+                    Parameter::new("sigma", -1.0, "detuning"),
+                    Parameter::new("mu", 0.1, "linear damping"),
+                    Parameter::new("alpha", 1.0, "cubic stiffness"),
+                    Parameter::new("k", 0.3, "forcing amplitude"),
+                ],
+                &["a"],
+                vec![0.0, 0.0],
+            ),
+        }
+    }
+}
+
+impl Problem for Duffing {
+    fn info(&self) -> &ProblemInfo {
+        &self.info
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (u, v) = (x[0], x[1]);
+        let (sigma, mu, alpha, k) = (p[0], p[1], p[2], p[3]);
+        let detuning = sigma - alpha * (u * u + v * v) * (3.0 / 8.0);
+        f[0] = -mu * u - detuning * v;
+        f[1] = -mu * v + detuning * u - k * 0.5;
+    }
+    fn derived(&self, x: &[f64], _p: &[f64], out: &mut [f64]) {
+        out[0] = x[0].hypot(x[1]);
+    }
+}
+
+/// Cusp normal form `x' = mu + lambda x - x^3`.
+pub struct Cusp {
+    info: ProblemInfo,
+}
+
+impl Default for Cusp {
+    fn default() -> Self {
+        Cusp {
+            info: info(
+                "cusp",
+                "Cusp normal form x' = mu + lambda x - x^3; at lambda = 1 folds at \
+                 mu = +-2/(3 sqrt 3)",
+                &["x"],
+                vec![
+                    Parameter::new("mu", -1.0, "unfolding parameter"),
+                    Parameter::new("lambda", 1.0, "unfolding parameter"),
+                ],
+                &[],
+                vec![-1.3],
+            ),
+        }
+    }
+}
+
+impl Problem for Cusp {
+    fn info(&self) -> &ProblemInfo {
+        &self.info
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        f[0] = p[0] + p[1] * x[0] - x[0] * x[0] * x[0];
+    }
+}
+
+/// Pitchfork `x' = mu x - x^3 + delta`; `delta = 0` is the symmetric normal form with a
+/// branch point at `mu = 0`, `delta != 0` breaks the symmetry.
+pub struct Pitchfork {
+    info: ProblemInfo,
+}
+
+impl Pitchfork {
+    /// The symmetric pitchfork (`pitchfork`, delta = 0) or its imperfect unfolding
+    /// (`pitchfork-imperfect`, delta = 0.01 by default).
+    pub fn new(imperfect: bool) -> Self {
+        let (name, delta, description) = if imperfect {
+            (
+                "pitchfork-imperfect",
+                0.01,
+                "Imperfect pitchfork x' = mu x - x^3 + delta: the branch point unfolds \
+                 into a fold at mu = 3 (delta/2)^(2/3) and a connected branch",
+            )
+        } else {
+            (
+                "pitchfork",
+                0.0,
+                "Pitchfork normal form x' = mu x - x^3 (+ delta): branch point at mu = 0, x = 0",
+            )
+        };
+        Pitchfork {
+            info: info(
+                name,
+                description,
+                &["x"],
+                vec![
+                    Parameter::new("mu", -1.0, "bifurcation parameter"),
+                    Parameter::new("delta", delta, "symmetry-breaking term"),
+                ],
+                &[],
+                vec![0.0],
+            ),
+        }
+    }
+}
+
+impl Problem for Pitchfork {
+    fn info(&self) -> &ProblemInfo {
+        &self.info
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        f[0] = p[0] * x[0] - x[0] * x[0] * x[0] + p[1];
+    }
+}
+
+/// Transcritical normal form `x' = mu x - x^2`: branch point at `mu = 0`, `x = 0`.
+pub struct Transcritical {
+    info: ProblemInfo,
+}
+
+impl Default for Transcritical {
+    fn default() -> Self {
+        Transcritical {
+            info: info(
+                "transcritical",
+                "Transcritical normal form x' = mu x - x^2: branch point at mu = 0, x = 0",
+                &["x"],
+                vec![Parameter::new("mu", -1.0, "bifurcation parameter")],
+                &[],
+                vec![0.0],
+            ),
+        }
+    }
+}
+
+impl Problem for Transcritical {
+    fn info(&self) -> &ProblemInfo {
+        &self.info
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        f[0] = p[0] * x[0] - x[0] * x[0];
+    }
+}
+
+/// Brusselator `x' = A - (B+1) x + x^2 y`, `y' = B x - x^2 y`: equilibrium `(A, B/A)`,
+/// supercritical Hopf point at `B = 1 + A^2` with frequency `A`.
+pub struct Brusselator {
+    info: ProblemInfo,
+}
+
+impl Default for Brusselator {
+    fn default() -> Self {
+        Brusselator {
+            info: info(
+                "brusselator",
+                "Brusselator x' = A - (B+1) x + x^2 y, y' = B x - x^2 y: supercritical Hopf \
+                 at B = 1 + A^2 with omega = A",
+                &["x", "y"],
+                vec![
+                    Parameter::new("A", 1.0, "feed concentration"),
+                    Parameter::new("B", 1.0, "control concentration"),
+                ],
+                &[],
+                vec![1.0, 1.0],
+            ),
+        }
+    }
+}
+
+impl Problem for Brusselator {
+    fn info(&self) -> &ProblemInfo {
+        &self.info
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (u, v) = (x[0], x[1]);
+        let (a, b) = (p[0], p[1]);
+        let u2v = u * u * v;
+        f[0] = a - (b + 1.0) * u + u2v;
+        f[1] = b * u - u2v;
+    }
+    fn validate(&self, p: &[f64]) -> Result<(), String> {
+        if p[0] == 0.0 {
+            return Err("parameter A = 0: the Brusselator has no equilibrium".into());
+        }
+        Ok(())
+    }
+}
+
+/// All sample problems, for the command line's problem registry.
+pub fn all() -> Vec<Box<dyn DynProblem>> {
+    vec![
+        Box::new(Duffing::default()),
+        Box::new(Cusp::default()),
+        Box::new(Pitchfork::new(false)),
+        Box::new(Pitchfork::new(true)),
+        Box::new(Transcritical::default()),
+        Box::new(Brusselator::default()),
+    ]
+}

@@ -1,0 +1,31 @@
+//! `bifurcar`: numerical continuation and bifurcation analysis from the command line.
+
+mod commands;
+mod registry;
+
+use clap::{Parser, Subcommand};
+
+/// Numerical continuation and bifurcation analysis of ODE equilibria.
+#[derive(Parser)]
+#[command(name = "bifurcar", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the built-in problems with their variables, parameters and defaults.
+    Problems(commands::problems::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Problems(args) => commands::problems::run(&args),
+    };
+    if let Err(err) = result {
+        eprintln!("error: {err:#}");
+        std::process::exit(1);
+    }
+}

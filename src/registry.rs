@@ -1,0 +1,22 @@
+//! The built-in problems, gathered from the problem crates.
+
+use anyhow::{bail, Result};
+use continuation::DynProblem;
+
+/// Every built-in problem, in listing order.
+pub fn builtin() -> Vec<Box<dyn DynProblem>> {
+    samples::all()
+}
+
+/// The built-in problem called `name`, or an error listing the known names.
+pub fn find(name: &str) -> Result<Box<dyn DynProblem>> {
+    let all = builtin();
+    let names: Vec<String> = all.iter().map(|p| p.info().name.clone()).collect();
+    match all.into_iter().find(|p| p.info().name == name) {
+        Some(problem) => Ok(problem),
+        None => bail!(
+            "unknown problem '{name}'; built-in problems: {}",
+            names.join(", ")
+        ),
+    }
+}
