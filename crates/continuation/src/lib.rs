@@ -3,6 +3,8 @@
 //! folds (LP), branch points (BP), Hopf points (H) and neutral saddles (NSE), and
 //! normal-form coefficients. It knows nothing about any particular system.
 
+pub mod branch;
 pub mod problem;
 
+pub use branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination};
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};

@@ -1,0 +1,434 @@
+//! Branches of solutions and the branch JSON file format (schema `bifurcar.branch/1`).
+//!
+//! One file holds one branch: the problem's names, the fixed parameter values, every
+//! computed point with its stability, the located special points and the reason the run
+//! stopped. Files are written atomically (a temporary file in the same folder, then a
+//! rename), so a reader never sees half a file.
+
+use std::fmt;
+use std::io::Write;
+use std::path::Path;
+
+use serde::de::{MapAccess, Visitor};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// The schema tag written into every branch file.
+pub const BRANCH_SCHEMA: &str = "bifurcar.branch/1";
+
+/// Named numbers that keep their order; serialized as a JSON object.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct NamedValues(pub Vec<(String, f64)>);
+
+impl NamedValues {
+    /// Pairs each name with its value.
+    pub fn from_names(names: &[String], values: &[f64]) -> Self {
+        NamedValues(names.iter().cloned().zip(values.iter().copied()).collect())
+    }
+
+    /// The value called `name`, if present.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.0.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
+    }
+
+    /// Whether there are no entries.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl Serialize for NamedValues {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (name, value) in &self.0 {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for NamedValues {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct NamedValuesVisitor;
+        impl<'de> Visitor<'de> for NamedValuesVisitor {
+            type Value = NamedValues;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an object of named numbers")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut access: A) -> Result<NamedValues, A::Error> {
+                let mut values = Vec::new();
+                while let Some((name, value)) = access.next_entry::<String, f64>()? {
+                    values.push((name, value));
+                }
+                Ok(NamedValues(values))
+            }
+        }
+        deserializer.deserialize_map(NamedValuesVisitor)
+    }
+}
+
+/// Kind of a special point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum SpecialKind {
+    /// Limit point (fold) of equilibria.
+    LP,
+    /// Andronov-Hopf point.
+    H,
+    /// Branch point (a second branch crosses).
+    BP,
+    /// Neutral saddle equilibrium: real eigenvalues +-lambda, not a bifurcation.
+    NSE,
+    /// Cusp point on a fold curve.
+    CP,
+    /// Bogdanov-Takens point.
+    BT,
+    /// Zero-Hopf (fold-Hopf) point.
+    ZH,
+    /// Generalised Hopf (Bautin) point.
+    GH,
+    /// Double Hopf point.
+    HH,
+    /// Limit point (fold) of cycles.
+    LPC,
+    /// Period doubling.
+    PD,
+    /// Neimark-Sacker (torus) bifurcation.
+    NS,
+    /// Point where a user function vanishes.
+    UZ,
+    /// End point of a branch.
+    EP,
+}
+
+impl SpecialKind {
+    /// The code used in labels and files (`LP`, `H`, ...).
+    pub fn code(self) -> &'static str {
+        match self {
+            SpecialKind::LP => "LP",
+            SpecialKind::H => "H",
+            SpecialKind::BP => "BP",
+            SpecialKind::NSE => "NSE",
+            SpecialKind::CP => "CP",
+            SpecialKind::BT => "BT",
+            SpecialKind::ZH => "ZH",
+            SpecialKind::GH => "GH",
+            SpecialKind::HH => "HH",
+            SpecialKind::LPC => "LPC",
+            SpecialKind::PD => "PD",
+            SpecialKind::NS => "NS",
+            SpecialKind::UZ => "UZ",
+            SpecialKind::EP => "EP",
+        }
+    }
+}
+
+impl fmt::Display for SpecialKind {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.code())
+    }
+}
+
+/// One computed point of a branch.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    /// Position in the branch, from 0.
+    pub index: usize,
+    /// Value of the (first) continuation parameter.
+    pub parameter: f64,
+    /// State, in the order of the file's `variables`.
+    pub x: Vec<f64>,
+    /// Derived quantities by name.
+    #[serde(default)]
+    pub derived: NamedValues,
+    /// Whether every eigenvalue has a negative real part.
+    pub stable: bool,
+    /// Number of eigenvalues with a positive real part.
+    #[serde(default)]
+    pub unstable: usize,
+    /// Eigenvalues of the Jacobian `f_x` as `[re, im]` pairs.
+    #[serde(default)]
+    pub eigenvalues: Vec<[f64; 2]>,
+    /// Both parameter values on a codim-2 branch.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<NamedValues>,
+}
+
+/// A located special point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SpecialPoint {
+    /// What kind of point.
+    pub kind: SpecialKind,
+    /// Label in branch order, per kind: `LP1`, `LP2`, `H1`, ...
+    pub label: String,
+    /// Index of the nearest computed point before the special point.
+    pub index: usize,
+    /// Value of the (first) continuation parameter.
+    pub parameter: f64,
+    /// State at the special point.
+    pub x: Vec<f64>,
+    /// Derived quantities by name.
+    #[serde(default)]
+    pub derived: NamedValues,
+    /// Norm of the residual of the defining system at the located point.
+    pub residual: f64,
+    /// Normal-form coefficients: `a` at LP, `l1` at H (Kuznetsov's normalisation).
+    #[serde(default, skip_serializing_if = "NamedValues::is_empty")]
+    pub normal_form: NamedValues,
+    /// Angular frequency of the critical eigenvalue pair at a Hopf point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<f64>,
+    /// Eigenvalues of `f_x` at the located point.
+    #[serde(default)]
+    pub eigenvalues: Vec<[f64; 2]>,
+    /// Both parameter values on a codim-2 branch.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<NamedValues>,
+}
+
+/// Why a run stopped, and after how many steps.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Termination {
+    /// Human-readable reason, e.g. `parameter bound reached`.
+    pub reason: String,
+    /// Number of accepted continuation steps.
+    pub steps: usize,
+}
+
+/// A branch with everything needed to plot and restart it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Branch {
+    /// Always [`BRANCH_SCHEMA`].
+    pub schema: String,
+    /// Name of the problem (built-in name or model-file name).
+    pub problem: String,
+    /// State variable names.
+    pub variables: Vec<String>,
+    /// Derived quantity names.
+    #[serde(default)]
+    pub derived: Vec<String>,
+    /// All parameter values at the start of the run.
+    pub parameters: NamedValues,
+    /// Name of the (first) continuation parameter.
+    pub continuation_parameter: String,
+    /// Both continuation parameters, in order, on a codim-2 branch.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub continuation_parameters: Option<Vec<String>>,
+    /// The settings the run used.
+    #[serde(default)]
+    pub settings: serde_json::Value,
+    /// Computed points in branch order.
+    pub points: Vec<Point>,
+    /// Located special points in branch order.
+    pub special_points: Vec<SpecialPoint>,
+    /// Why the run stopped.
+    pub termination: Termination,
+}
+
+/// Error reading or writing a branch file; names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum BranchFileError {
+    /// The file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The file is not valid branch JSON.
+    #[error("{path}: line {line}, column {column}: {message}")]
+    Parse {
+        /// The file.
+        path: String,
+        /// Line of the error.
+        line: usize,
+        /// Column of the error.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The file has another schema.
+    #[error("{path}: schema '{found}' is not {BRANCH_SCHEMA}")]
+    Schema {
+        /// The file.
+        path: String,
+        /// The schema found.
+        found: String,
+    },
+}
+
+impl Branch {
+    /// Index of a quantity that can be an axis: a variable, a derived quantity, or a
+    /// parameter name (the continuation parameter, or either one on a codim-2 branch).
+    pub fn quantity(&self, point: &Point, name: &str) -> Option<f64> {
+        if let Some(i) = self.variables.iter().position(|v| v == name) {
+            return point.x.get(i).copied();
+        }
+        if let Some(v) = point.derived.get(name) {
+            return Some(v);
+        }
+        if let Some(v) = point.parameters.as_ref().and_then(|p| p.get(name)) {
+            return Some(v);
+        }
+        if name == self.continuation_parameter {
+            return Some(point.parameter);
+        }
+        self.parameters.get(name)
+    }
+
+    /// Pretty JSON text of the branch.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a branch always serializes")
+    }
+
+    /// Writes the branch atomically: a temporary file beside `path`, then a rename.
+    pub fn write(&self, path: &Path) -> Result<(), BranchFileError> {
+        write_atomically(path, self.to_json().as_bytes())
+    }
+
+    /// Reads and checks a branch file.
+    pub fn read(path: &Path) -> Result<Branch, BranchFileError> {
+        let text = std::fs::read_to_string(path).map_err(|source| BranchFileError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Self::from_json(&text, &path.display().to_string())
+    }
+
+    /// Parses branch JSON; `origin` names the source in error messages.
+    pub fn from_json(text: &str, origin: &str) -> Result<Branch, BranchFileError> {
+        let branch: Branch = serde_json::from_str(text).map_err(|e| BranchFileError::Parse {
+            path: origin.to_owned(),
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })?;
+        if branch.schema != BRANCH_SCHEMA {
+            return Err(BranchFileError::Schema {
+                path: origin.to_owned(),
+                found: branch.schema,
+            });
+        }
+        Ok(branch)
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and a rename,
+/// creating the folder if needed.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), BranchFileError> {
+    let io = |source| BranchFileError::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).map_err(io)?;
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "branch".into());
+    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut file = std::fs::File::create(&tmp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(io)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Branch {
+        Branch {
+            schema: BRANCH_SCHEMA.into(),
+            problem: "duffing".into(),
+            variables: vec!["p".into(), "q".into()],
+            derived: vec!["a".into()],
+            parameters: NamedValues(vec![("sigma".into(), -1.0), ("k".into(), 0.3)]),
+            continuation_parameter: "sigma".into(),
+            continuation_parameters: None,
+            settings: serde_json::json!({"ds": 0.01}),
+            points: vec![Point {
+                index: 0,
+                parameter: -1.0,
+                x: vec![0.1, 0.2],
+                derived: NamedValues(vec![("a".into(), 0.5f64.sqrt())]),
+                stable: true,
+                unstable: 0,
+                eigenvalues: vec![[-0.1, 1.0], [-0.1, -1.0]],
+                parameters: None,
+            }],
+            special_points: vec![SpecialPoint {
+                kind: SpecialKind::LP,
+                label: "LP1".into(),
+                index: 0,
+                parameter: 0.5,
+                x: vec![0.0, 1.0],
+                derived: NamedValues::default(),
+                residual: 1e-13,
+                normal_form: NamedValues(vec![("a".into(), 0.25)]),
+                frequency: None,
+                eigenvalues: vec![],
+                parameters: None,
+            }],
+            termination: Termination {
+                reason: "parameter bound reached".into(),
+                steps: 1,
+            },
+        }
+    }
+
+    #[test]
+    fn json_round_trip_keeps_everything_and_parameter_order() {
+        let branch = sample();
+        let text = branch.to_json();
+        assert!(text.find("\"sigma\"").unwrap() < text.find("\"k\"").unwrap());
+        assert!(text.contains("\"kind\": \"LP\""));
+        let back = Branch::from_json(&text, "test").unwrap();
+        assert_eq!(back, branch);
+    }
+
+    #[test]
+    fn wrong_schema_and_bad_json_name_the_source() {
+        let text = sample().to_json().replace(BRANCH_SCHEMA, "other/2");
+        let err = Branch::from_json(&text, "f.json").unwrap_err().to_string();
+        assert!(err.contains("f.json") && err.contains("other/2"), "{err}");
+        let err = Branch::from_json("{\n  \"schema\": ", "g.json")
+            .unwrap_err()
+            .to_string();
+        assert!(err.starts_with("g.json: line 2"), "{err}");
+    }
+
+    #[test]
+    fn quantity_finds_variables_derived_and_parameters() {
+        let branch = sample();
+        let point = &branch.points[0];
+        assert_eq!(branch.quantity(point, "q"), Some(0.2));
+        assert_eq!(branch.quantity(point, "sigma"), Some(-1.0));
+        assert_eq!(branch.quantity(point, "k"), Some(0.3));
+        assert!(branch.quantity(point, "nope").is_none());
+        assert!((branch.quantity(point, "a").unwrap() - 0.5f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn atomic_write_then_read() {
+        let dir = std::env::temp_dir().join(format!("bifurcar-branch-{}", std::process::id()));
+        let path = dir.join("sub").join("b.json");
+        sample().write(&path).unwrap();
+        assert_eq!(Branch::read(&path).unwrap(), sample());
+        let leftovers: Vec<_> = std::fs::read_dir(path.parent().unwrap())
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().file_name() != "b.json")
+            .collect();
+        assert!(leftovers.is_empty());
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
