@@ -1,0 +1,1 @@
+//! Model files: systems of ODEs written as text equations.
