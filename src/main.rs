@@ -1,5 +1,6 @@
 //! `bifurcar`: numerical continuation and bifurcation analysis from the command line.
 
+mod assign;
 mod commands;
 mod registry;
 
@@ -17,12 +18,15 @@ struct Cli {
 enum Command {
     /// List the built-in problems with their variables, parameters and defaults.
     Problems(commands::problems::Args),
+    /// Trace a branch of equilibria in one parameter and write it as branch JSON.
+    Continue(commands::continue_cmd::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Problems(args) => commands::problems::run(&args),
+        Command::Continue(args) => commands::continue_cmd::run(&args),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

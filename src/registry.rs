@@ -20,3 +20,8 @@ pub fn find(name: &str) -> Result<Box<dyn DynProblem>> {
         ),
     }
 }
+
+/// The problem named on the command line: a built-in problem name.
+pub fn resolve(name_or_path: &str) -> Result<Box<dyn DynProblem>> {
+    find(name_or_path)
+}

@@ -1,3 +1,4 @@
 //! One module per subcommand.
 
+pub mod continue_cmd;
 pub mod problems;

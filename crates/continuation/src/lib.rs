@@ -4,7 +4,19 @@
 //! normal-form coefficients. It knows nothing about any particular system.
 
 pub mod branch;
+pub mod corrector;
+pub mod driver;
+pub mod error;
+pub mod eval;
+pub mod events;
+pub mod fold;
+pub mod linalg;
+pub mod normal_form;
 pub mod problem;
+pub mod settings;
 
 pub use branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination};
+pub use driver::continue_branch;
+pub use error::ContinuationError;
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
+pub use settings::{Detect, Direction, Settings};

@@ -1,0 +1,314 @@
+//! Newton's method: onto an equilibrium at fixed parameter (the start), and the
+//! pseudo-arclength corrector on the bordered system `[F(y); t.(y - y0) - ds] = 0`, plus
+//! the per-point analysis (unit tangent, augmented determinant, eigenvalues of `f_x`).
+//!
+//! The kernels are generic over the extended dimension `D = n + 1`: `Const<D>` for small
+//! systems keeps every matrix on the stack (no heap allocation inside the Newton loop),
+//! `Dyn` serves any size.
+
+use nalgebra::{Complex, Const, DMatrix, DVector, DefaultAllocator, Dim, OMatrix, OVector, LU};
+
+use crate::eval::Evaluator;
+use crate::linalg::{eigenvalues, AugDim, Storage};
+use crate::problem::DynProblem;
+use crate::settings::Settings;
+
+/// Extended state `y = (x, lambda)` of dimension `D`.
+pub type ExtVector<D> = OVector<f64, D>;
+
+/// Max-norm of a slice.
+pub fn max_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// Newton onto `f(x, lambda) = 0` at fixed `lambda` from the guess `x`. Returns the
+/// solution, or the iterations made and the last residual.
+pub fn solve_equilibrium<P: DynProblem + ?Sized>(
+    eval: &mut Evaluator<P>,
+    x: &[f64],
+    lambda: f64,
+    settings: &Settings,
+    max_iterations: usize,
+) -> Result<Vec<f64>, (usize, f64)> {
+    let n = eval.dim();
+    let mut y: Vec<f64> = x.iter().copied().chain([lambda]).collect();
+    let mut f = vec![0.0; n];
+    let mut jac = vec![0.0; n * n];
+    for it in 0..max_iterations {
+        eval.jacobian(&y, &mut f, &mut jac, n, n);
+        let residual = max_norm(&f);
+        if !residual.is_finite() {
+            return Err((it, residual));
+        }
+        let lu = LU::new(DMatrix::from_column_slice(n, n, &jac));
+        let mut dx = DVector::from_iterator(n, f.iter().map(|v| -v));
+        if !lu.solve_mut(&mut dx) || dx.iter().any(|v| !v.is_finite()) {
+            return Err((it, residual));
+        }
+        for (yi, d) in y.iter_mut().zip(dx.iter()) {
+            *yi += d;
+        }
+        let step = dx.amax();
+        if step <= settings.tolerance * (1.0 + max_norm(&y[..n])) {
+            eval.residual(&y, &mut f);
+            let residual = max_norm(&f);
+            if residual <= settings.residual_tolerance {
+                y.truncate(n);
+                return Ok(y);
+            }
+        }
+    }
+    eval.residual(&y, &mut f);
+    Err((max_iterations, max_norm(&f)))
+}
+
+/// What the continuation needs to know about a converged point.
+#[derive(Clone, Debug)]
+pub struct Analysis<D: Dim>
+where
+    DefaultAllocator: Storage<D>,
+{
+    /// Unit tangent, oriented so that it has a positive dot product with the reference.
+    pub tangent: ExtVector<D>,
+    /// Branch-point test: `det([F_y; t^T])`, which changes sign at a branch point only.
+    pub bp_test: f64,
+    /// Eigenvalues of `f_x`, by decreasing real part; empty when they failed to converge.
+    pub eigenvalues: Vec<Complex<f64>>,
+}
+
+impl<D: Dim> Analysis<D>
+where
+    DefaultAllocator: Storage<D>,
+{
+    /// Fold test: the tangent's parameter component, which changes sign at a fold.
+    pub fn fold_test(&self) -> f64 {
+        self.tangent[self.tangent.len() - 1]
+    }
+
+    /// Hopf test: the bialternate-product determinant `prod_{i<j} (lambda_i + lambda_j)`,
+    /// zero when a pair of eigenvalues sums to zero (Hopf pair `+-i omega` or neutral saddle
+    /// pair `+-mu`). `None` for `n < 2` or when the eigenvalues are unavailable.
+    pub fn hopf_test(&self) -> Option<f64> {
+        let ev = &self.eigenvalues;
+        if ev.len() < 2 {
+            return None;
+        }
+        let mut prod = Complex::new(1.0, 0.0);
+        for i in 0..ev.len() {
+            for j in i + 1..ev.len() {
+                prod *= ev[i] + ev[j];
+            }
+        }
+        Some(prod.re)
+    }
+}
+
+/// Newton kernels with their buffers, for extended dimension `D`.
+pub struct Kernel<D: AugDim>
+where
+    DefaultAllocator: Storage<D>,
+{
+    dim: D,
+    a: OMatrix<f64, D, D>,
+    r: ExtVector<D>,
+    fx: Vec<f64>,
+}
+
+impl<D: AugDim> Kernel<D>
+where
+    DefaultAllocator: Storage<D>,
+{
+    /// Buffers for a problem of state dimension `n` (`D` must have `n + 1` rows).
+    pub fn new(n: usize) -> Self {
+        let dim = D::from_usize(n + 1);
+        Kernel {
+            dim,
+            a: OMatrix::<f64, D, D>::zeros_generic(dim, dim),
+            r: ExtVector::<D>::zeros_generic(dim, Const::<1>),
+            fx: vec![0.0; n * n],
+        }
+    }
+
+    /// A zero extended vector.
+    pub fn zeros(&self) -> ExtVector<D> {
+        ExtVector::<D>::zeros_generic(self.dim, Const::<1>)
+    }
+
+    /// An extended vector from a slice of `n + 1` entries.
+    pub fn vector(&self, values: &[f64]) -> ExtVector<D> {
+        ExtVector::<D>::from_column_slice_generic(self.dim, Const::<1>, values)
+    }
+
+    /// Pseudo-arclength corrector: from the predictor `y0 + ds t`, Newton on
+    /// `[F(y); t.(y - y0) - ds] = 0`. On success `y` holds the point and the iteration
+    /// count is returned; on failure `None`.
+    pub fn correct<P: DynProblem + ?Sized>(
+        &mut self,
+        eval: &mut Evaluator<P>,
+        y: &mut ExtVector<D>,
+        y0: &ExtVector<D>,
+        t: &ExtVector<D>,
+        ds: f64,
+        settings: &Settings,
+    ) -> Option<usize> {
+        let m = y0.len();
+        let n = m - 1;
+        y.copy_from(y0);
+        y.axpy(ds, t, 1.0);
+        for it in 1..=settings.max_newton_iterations {
+            eval.jacobian(
+                y.as_slice(),
+                &mut self.r.as_mut_slice()[..n],
+                self.a.as_mut_slice(),
+                m,
+                m,
+            );
+            for j in 0..m {
+                self.a[(n, j)] = t[j];
+            }
+            let mut constraint = -ds;
+            for j in 0..m {
+                constraint += t[j] * (y[j] - y0[j]);
+            }
+            self.r[n] = constraint;
+            self.r.neg_mut();
+            let lu = LU::new(self.a.clone());
+            if !lu.solve_mut(&mut self.r) {
+                return None;
+            }
+            let step = self.r.amax();
+            if !step.is_finite() {
+                return None;
+            }
+            *y += &self.r;
+            if step <= settings.tolerance * (1.0 + y.amax()) {
+                eval.residual(y.as_slice(), &mut self.r.as_mut_slice()[..n]);
+                let residual = max_norm(&self.r.as_slice()[..n]);
+                if residual <= settings.residual_tolerance {
+                    return Some(it);
+                }
+            }
+        }
+        None
+    }
+
+    /// Tangent, branch-point test and eigenvalues at a converged point `y`; the tangent is
+    /// the null vector of `F_y` oriented along `reference`. `None` if `[F_y; reference^T]`
+    /// is singular.
+    pub fn analyze<P: DynProblem + ?Sized>(
+        &mut self,
+        eval: &mut Evaluator<P>,
+        y: &ExtVector<D>,
+        reference: &ExtVector<D>,
+        with_eigenvalues: bool,
+    ) -> Option<Analysis<D>> {
+        let m = y.len();
+        let n = m - 1;
+        eval.jacobian(
+            y.as_slice(),
+            &mut self.r.as_mut_slice()[..n],
+            self.a.as_mut_slice(),
+            m,
+            m,
+        );
+        for j in 0..n {
+            self.fx[j * n..(j + 1) * n].copy_from_slice(&self.a.as_slice()[j * m..j * m + n]);
+        }
+        for j in 0..m {
+            self.a[(n, j)] = reference[j];
+        }
+        let lu = LU::new(self.a.clone());
+        let mut tangent = self.zeros();
+        tangent[n] = 1.0;
+        if !lu.solve_mut(&mut tangent) || tangent.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let norm = tangent.norm();
+        tangent /= norm;
+        let bp_test = lu.determinant() * norm;
+        let eigenvalues = if with_eigenvalues {
+            eigenvalues(&self.fx, n).unwrap_or_default()
+        } else {
+            Vec::new()
+        };
+        Some(Analysis {
+            tangent,
+            bp_test,
+            eigenvalues,
+        })
+    }
+
+    /// `f_x` (column-major, `n x n`) from the last [`Kernel::analyze`] call.
+    pub fn last_fx(&self) -> &[f64] {
+        &self.fx
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
+    use nalgebra::Dyn;
+
+    /// Circle x^2 + lambda^2 = 1 as a one-dimensional "equilibrium" problem.
+    struct Circle(ProblemInfo);
+    impl Problem for Circle {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            f[0] = x[0] * x[0] + p[0] * p[0] - 1.0;
+        }
+    }
+    fn circle() -> Circle {
+        Circle(ProblemInfo {
+            name: "circle".into(),
+            description: String::new(),
+            variables: vec!["x".into()],
+            parameters: vec![Parameter::new("lambda", 0.0, "")],
+            derived: vec![],
+            start: vec![1.0],
+        })
+    }
+
+    fn corrector_stays_on_circle<D: AugDim>()
+    where
+        DefaultAllocator: Storage<D>,
+    {
+        let problem = circle();
+        let mut eval = Evaluator::new(&problem, &[0.0], 0);
+        let mut kernel = Kernel::<D>::new(1);
+        let y0 = kernel.vector(&[1.0, 0.0]);
+        let t = kernel.vector(&[0.0, 1.0]);
+        let mut y = kernel.zeros();
+        let iterations = kernel
+            .correct(&mut eval, &mut y, &y0, &t, 0.1, &Settings::default())
+            .unwrap();
+        assert!(iterations <= 5);
+        // The hyperplane lambda = 0.1 cuts the circle at x = sqrt(0.99).
+        assert!((y[0] - 0.99f64.sqrt()).abs() < 1e-14 && (y[1] - 0.1).abs() < 1e-14);
+        let analysis = kernel.analyze(&mut eval, &y, &t, true).unwrap();
+        // Tangent of the circle at (x, lambda) is (-lambda, x), oriented along +lambda.
+        assert!((analysis.tangent[0] + 0.1).abs() < 1e-14);
+        assert!((analysis.tangent[1] - 0.99f64.sqrt()).abs() < 1e-14);
+        assert!(analysis.fold_test() > 0.0);
+        assert!((analysis.eigenvalues[0].re - 2.0 * y[0]).abs() < 1e-14);
+    }
+
+    #[test]
+    fn fixed_and_dynamic_kernels_agree() {
+        corrector_stays_on_circle::<Const<2>>();
+        corrector_stays_on_circle::<Dyn>();
+    }
+
+    #[test]
+    fn equilibrium_newton_converges_and_reports_failure() {
+        let problem = circle();
+        let mut eval = Evaluator::new(&problem, &[0.6], 0);
+        let x = solve_equilibrium(&mut eval, &[2.0], 0.6, &Settings::default(), 30).unwrap();
+        assert!((x[0] - 0.8).abs() < 1e-14);
+        // lambda = 2: no real solution.
+        let err = solve_equilibrium(&mut eval, &[2.0], 2.0, &Settings::default(), 30);
+        assert!(err.is_err());
+    }
+}

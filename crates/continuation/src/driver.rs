@@ -1,0 +1,691 @@
+//! The continuation driver: Newton onto the branch, then pseudo-arclength steps with
+//! step-size control (Newton effort and the angle between successive tangents), stability
+//! at every point, detection and location of special points, stop criteria, and the
+//! assembly of the [`Branch`] that is written to JSON.
+
+use nalgebra::{Complex, Const, DMatrix, DefaultAllocator, Dyn};
+
+use crate::branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination, BRANCH_SCHEMA};
+use crate::corrector::{max_norm, solve_equilibrium, Analysis, ExtVector, Kernel};
+use crate::error::ContinuationError;
+use crate::eval::Evaluator;
+use crate::events::{brent, Event};
+use crate::fold::refine_fold;
+use crate::linalg::{count_unstable, real_null_vectors, smallest_singular_value, AugDim, Storage};
+use crate::normal_form::{first_lyapunov_coefficient, fold_coefficient};
+use crate::problem::DynProblem;
+use crate::settings::{Direction, Settings};
+
+/// Newton iterations allowed when converging onto the branch from the start guess.
+const START_ITERATIONS: usize = 50;
+
+/// Traces the branch of equilibria through the start guess `start` (a state vector) at
+/// parameters `params`, with parameter index `free` as the continuation parameter.
+///
+/// Errors only when the run cannot start (bad input, Newton fails from the guess). Once
+/// started, the branch computed so far is always returned, with the stop reason in
+/// `termination`.
+pub fn continue_branch<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    start: &[f64],
+    settings: &Settings,
+) -> Result<Branch, ContinuationError> {
+    let info = problem.info();
+    let n = info.dim();
+    check_inputs(problem, params, free, start, settings)?;
+    macro_rules! dispatch {
+        ($($m:literal),*) => {
+            match n + 1 {
+                $($m => run::<P, Const<$m>>(problem, params, free, start, settings),)*
+                _ => run::<P, Dyn>(problem, params, free, start, settings),
+            }
+        };
+    }
+    dispatch!(2, 3, 4, 5, 6, 7, 8, 9)
+}
+
+fn check_inputs<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    start: &[f64],
+    settings: &Settings,
+) -> Result<(), ContinuationError> {
+    let info = problem.info();
+    let dimension = |what: &str, expected: usize, found: usize| {
+        if expected == found {
+            Ok(())
+        } else {
+            Err(ContinuationError::Dimension {
+                what: what.into(),
+                expected,
+                found,
+            })
+        }
+    };
+    dimension("the parameter vector", info.parameters.len(), params.len())?;
+    dimension("the start vector", info.dim(), start.len())?;
+    if info.dim() == 0 {
+        return Err(ContinuationError::InvalidInput(format!(
+            "problem '{}' has no state variables",
+            info.name
+        )));
+    }
+    if free >= params.len() {
+        return Err(ContinuationError::InvalidInput(format!(
+            "continuation parameter index {free} is out of range (problem '{}' has {} parameters)",
+            info.name,
+            params.len()
+        )));
+    }
+    for (p, v) in info.parameters.iter().zip(params) {
+        if !v.is_finite() {
+            return Err(ContinuationError::InvalidInput(format!(
+                "parameter {} = {v} is not finite",
+                p.name
+            )));
+        }
+    }
+    for (name, v) in info.variables.iter().zip(start) {
+        if !v.is_finite() {
+            return Err(ContinuationError::InvalidInput(format!(
+                "start value {name} = {v} is not finite"
+            )));
+        }
+    }
+    settings.validate().map_err(ContinuationError::InvalidInput)?;
+    let lambda = params[free];
+    if lambda < settings.param_min || lambda > settings.param_max {
+        return Err(ContinuationError::InvalidInput(format!(
+            "start value {} = {lambda} lies outside the bounds [{}, {}]",
+            info.parameters[free].name, settings.param_min, settings.param_max
+        )));
+    }
+    problem.validate(params).map_err(ContinuationError::InvalidInput)
+}
+
+/// An accepted point of one run.
+struct RawPoint {
+    y: Vec<f64>,
+    eigenvalues: Vec<Complex<f64>>,
+}
+
+/// A located special point of one run, between points `index` and `index + 1` at
+/// fraction `fraction` of that step.
+struct RawSpecial {
+    kind: SpecialKind,
+    index: usize,
+    fraction: f64,
+    y: Vec<f64>,
+    eigenvalues: Vec<Complex<f64>>,
+    residual: f64,
+    normal_form: Vec<(String, f64)>,
+    frequency: Option<f64>,
+}
+
+/// One run in one direction.
+struct Run {
+    points: Vec<RawPoint>,
+    specials: Vec<RawSpecial>,
+    reason: String,
+    closed: bool,
+    steps: usize,
+}
+
+fn run<P: DynProblem + ?Sized, D: AugDim>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    start: &[f64],
+    settings: &Settings,
+) -> Result<Branch, ContinuationError>
+where
+    DefaultAllocator: Storage<D>,
+{
+    let n = problem.info().dim();
+    let mut eval = Evaluator::new(problem, params, free);
+    let lambda0 = params[free];
+    let x0 = solve_equilibrium(&mut eval, start, lambda0, settings, START_ITERATIONS).map_err(
+        |(iterations, residual)| ContinuationError::StartNotConverged {
+            iterations,
+            residual,
+        },
+    )?;
+    let mut kernel = Kernel::<D>::new(n);
+    let y0: Vec<f64> = x0.iter().copied().chain([lambda0]).collect();
+    let y0 = kernel.vector(&y0);
+    let mut e_lambda = kernel.zeros();
+    e_lambda[n] = 1.0;
+    let ones = kernel.vector(&vec![1.0 / ((n + 1) as f64).sqrt(); n + 1]);
+    let an0 = kernel
+        .analyze(&mut eval, &y0, &e_lambda, true)
+        .or_else(|| kernel.analyze(&mut eval, &y0, &ones, true))
+        .ok_or(ContinuationError::SingularStart)?;
+
+    let runs: Vec<Run> = match settings.direction {
+        Direction::Forward => vec![trace(&mut eval, &mut kernel, &y0, &an0, 1.0, settings)],
+        Direction::Backward => vec![trace(&mut eval, &mut kernel, &y0, &an0, -1.0, settings)],
+        Direction::Both => {
+            let backward = trace(&mut eval, &mut kernel, &y0, &an0, -1.0, settings);
+            if backward.closed {
+                vec![backward]
+            } else {
+                let forward = trace(&mut eval, &mut kernel, &y0, &an0, 1.0, settings);
+                vec![backward, forward]
+            }
+        }
+    };
+    let joined = if runs.len() == 2 {
+        let mut it = runs.into_iter();
+        let (b, f) = (it.next().unwrap(), it.next().unwrap());
+        join(b, f)
+    } else {
+        let mut run = runs.into_iter().next().unwrap();
+        if settings.direction == Direction::Both {
+            run.reason = format!("backward: {}", run.reason);
+        }
+        run
+    };
+    Ok(assemble(&mut eval, joined, settings))
+}
+
+/// Orients the start analysis for direction `sign` (+1 forward, -1 backward).
+fn oriented<D: AugDim>(an: &Analysis<D>, sign: f64) -> Analysis<D>
+where
+    DefaultAllocator: Storage<D>,
+{
+    let mut an = an.clone();
+    let lambda_component = an.fold_test();
+    if lambda_component * sign < 0.0 || (lambda_component == 0.0 && sign < 0.0) {
+        an.tangent.neg_mut();
+        an.bp_test = -an.bp_test;
+    }
+    an
+}
+
+fn trace<P: DynProblem + ?Sized, D: AugDim>(
+    eval: &mut Evaluator<P>,
+    kernel: &mut Kernel<D>,
+    y0: &ExtVector<D>,
+    an0: &Analysis<D>,
+    sign: f64,
+    settings: &Settings,
+) -> Run
+where
+    DefaultAllocator: Storage<D>,
+{
+    let n = y0.len() - 1;
+    let mut y = y0.clone();
+    let mut an = oriented(an0, sign);
+    let t_start = an.tangent.clone();
+    let mut points = vec![RawPoint {
+        y: y.as_slice().to_vec(),
+        eigenvalues: an.eigenvalues.clone(),
+    }];
+    let mut specials = Vec::new();
+    let mut ds = settings.ds.abs().clamp(settings.ds_min, settings.ds_max);
+    let mut y_new = kernel.zeros();
+    let mut arclength = 0.0;
+    let mut steps = 0;
+    let (reason, closed) = loop {
+        if steps >= settings.max_steps {
+            break (format!("maximum number of steps reached ({})", settings.max_steps), false);
+        }
+        // One step: retry smaller until Newton converges and the tangent turns little.
+        let accepted = loop {
+            if let Some(iterations) = kernel.correct(eval, &mut y_new, &y, &an.tangent, ds, settings) {
+                if let Some(an_new) = kernel.analyze(eval, &y_new, &an.tangent, true) {
+                    let cos = an.tangent.dot(&an_new.tangent).clamp(-1.0, 1.0);
+                    let angle = cos.acos();
+                    if angle <= settings.max_angle || ds <= settings.ds_min {
+                        break Ok((iterations, angle, an_new));
+                    }
+                    if ds * 0.5 < settings.ds_min {
+                        break Err(format!(
+                            "step size below the minimum {} (the tangent turns by {angle:.3} rad)",
+                            settings.ds_min
+                        ));
+                    }
+                    ds *= 0.5;
+                    continue;
+                }
+            }
+            if ds * 0.5 < settings.ds_min {
+                break Err(format!(
+                    "Newton failed to converge at the minimum step size {}",
+                    settings.ds_min
+                ));
+            }
+            ds *= 0.5;
+        };
+        let (iterations, angle, mut an_new) = match accepted {
+            Ok(v) => v,
+            Err(reason) => break (reason, false),
+        };
+        steps += 1;
+        let mut ds_taken = ds;
+
+        // Parameter bound: end exactly on it and keep only the events before it.
+        let lambda_new = y_new[n];
+        let bound = if lambda_new > settings.param_max {
+            Some(settings.param_max)
+        } else if lambda_new < settings.param_min {
+            Some(settings.param_min)
+        } else {
+            None
+        };
+        if let Some(bound) = bound {
+            let f0 = y[n] - bound;
+            let f1 = lambda_new - bound;
+            if let Some((s, yb, ab)) = locate(eval, kernel, &y, &an.tangent, ds, f0, f1, settings, |yy, _| Some(yy[n] - bound)) {
+                y_new = yb;
+                an_new = ab;
+                y_new[n] = bound;
+                ds_taken = s;
+            }
+        }
+
+        specials.extend(detect(eval, kernel, &y, &an, &y_new, &an_new, ds_taken, points.len() - 1, settings));
+        arclength += ds_taken;
+        let previous = y.clone();
+        y.copy_from(&y_new);
+        an = an_new;
+        points.push(RawPoint {
+            y: y.as_slice().to_vec(),
+            eigenvalues: an.eigenvalues.clone(),
+        });
+
+        if let Some(bound) = bound {
+            break (format!("parameter bound reached ({bound})"), false);
+        }
+        if max_norm(&y.as_slice()[..n]) > settings.state_bound {
+            break (format!("state bound exceeded (|x| > {})", settings.state_bound), false);
+        }
+        if steps >= 4 && arclength > 2.0 * ds_taken && an.tangent.dot(&t_start) > 0.9 {
+            if segment_distance(previous.as_slice(), y.as_slice(), y0.as_slice()) < 0.1 * ds_taken {
+                break ("closed curve: the branch returned to its start".to_owned(), true);
+            }
+        }
+
+        let mut factor = match iterations {
+            0..=2 => 1.5,
+            3 => 1.2,
+            4 => 1.0,
+            _ => 0.6,
+        };
+        if angle > 0.5 * settings.max_angle {
+            factor = f64::min(factor, 1.0);
+        }
+        ds = (ds * factor).clamp(settings.ds_min, settings.ds_max);
+    };
+    Run {
+        points,
+        specials,
+        reason,
+        closed,
+        steps,
+    }
+}
+
+/// Distance from `p` to the segment `[a, b]` when its projection falls inside the
+/// segment, infinity otherwise.
+fn segment_distance(a: &[f64], b: &[f64], p: &[f64]) -> f64 {
+    let ab: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+    let ap: Vec<f64> = a.iter().zip(p).map(|(x, y)| y - x).collect();
+    let len2: f64 = ab.iter().map(|v| v * v).sum();
+    if len2 == 0.0 {
+        return f64::INFINITY;
+    }
+    let s = ab.iter().zip(&ap).map(|(u, v)| u * v).sum::<f64>() / len2;
+    if !(0.0..=1.0).contains(&s) {
+        return f64::INFINITY;
+    }
+    ab.iter()
+        .zip(&ap)
+        .map(|(u, v)| (v - s * u).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Brent's method on a test function along the step from `y` (tangent `t`, length `ds`).
+/// Returns the arclength, the corrected point and its analysis.
+#[allow(clippy::too_many_arguments)]
+fn locate<P: DynProblem + ?Sized, D: AugDim>(
+    eval: &mut Evaluator<P>,
+    kernel: &mut Kernel<D>,
+    y: &ExtVector<D>,
+    t: &ExtVector<D>,
+    ds: f64,
+    f0: f64,
+    f1: f64,
+    settings: &Settings,
+    test: impl Fn(&ExtVector<D>, &Analysis<D>) -> Option<f64>,
+) -> Option<(f64, ExtVector<D>, Analysis<D>)>
+where
+    DefaultAllocator: Storage<D>,
+{
+    let tol = settings.event_tolerance * ds;
+    let mut ys = kernel.zeros();
+    // A trial that lands exactly on a singular point (a branch point makes the bordered
+    // matrix singular there) is nudged by the location tolerance.
+    let mut trial = |s: f64| {
+        [s, s + tol, s - tol].into_iter().find_map(|s| {
+            kernel.correct(eval, &mut ys, y, t, s, settings)?;
+            let an = kernel.analyze(eval, &ys, t, true)?;
+            let value = test(&ys, &an)?;
+            Some((s, ys.clone(), an, value))
+        })
+    };
+    let s = brent(|s| trial(s).map(|r| r.3), 0.0, ds, f0, f1, tol, 200)?;
+    trial(s).map(|(s, ys, an, _)| (s, ys, an))
+}
+
+/// Detects sign changes of the enabled test functions over one step and locates them.
+#[allow(clippy::too_many_arguments)]
+fn detect<P: DynProblem + ?Sized, D: AugDim>(
+    eval: &mut Evaluator<P>,
+    kernel: &mut Kernel<D>,
+    y: &ExtVector<D>,
+    an: &Analysis<D>,
+    y_new: &ExtVector<D>,
+    an_new: &Analysis<D>,
+    ds: f64,
+    index: usize,
+    settings: &Settings,
+) -> Vec<RawSpecial>
+where
+    DefaultAllocator: Storage<D>,
+{
+    let mut found = Vec::new();
+    let mut candidates: Vec<(Event, f64, f64)> = Vec::new();
+    if settings.detect.fold {
+        candidates.push((Event::Fold, an.fold_test(), an_new.fold_test()));
+    }
+    if settings.detect.branch_point {
+        candidates.push((Event::BranchPoint, an.bp_test, an_new.bp_test));
+    }
+    if settings.detect.hopf {
+        if let (Some(a), Some(b)) = (an.hopf_test(), an_new.hopf_test()) {
+            candidates.push((Event::Hopf, a, b));
+        }
+    }
+    for (event, f0, f1) in candidates {
+        if !(f0 * f1 < 0.0) {
+            continue;
+        }
+        let test = |_: &ExtVector<D>, a: &Analysis<D>| match event {
+            Event::Fold => Some(a.fold_test()),
+            Event::BranchPoint => Some(a.bp_test),
+            Event::Hopf => a.hopf_test(),
+        };
+        let located = locate(eval, kernel, y, &an.tangent, ds, f0, f1, settings, test);
+        // If location fails, report the end of the step nearer to the root.
+        let (s, ys, an_s) = located.unwrap_or_else(|| {
+            if f0.abs() <= f1.abs() {
+                (0.0, y.clone(), an.clone())
+            } else {
+                (ds, y_new.clone(), an_new.clone())
+            }
+        });
+        let fraction = if ds > 0.0 { s / ds } else { 0.0 };
+        let special = match event {
+            Event::Fold => fold_point(eval, kernel, &ys, &an_s, index, fraction, settings),
+            Event::BranchPoint => branch_point(eval, &ys, an_s, index, fraction),
+            Event::Hopf => hopf_point(eval, kernel, &ys, an_s, index, fraction),
+        };
+        found.push(special);
+    }
+    found.sort_by(|a, b| a.fraction.partial_cmp(&b.fraction).unwrap_or(std::cmp::Ordering::Equal));
+    found
+}
+
+fn residual_norm<P: DynProblem + ?Sized>(eval: &mut Evaluator<P>, y: &[f64]) -> f64 {
+    let mut f = vec![0.0; eval.dim()];
+    eval.residual(y, &mut f);
+    max_norm(&f)
+}
+
+fn fold_point<P: DynProblem + ?Sized, D: AugDim>(
+    eval: &mut Evaluator<P>,
+    kernel: &mut Kernel<D>,
+    ys: &ExtVector<D>,
+    an: &Analysis<D>,
+    index: usize,
+    fraction: f64,
+    settings: &Settings,
+) -> RawSpecial
+where
+    DefaultAllocator: Storage<D>,
+{
+    let n = ys.len() - 1;
+    let tangent_x: Vec<f64> = an.tangent.as_slice()[..n].to_vec();
+    let scale = 1.0 + ys.amax();
+    let refined = refine_fold(eval, ys.as_slice(), settings.tolerance, 20).filter(|fp| {
+        let moved = fp.y.iter().zip(ys.iter()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        moved <= 1e-6 * scale
+    });
+    let (y, mut q, mut p, residual) = match refined {
+        Some(fp) => (fp.y, fp.q, fp.p, fp.residual),
+        None => {
+            // Keep the Brent location; null vectors from the SVD of f_x there.
+            let fx = DMatrix::from_column_slice(n, n, kernel.last_fx());
+            let (q, p) = match real_null_vectors(&fx) {
+                Some((q, p)) => (q.as_slice().to_vec(), p.as_slice().to_vec()),
+                None => (tangent_x.clone(), tangent_x.clone()),
+            };
+            let pq: f64 = p.iter().zip(&q).map(|(a, b)| a * b).sum();
+            let p = p.iter().map(|v| v / pq).collect();
+            let residual = residual_norm(eval, ys.as_slice()).max(an.fold_test().abs());
+            (ys.as_slice().to_vec(), q, p, residual)
+        }
+    };
+    if q.iter().zip(&tangent_x).map(|(a, b)| a * b).sum::<f64>() < 0.0 {
+        q.iter_mut().for_each(|v| *v = -*v);
+        p.iter_mut().for_each(|v| *v = -*v);
+    }
+    let a = fold_coefficient(eval, &y, &q, &p);
+    let yv = kernel.vector(&y);
+    let eigen = kernel
+        .analyze(eval, &yv, &an.tangent, true)
+        .map(|a| a.eigenvalues)
+        .unwrap_or_else(|| an.eigenvalues.clone());
+    RawSpecial {
+        kind: SpecialKind::LP,
+        index,
+        fraction,
+        y,
+        eigenvalues: eigen,
+        residual,
+        normal_form: vec![("a".into(), a)],
+        frequency: None,
+    }
+}
+
+fn branch_point<P: DynProblem + ?Sized, D: AugDim>(
+    eval: &mut Evaluator<P>,
+    ys: &ExtVector<D>,
+    an: Analysis<D>,
+    index: usize,
+    fraction: f64,
+) -> RawSpecial
+where
+    DefaultAllocator: Storage<D>,
+{
+    let n = ys.len() - 1;
+    let mut f = vec![0.0; n];
+    let mut jac = vec![0.0; n * (n + 1)];
+    eval.jacobian(ys.as_slice(), &mut f, &mut jac, n, n + 1);
+    let sigma = smallest_singular_value(&DMatrix::from_column_slice(n, n + 1, &jac).transpose())
+        .unwrap_or(f64::NAN);
+    RawSpecial {
+        kind: SpecialKind::BP,
+        index,
+        fraction,
+        y: ys.as_slice().to_vec(),
+        eigenvalues: an.eigenvalues,
+        residual: max_norm(&f).max(sigma),
+        normal_form: Vec::new(),
+        frequency: None,
+    }
+}
+
+fn hopf_point<P: DynProblem + ?Sized, D: AugDim>(
+    eval: &mut Evaluator<P>,
+    kernel: &mut Kernel<D>,
+    ys: &ExtVector<D>,
+    an: Analysis<D>,
+    index: usize,
+    fraction: f64,
+) -> RawSpecial
+where
+    DefaultAllocator: Storage<D>,
+{
+    let ev = &an.eigenvalues;
+    // The pair whose sum vanishes.
+    let mut best = (0, 1, f64::INFINITY);
+    for i in 0..ev.len() {
+        for j in i + 1..ev.len() {
+            let s = (ev[i] + ev[j]).norm();
+            if s < best.2 {
+                best = (i, j, s);
+            }
+        }
+    }
+    let (li, lj) = (ev[best.0], ev[best.1]);
+    let scale = 1.0 + li.norm();
+    let complex_pair = li.im.abs() > 1e-8 * scale && (li - lj.conj()).norm() < 1e-6 * scale;
+    let residual = residual_norm(eval, ys.as_slice()).max(0.5 * (li + lj).norm());
+    if !complex_pair {
+        return RawSpecial {
+            kind: SpecialKind::NSE,
+            index,
+            fraction,
+            y: ys.as_slice().to_vec(),
+            eigenvalues: an.eigenvalues.clone(),
+            residual,
+            normal_form: Vec::new(),
+            frequency: None,
+        };
+    }
+    let omega = li.im.abs();
+    let l1 = first_lyapunov_coefficient(eval, ys.as_slice(), kernel.last_fx(), omega);
+    RawSpecial {
+        kind: SpecialKind::H,
+        index,
+        fraction,
+        y: ys.as_slice().to_vec(),
+        eigenvalues: an.eigenvalues.clone(),
+        residual,
+        normal_form: l1.map(|l| vec![("l1".to_owned(), l)]).unwrap_or_default(),
+        frequency: Some(omega),
+    }
+}
+
+/// Joins a backward and a forward run from the same start into one branch in order of
+/// increasing arclength from the backward end.
+fn join(backward: Run, forward: Run) -> Run {
+    let lb = backward.points.len();
+    let mut points: Vec<RawPoint> = backward.points.into_iter().skip(1).rev().collect();
+    let mut specials: Vec<RawSpecial> = backward
+        .specials
+        .into_iter()
+        .rev()
+        .map(|mut s| {
+            s.index = lb - 2 - s.index;
+            s.fraction = 1.0 - s.fraction;
+            s
+        })
+        .collect();
+    points.extend(forward.points);
+    specials.extend(forward.specials.into_iter().map(|mut s| {
+        s.index += lb - 1;
+        s
+    }));
+    Run {
+        points,
+        specials,
+        reason: format!("backward: {}; forward: {}", backward.reason, forward.reason),
+        closed: false,
+        steps: backward.steps + forward.steps,
+    }
+}
+
+fn pairs(ev: &[Complex<f64>]) -> Vec<[f64; 2]> {
+    ev.iter().map(|z| [z.re, z.im]).collect()
+}
+
+fn assemble<P: DynProblem + ?Sized>(eval: &mut Evaluator<P>, run: Run, settings: &Settings) -> Branch {
+    let info = eval.problem().info().clone();
+    let n = info.dim();
+    let free = eval.free();
+    let mut derived_buf = vec![0.0; info.derived.len()];
+    let mut derived = |eval: &mut Evaluator<P>, y: &[f64]| {
+        eval.derived(y, &mut derived_buf);
+        NamedValues::from_names(&info.derived, &derived_buf)
+    };
+    let points = run
+        .points
+        .iter()
+        .enumerate()
+        .map(|(index, p)| {
+            let unstable = count_unstable(&p.eigenvalues);
+            Point {
+                index,
+                parameter: p.y[n],
+                x: p.y[..n].to_vec(),
+                derived: derived(eval, &p.y),
+                stable: !p.eigenvalues.is_empty() && unstable == 0,
+                unstable,
+                eigenvalues: pairs(&p.eigenvalues),
+                parameters: None,
+            }
+        })
+        .collect();
+    let mut counters = std::collections::HashMap::new();
+    let special_points = run
+        .specials
+        .iter()
+        .map(|s| {
+            let count = counters.entry(s.kind).or_insert(0);
+            *count += 1;
+            SpecialPoint {
+                kind: s.kind,
+                label: format!("{}{}", s.kind.code(), count),
+                index: s.index,
+                parameter: s.y[n],
+                x: s.y[..n].to_vec(),
+                derived: derived(eval, &s.y),
+                residual: s.residual,
+                normal_form: NamedValues(s.normal_form.clone()),
+                frequency: s.frequency,
+                eigenvalues: pairs(&s.eigenvalues),
+                parameters: None,
+            }
+        })
+        .collect();
+    let params = eval.parameters().to_vec();
+    Branch {
+        schema: BRANCH_SCHEMA.into(),
+        problem: info.name.clone(),
+        variables: info.variables.clone(),
+        derived: info.derived.clone(),
+        parameters: NamedValues(
+            info.parameters
+                .iter()
+                .zip(params)
+                .map(|(p, v)| (p.name.clone(), v))
+                .collect(),
+        ),
+        continuation_parameter: info.parameters[free].name.clone(),
+        continuation_parameters: None,
+        settings: settings.to_json(),
+        points,
+        special_points,
+        termination: Termination {
+            reason: run.reason,
+            steps: run.steps,
+        },
+    }
+}

@@ -1,0 +1,225 @@
+//! Evaluation of `F(y) = f(x, p)` on the extended state `y = (x, lambda)`, where `lambda`
+//! is the continuation parameter, and of its exact derivatives by forward-mode automatic
+//! differentiation. Buffers are allocated once, so evaluations do not allocate.
+
+use num_dual::{Dual64, HyperDual64, HyperHyperDual64};
+
+use crate::problem::DynProblem;
+
+/// Evaluates a problem at fixed parameters with one of them free.
+pub struct Evaluator<'a, P: ?Sized> {
+    problem: &'a P,
+    n: usize,
+    free: usize,
+    params: Vec<f64>,
+    f64_p: Vec<f64>,
+    dual_x: Vec<Dual64>,
+    dual_p: Vec<Dual64>,
+    dual_f: Vec<Dual64>,
+    hd_x: Vec<HyperDual64>,
+    hd_p: Vec<HyperDual64>,
+    hd_f: Vec<HyperDual64>,
+    hhd_x: Vec<HyperHyperDual64>,
+    hhd_p: Vec<HyperHyperDual64>,
+    hhd_f: Vec<HyperHyperDual64>,
+}
+
+impl<'a, P: DynProblem + ?Sized> Evaluator<'a, P> {
+    /// An evaluator with parameters `params` of which index `free` is the continuation
+    /// parameter (its value is taken from `y[n]` at each call).
+    pub fn new(problem: &'a P, params: &[f64], free: usize) -> Self {
+        let n = problem.info().dim();
+        let np = params.len();
+        Evaluator {
+            problem,
+            n,
+            free,
+            params: params.to_vec(),
+            f64_p: params.to_vec(),
+            dual_x: vec![Dual64::from(0.0); n],
+            dual_p: params.iter().map(|&v| Dual64::from(v)).collect(),
+            dual_f: vec![Dual64::from(0.0); n],
+            hd_x: vec![HyperDual64::from(0.0); n],
+            hd_p: vec![HyperDual64::from(0.0); np],
+            hd_f: vec![HyperDual64::from(0.0); n],
+            hhd_x: vec![HyperHyperDual64::from(0.0); n],
+            hhd_p: vec![HyperHyperDual64::from(0.0); np],
+            hhd_f: vec![HyperHyperDual64::from(0.0); n],
+        }
+    }
+
+    /// State dimension `n`.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// The problem evaluated.
+    pub fn problem(&self) -> &'a P {
+        self.problem
+    }
+
+    /// Index of the free parameter.
+    pub fn free(&self) -> usize {
+        self.free
+    }
+
+    /// The parameter vector given at construction (the run's start values).
+    pub fn parameters(&self) -> &[f64] {
+        &self.params
+    }
+
+    /// The full parameter vector at the continuation parameter value `lambda`.
+    pub fn parameters_at(&self, lambda: f64) -> Vec<f64> {
+        let mut p = self.params.clone();
+        p[self.free] = lambda;
+        p
+    }
+
+    /// `F(y)` into `f` (`n` entries).
+    pub fn residual(&mut self, y: &[f64], f: &mut [f64]) {
+        self.f64_p[self.free] = y[self.n];
+        self.problem.rhs_f64(&y[..self.n], &self.f64_p, &mut f[..self.n]);
+    }
+
+    /// `F(y)` into `f` and the first `cols` columns of `F_y` into `jac`, column `j` at
+    /// `jac[j * ld .. j * ld + n]` (column-major with leading dimension `ld`). Columns
+    /// `0..n` are `f_x`, column `n` is `f_lambda`.
+    pub fn jacobian(&mut self, y: &[f64], f: &mut [f64], jac: &mut [f64], ld: usize, cols: usize) {
+        let n = self.n;
+        for (d, &v) in self.dual_x.iter_mut().zip(&y[..n]) {
+            *d = Dual64::from(v);
+        }
+        self.dual_p[self.free] = Dual64::from(y[n]);
+        for j in 0..cols {
+            if j < n {
+                self.dual_x[j].eps = 1.0;
+            } else {
+                self.dual_p[self.free].eps = 1.0;
+            }
+            self.problem
+                .rhs_dual(&self.dual_x, &self.dual_p, &mut self.dual_f);
+            if j < n {
+                self.dual_x[j].eps = 0.0;
+            } else {
+                self.dual_p[self.free].eps = 0.0;
+            }
+            let col = &mut jac[j * ld..j * ld + n];
+            for (c, d) in col.iter_mut().zip(&self.dual_f) {
+                *c = d.eps;
+            }
+        }
+        for (fi, d) in f[..n].iter_mut().zip(&self.dual_f) {
+            *fi = d.re;
+        }
+        if cols == 0 {
+            self.residual(y, f);
+        }
+    }
+
+    /// Second directional derivative `D^2 F(y)[u, v]` into `out`, for directions `u`, `v`
+    /// in the extended space (`n + 1` entries each).
+    pub fn second(&mut self, y: &[f64], u: &[f64], v: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        for i in 0..n {
+            self.hd_x[i] = HyperDual64::new(y[i], u[i], v[i], 0.0);
+        }
+        for (d, &p) in self.hd_p.iter_mut().zip(&self.params) {
+            *d = HyperDual64::from(p);
+        }
+        self.hd_p[self.free] = HyperDual64::new(y[n], u[n], v[n], 0.0);
+        self.problem
+            .rhs_hyperdual(&self.hd_x, &self.hd_p, &mut self.hd_f);
+        for (o, d) in out[..n].iter_mut().zip(&self.hd_f) {
+            *o = d.eps1eps2;
+        }
+    }
+
+    /// Third directional derivative `D^3 F(y)[u, v, w]` into `out` (directions in the
+    /// extended space).
+    pub fn third(&mut self, y: &[f64], u: &[f64], v: &[f64], w: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        let hhd = |re: f64, a: f64, b: f64, c: f64| {
+            HyperHyperDual64::new(re, a, b, c, 0.0, 0.0, 0.0, 0.0)
+        };
+        for i in 0..n {
+            self.hhd_x[i] = hhd(y[i], u[i], v[i], w[i]);
+        }
+        for (d, &p) in self.hhd_p.iter_mut().zip(&self.params) {
+            *d = HyperHyperDual64::from(p);
+        }
+        self.hhd_p[self.free] = hhd(y[n], u[n], v[n], w[n]);
+        self.problem
+            .rhs_hyperhyperdual(&self.hhd_x, &self.hhd_p, &mut self.hhd_f);
+        for (o, d) in out[..n].iter_mut().zip(&self.hhd_f) {
+            *o = d.eps1eps2eps3;
+        }
+    }
+
+    /// Derived quantities at `y` into `out`.
+    pub fn derived(&mut self, y: &[f64], out: &mut [f64]) {
+        self.f64_p[self.free] = y[self.n];
+        self.problem.derived(&y[..self.n], &self.f64_p, out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
+
+    /// f(x, y; a) = (a x^2 y, sin(x) + a^3)
+    struct Poly(ProblemInfo);
+    impl Problem for Poly {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            f[0] = p[0] * x[0] * x[0] * x[1];
+            f[1] = x[0].sin() + p[0] * p[0] * p[0];
+        }
+    }
+    fn poly() -> Poly {
+        Poly(ProblemInfo {
+            name: "poly".into(),
+            description: String::new(),
+            variables: vec!["x".into(), "y".into()],
+            parameters: vec![Parameter::new("a", 2.0, "")],
+            derived: vec![],
+            start: vec![0.0, 0.0],
+        })
+    }
+
+    #[test]
+    fn jacobian_and_higher_derivatives_are_exact() {
+        let problem = poly();
+        let mut e = Evaluator::new(&problem, &[2.0], 0);
+        let y = [0.5, -1.5, 3.0];
+        let (x, yy, a) = (y[0], y[1], y[2]);
+        let mut f = [0.0; 2];
+        let mut jac = [0.0; 6];
+        e.jacobian(&y, &mut f, &mut jac, 2, 3);
+        assert_eq!(f, [a * x * x * yy, x.sin() + a * a * a]);
+        let expected = [
+            2.0 * a * x * yy,
+            x.cos(),
+            a * x * x,
+            0.0,
+            x * x * yy,
+            3.0 * a * a,
+        ];
+        for (j, e) in jac.iter().zip(expected) {
+            assert!((j - e).abs() < 1e-14);
+        }
+        // D^2 F [e_x, e_a] = (2 x y, 0); D^2 F [e_a, e_a] = (0, 6 a).
+        let mut out = [0.0; 2];
+        e.second(&y, &[1.0, 0.0, 0.0], &[0.0, 0.0, 1.0], &mut out);
+        assert!((out[0] - 2.0 * x * yy).abs() < 1e-14 && out[1].abs() < 1e-14);
+        e.second(&y, &[0.0, 0.0, 1.0], &[0.0, 0.0, 1.0], &mut out);
+        assert!((out[1] - 6.0 * a).abs() < 1e-14);
+        // D^3 F [e_x, e_x, e_x] = (0, -cos x); [e_x, e_x, e_y] = (2 a, 0).
+        e.third(&y, &[1.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &mut out);
+        assert!(out[0].abs() < 1e-14 && (out[1] + x.cos()).abs() < 1e-14);
+        e.third(&y, &[1.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &[0.0, 1.0, 0.0], &mut out);
+        assert!((out[0] - 2.0 * a).abs() < 1e-14);
+    }
+}

@@ -1,0 +1,235 @@
+//! Small dense linear algebra on top of nalgebra: the dimension bound of the generic
+//! (stack-allocated for small systems) Newton kernels, guarded eigenvalues, and complex
+//! null vectors.
+//!
+//! nalgebra 0.35's non-symmetric Schur iteration can loop forever on some matrices
+//! (companion matrices among them), so [`eigenvalues`] never calls it unbounded: it uses
+//! `Schur::try_new` with an iteration cap, retries after an orthogonal similarity, and
+//! falls back to faer's eigenvalue solver.
+
+use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, DimMin, Schur};
+
+/// Dimension of the extended (bordered) system: `Const<M>` for small systems, `Dyn`
+/// otherwise. Together with `DefaultAllocator: Allocator<D, D> + Allocator<D>` it is all
+/// an LU factorisation needs.
+pub trait AugDim: Dim + DimMin<Self, Output = Self> {}
+impl<D: Dim + DimMin<D, Output = D>> AugDim for D {}
+
+/// Re-export so the generic kernels can name their allocator bound in one place.
+pub use nalgebra::allocator::Allocator;
+
+/// Marker used in where-clauses: the allocator can build `D`-vectors and `D x D` matrices.
+pub trait Storage<D: Dim>: Allocator<D, D> + Allocator<D> {}
+impl<D: Dim> Storage<D> for DefaultAllocator where DefaultAllocator: Allocator<D, D> + Allocator<D> {}
+
+/// Why eigenvalues could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("eigenvalue computation failed for a {0}x{0} matrix (non-finite entries or no convergence)")]
+pub struct EigenError(pub usize);
+
+/// Eigenvalues of the `n x n` column-major matrix `a`, sorted by decreasing real part
+/// (then decreasing imaginary part). Closed form for `n <= 2`; otherwise nalgebra's Schur
+/// form with a bounded iteration count, one retry after a fixed orthogonal similarity,
+/// then faer.
+pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<Complex<f64>>, EigenError> {
+    if a.iter().any(|v| !v.is_finite()) {
+        return Err(EigenError(n));
+    }
+    let mut ev = match n {
+        0 => Vec::new(),
+        1 => vec![Complex::new(a[0], 0.0)],
+        2 => eigenvalues_2x2(a[0], a[2], a[1], a[3]).to_vec(),
+        _ => eigenvalues_general(&DMatrix::from_column_slice(n, n, a))?,
+    };
+    sort_eigenvalues(&mut ev);
+    Ok(ev)
+}
+
+fn sort_eigenvalues(ev: &mut [Complex<f64>]) {
+    ev.sort_by(|x, y| {
+        y.re.partial_cmp(&x.re)
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(y.im.partial_cmp(&x.im).unwrap_or(std::cmp::Ordering::Equal))
+    });
+}
+
+/// Eigenvalues of `[[a, b], [c, d]]` without cancellation in the real case.
+fn eigenvalues_2x2(a: f64, b: f64, c: f64, d: f64) -> [Complex<f64>; 2] {
+    let mean = 0.5 * (a + d);
+    let half_diff = 0.5 * (a - d);
+    let disc = half_diff * half_diff + b * c;
+    if disc >= 0.0 {
+        let s = disc.sqrt();
+        let l1 = mean + s.copysign(mean);
+        let det = a * d - b * c;
+        let l2 = if l1 != 0.0 { det / l1 } else { mean - s };
+        [Complex::new(l1, 0.0), Complex::new(l2, 0.0)]
+    } else {
+        let w = (-disc).sqrt();
+        [Complex::new(mean, w), Complex::new(mean, -w)]
+    }
+}
+
+fn eigenvalues_general(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, EigenError> {
+    let n = m.nrows();
+    let max_iter = 100 * n.max(10);
+    if let Some(schur) = Schur::try_new(m.clone(), f64::EPSILON, max_iter) {
+        return Ok(schur.complex_eigenvalues().iter().copied().collect());
+    }
+    // A fixed Householder similarity changes the iteration's path, not the spectrum.
+    let v = DVector::from_fn(n, |i, _| 1.0 + 0.37 * (i as f64 + 1.0).sin());
+    let q = DMatrix::identity(n, n) - (&v * v.transpose()) * (2.0 / v.norm_squared());
+    if let Some(schur) = Schur::try_new(&q * m * &q, f64::EPSILON, max_iter) {
+        return Ok(schur.complex_eigenvalues().iter().copied().collect());
+    }
+    let fm = faer::Mat::<f64>::from_fn(n, n, |i, j| m[(i, j)]);
+    fm.eigenvalues()
+        .map(|ev| ev.iter().map(|z| Complex::new(z.re, z.im)).collect())
+        .map_err(|_| EigenError(n))
+}
+
+/// Counts eigenvalues with positive real part, treating `|re| <= 1e-12 (1 + |lambda|)`
+/// as zero (on the imaginary axis to rounding).
+pub fn count_unstable(ev: &[Complex<f64>]) -> usize {
+    ev.iter()
+        .filter(|z| z.re > 1e-12 * (1.0 + z.norm()))
+        .count()
+}
+
+/// Right and left null vectors `(q, p)` of a square complex matrix `m` that is singular
+/// to rounding: `m q ~ 0`, `p^H m ~ 0`, `|q| = |p| = 1`. From the singular value
+/// decomposition (bounded iteration); `None` if it does not converge.
+pub fn complex_null_vectors(
+    m: &DMatrix<Complex<f64>>,
+) -> Option<(DVector<Complex<f64>>, DVector<Complex<f64>>)> {
+    let svd = m.clone().try_svd(true, true, f64::EPSILON, 1000)?;
+    let (k, _) = svd
+        .singular_values
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.partial_cmp(b.1).unwrap_or(std::cmp::Ordering::Equal))?;
+    let u = svd.u?;
+    let v_t = svd.v_t?;
+    let q = v_t.row(k).transpose().map(|z| z.conj());
+    let p = u.column(k).into_owned();
+    Some((q, p))
+}
+
+/// Right and left null vectors of a real square matrix singular to rounding, unit length.
+pub fn real_null_vectors(m: &DMatrix<f64>) -> Option<(DVector<f64>, DVector<f64>)> {
+    let svd = m.clone().try_svd(true, true, f64::EPSILON, 1000)?;
+    let (k, _) = svd
+        .singular_values
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.partial_cmp(b.1).unwrap_or(std::cmp::Ordering::Equal))?;
+    let q = svd.v_t?.row(k).transpose();
+    let p = svd.u?.column(k).into_owned();
+    Some((q, p))
+}
+
+/// Smallest singular value of a real matrix (any shape); `None` if the SVD fails.
+pub fn smallest_singular_value(m: &DMatrix<f64>) -> Option<f64> {
+    let svd = m.clone().try_svd(false, false, f64::EPSILON, 1000)?;
+    svd.singular_values.iter().copied().reduce(f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn companion(roots: &[f64]) -> Vec<f64> {
+        // Monic polynomial coefficients from the roots, then the companion matrix.
+        let n = roots.len();
+        let mut c = vec![1.0];
+        for &r in roots {
+            let mut next = vec![0.0; c.len() + 1];
+            for (i, &ci) in c.iter().enumerate() {
+                next[i] += ci;
+                next[i + 1] -= r * ci;
+            }
+            c = next;
+        }
+        let mut m = DMatrix::zeros(n, n);
+        for i in 1..n {
+            m[(i, i - 1)] = 1.0;
+        }
+        for i in 0..n {
+            m[(i, n - 1)] = -c[n - i];
+        }
+        m.as_slice().to_vec()
+    }
+
+    #[test]
+    fn companion_matrices_terminate_with_their_roots() {
+        // Companion matrices are where nalgebra 0.35's unguarded Schur loops forever.
+        let cases: [&[f64]; 4] = [
+            &[1.0, 2.0, 3.0],
+            &[-1.0, -1.0, 2.0, 0.5],
+            &[0.0, 0.0, 0.0, 1.0, -1.0],
+            &[3.0, -2.0, 1.0, 0.25, -0.5, 4.0],
+        ];
+        for roots in cases {
+            let n = roots.len();
+            let ev = eigenvalues(&companion(roots), n).unwrap();
+            let mut sorted = roots.to_vec();
+            sorted.sort_by(|a, b| b.partial_cmp(a).unwrap());
+            for (z, r) in ev.iter().zip(&sorted) {
+                assert!((z.re - r).abs() < 1e-4 && z.im.abs() < 1e-4, "{ev:?} vs {roots:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn two_by_two_closed_form_matches_rotation_and_cancellation_cases() {
+        let ev = eigenvalues(&[0.5, -2.0, 2.0, 0.5], 2).unwrap();
+        assert_eq!(ev, vec![Complex::new(0.5, 2.0), Complex::new(0.5, -2.0)]);
+        // Eigenvalues 1e8 and 1e-8: the small one must keep full relative accuracy.
+        let ev = eigenvalues(&[1e8, 0.0, 1.0, 1e-8], 2).unwrap();
+        assert!((ev[1].re - 1e-8).abs() < 1e-22);
+    }
+
+    #[test]
+    fn non_finite_matrix_is_an_error_not_a_hang() {
+        assert_eq!(eigenvalues(&[f64::NAN; 9], 3), Err(EigenError(3)));
+    }
+
+    proptest! {
+        #[test]
+        fn trace_and_determinant_are_preserved(entries in proptest::collection::vec(-5.0f64..5.0, 16)) {
+            let ev = eigenvalues(&entries, 4).unwrap();
+            let m = DMatrix::from_column_slice(4, 4, &entries);
+            let sum: Complex<f64> = ev.iter().sum();
+            let prod: Complex<f64> = ev.iter().product();
+            prop_assert!((sum.re - m.trace()).abs() < 1e-9 * (1.0 + m.norm()));
+            prop_assert!(sum.im.abs() < 1e-9 * (1.0 + m.norm()));
+            let det = m.determinant();
+            prop_assert!((prod.re - det).abs() < 1e-8 * (1.0 + m.norm().powi(4)));
+        }
+
+        #[test]
+        fn rank_two_plus_identity_terminates(a in proptest::collection::vec(-1.0f64..1.0, 10), c in -3.0f64..3.0) {
+            let u = DMatrix::from_column_slice(5, 1, &a[..5]);
+            let v = DMatrix::from_column_slice(5, 1, &a[5..]);
+            let m = &u * v.transpose() + &v * u.transpose() + DMatrix::identity(5, 5) * c;
+            let ev = eigenvalues(m.as_slice(), 5).unwrap();
+            prop_assert_eq!(ev.len(), 5);
+            let sum: f64 = ev.iter().map(|z| z.re).sum();
+            prop_assert!((sum - m.trace()).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn null_vectors_of_singular_matrices() {
+        let m = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]);
+        let (q, p) = real_null_vectors(&m).unwrap();
+        assert!((&m * &q).norm() < 1e-14 && (m.transpose() * &p).norm() < 1e-14);
+        let i = Complex::new(0.0, 1.0);
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, -1.0, 1.0, 0.0]).map(Complex::from);
+        let m = a - DMatrix::identity(2, 2) * i;
+        let (q, p) = complex_null_vectors(&m).unwrap();
+        assert!((&m * &q).norm() < 1e-14);
+        assert!((m.adjoint() * &p).norm() < 1e-14);
+    }
+}

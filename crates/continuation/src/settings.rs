@@ -1,0 +1,186 @@
+//! Options of a continuation run, with their documented defaults (defined once, here).
+
+use serde::{Deserialize, Serialize};
+
+/// Which way the continuation parameter moves at the start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    /// The parameter increases at the start.
+    Forward,
+    /// The parameter decreases at the start.
+    Backward,
+    /// Both ways from the start point, joined into one branch.
+    Both,
+}
+
+/// Which special points to detect and locate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Detect {
+    /// Limit points (folds): sign change of the tangent's parameter component.
+    pub fold: bool,
+    /// Branch points: sign change of the augmented Jacobian's determinant.
+    pub branch_point: bool,
+    /// Hopf points and neutral saddles: sign change of the bialternate-product test.
+    pub hopf: bool,
+}
+
+impl Default for Detect {
+    fn default() -> Self {
+        Detect {
+            fold: true,
+            branch_point: true,
+            hopf: true,
+        }
+    }
+}
+
+/// Settings of a one-parameter continuation run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// Initial arclength step (default 0.01). Its sign is ignored; see `direction`.
+    pub ds: f64,
+    /// Smallest step before the run stops (default 1e-8).
+    pub ds_min: f64,
+    /// Largest step (default 0.5).
+    pub ds_max: f64,
+    /// Maximum number of accepted steps (default 10000).
+    pub max_steps: usize,
+    /// Newton converges when the correction is below `tolerance * (1 + |y|)` in the
+    /// max-norm (default 1e-10).
+    pub tolerance: f64,
+    /// ...and the residual max-norm `|f|` is below this (default 1e-9).
+    pub residual_tolerance: f64,
+    /// Newton iterations per corrector call before the step is retried smaller (default 8).
+    pub max_newton_iterations: usize,
+    /// Largest angle in radians between successive unit tangents (default 0.15); a step that
+    /// turns more is retried smaller, so that no fold or Hopf point is jumped over unnoticed.
+    pub max_angle: f64,
+    /// Lower bound of the continuation parameter (default: none).
+    pub param_min: f64,
+    /// Upper bound of the continuation parameter (default: none).
+    pub param_max: f64,
+    /// The run stops when a state component exceeds this in absolute value (default 1e6).
+    pub state_bound: f64,
+    /// Direction of the run (default forward).
+    pub direction: Direction,
+    /// Which special points to detect (default all).
+    pub detect: Detect,
+    /// Arclength tolerance of special-point location, relative to the step (default 1e-12).
+    pub event_tolerance: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            ds: 0.01,
+            ds_min: 1e-8,
+            ds_max: 0.5,
+            max_steps: 10_000,
+            tolerance: 1e-10,
+            residual_tolerance: 1e-9,
+            max_newton_iterations: 8,
+            max_angle: 0.15,
+            param_min: f64::NEG_INFINITY,
+            param_max: f64::INFINITY,
+            state_bound: 1e6,
+            direction: Direction::Forward,
+            detect: Detect::default(),
+            event_tolerance: 1e-12,
+        }
+    }
+}
+
+impl Settings {
+    /// Checks that every number is usable; the message names the setting and its value.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("ds", self.ds.abs()),
+            ("ds_min", self.ds_min),
+            ("ds_max", self.ds_max),
+            ("tolerance", self.tolerance),
+            ("residual_tolerance", self.residual_tolerance),
+            ("max_angle", self.max_angle),
+            ("state_bound", self.state_bound),
+            ("event_tolerance", self.event_tolerance),
+        ];
+        for (name, value) in positive {
+            if !(value > 0.0) || value.is_nan() {
+                return Err(format!("setting {name} = {value} must be positive"));
+            }
+        }
+        if self.ds_min > self.ds_max {
+            return Err(format!(
+                "ds_min = {} is larger than ds_max = {}",
+                self.ds_min, self.ds_max
+            ));
+        }
+        if self.param_min.is_nan() || self.param_max.is_nan() || self.param_min >= self.param_max
+        {
+            return Err(format!(
+                "parameter bounds [{}, {}] are empty",
+                self.param_min, self.param_max
+            ));
+        }
+        if self.max_newton_iterations == 0 {
+            return Err("max_newton_iterations must be at least 1".into());
+        }
+        Ok(())
+    }
+
+    /// The settings as JSON, for the branch file's `settings` object (infinite bounds
+    /// become `null`).
+    pub fn to_json(&self) -> serde_json::Value {
+        let finite = |v: f64| {
+            if v.is_finite() {
+                serde_json::json!(v)
+            } else {
+                serde_json::Value::Null
+            }
+        };
+        serde_json::json!({
+            "ds": self.ds,
+            "ds_min": self.ds_min,
+            "ds_max": self.ds_max,
+            "max_steps": self.max_steps,
+            "tolerance": self.tolerance,
+            "residual_tolerance": self.residual_tolerance,
+            "max_newton_iterations": self.max_newton_iterations,
+            "max_angle": self.max_angle,
+            "param_min": finite(self.param_min),
+            "param_max": finite(self.param_max),
+            "state_bound": self.state_bound,
+            "direction": self.direction,
+            "detect": self.detect,
+            "event_tolerance": self.event_tolerance,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_bad_values_are_named() {
+        assert!(Settings::default().validate().is_ok());
+        let bad = Settings {
+            ds_max: f64::NAN,
+            ..Settings::default()
+        };
+        assert!(bad.validate().unwrap_err().contains("ds_max"));
+        let bad = Settings {
+            param_min: 2.0,
+            param_max: 1.0,
+            ..Settings::default()
+        };
+        assert!(bad.validate().unwrap_err().contains("bounds"));
+    }
+
+    #[test]
+    fn json_has_null_for_unbounded_parameter() {
+        let json = Settings::default().to_json();
+        assert!(json["param_min"].is_null());
+        assert_eq!(json["direction"], "forward");
+    }
+}

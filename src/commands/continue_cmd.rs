@@ -1,0 +1,162 @@
+//! `bifurcar continue`: trace a branch of equilibria in one parameter and write it as
+//! branch JSON.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use continuation::{continue_branch, Branch, Direction, Settings};
+
+use crate::assign::{parameters, parse_assignment, start_state};
+
+/// Options of `bifurcar continue`.
+#[derive(clap::Args)]
+#[command(after_help = "Examples:\n  \
+    bifurcar continue duffing --param sigma --min -1 --max 3\n  \
+    bifurcar continue brusselator --param B --set A=2 --start x=2 --start y=1.5 --max 8\n  \
+    bifurcar continue cusp --param mu --direction both --out -")]
+pub struct Args {
+    /// Built-in problem name (see `bifurcar problems`) or model file (.toml).
+    pub problem: String,
+    /// The continuation parameter.
+    #[arg(long)]
+    pub param: String,
+    /// Set a parameter before the run (also the continuation parameter's start value).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_assignment)]
+    pub sets: Vec<(String, f64)>,
+    /// Override the initial guess of a state variable.
+    #[arg(long = "start", value_name = "VAR=VALUE", value_parser = parse_assignment)]
+    pub starts: Vec<(String, f64)>,
+    /// Lower bound of the continuation parameter.
+    #[arg(long, allow_negative_numbers = true)]
+    pub min: Option<f64>,
+    /// Upper bound of the continuation parameter.
+    #[arg(long, allow_negative_numbers = true)]
+    pub max: Option<f64>,
+    /// Direction at the start: forward (parameter increases), backward, or both.
+    #[arg(long, value_enum, default_value = "forward")]
+    pub direction: DirectionArg,
+    /// Initial arclength step.
+    #[arg(long)]
+    pub ds: Option<f64>,
+    /// Largest arclength step.
+    #[arg(long = "ds-max")]
+    pub ds_max: Option<f64>,
+    /// Smallest arclength step.
+    #[arg(long = "ds-min")]
+    pub ds_min: Option<f64>,
+    /// Maximum number of continuation steps.
+    #[arg(long = "max-steps")]
+    pub max_steps: Option<usize>,
+    /// Output file; `-` writes the JSON to stdout. Default: output/<problem>-<param>.json.
+    #[arg(long)]
+    pub out: Option<String>,
+}
+
+/// `--direction` values.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum DirectionArg {
+    /// The parameter increases at the start.
+    Forward,
+    /// The parameter decreases at the start.
+    Backward,
+    /// Both ways, joined into one branch.
+    Both,
+}
+
+impl Args {
+    /// The engine settings these options ask for.
+    pub fn settings(&self) -> Settings {
+        let defaults = Settings::default();
+        Settings {
+            ds: self.ds.unwrap_or(defaults.ds),
+            ds_max: self.ds_max.unwrap_or(defaults.ds_max),
+            ds_min: self.ds_min.unwrap_or(defaults.ds_min),
+            max_steps: self.max_steps.unwrap_or(defaults.max_steps),
+            param_min: self.min.unwrap_or(defaults.param_min),
+            param_max: self.max.unwrap_or(defaults.param_max),
+            direction: match self.direction {
+                DirectionArg::Forward => Direction::Forward,
+                DirectionArg::Backward => Direction::Backward,
+                DirectionArg::Both => Direction::Both,
+            },
+            ..defaults
+        }
+    }
+}
+
+/// Runs the continuation, writes the branch and prints a summary to stderr.
+pub fn run(args: &Args) -> Result<()> {
+    let problem = crate::registry::resolve(&args.problem)?;
+    let info = problem.info();
+    let free = info.parameter_index(&args.param).with_context(|| {
+        format!(
+            "problem '{}' has no parameter '{}'; its parameters are: {}",
+            info.name,
+            args.param,
+            info.parameters
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })?;
+    for (flag, value) in [("--min", args.min), ("--max", args.max), ("--ds", args.ds)] {
+        if let Some(v) = value {
+            if !v.is_finite() {
+                bail!("{flag} {v} is not a finite number");
+            }
+        }
+    }
+    let params = parameters(info, &args.sets)?;
+    let start = start_state(info, &args.starts)?;
+    let branch = continue_branch(problem.as_ref(), &params, free, &start, &args.settings())
+        .with_context(|| format!("cannot start the continuation of '{}' in {}", info.name, args.param))?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| format!("output/{}-{}.json", info.name, args.param));
+    if out == "-" {
+        println!("{}", branch.to_json());
+    } else {
+        branch.write(&PathBuf::from(&out))?;
+    }
+    eprint!("{}", summary(&branch, &out));
+    Ok(())
+}
+
+/// A short human summary of a branch: size, stop reason, special points.
+pub fn summary(branch: &Branch, out: &str) -> String {
+    let mut text = format!(
+        "{}: {} points in {}, {} special points -> {}\nstopped: {}\n",
+        branch.problem,
+        branch.points.len(),
+        branch.continuation_parameter,
+        branch.special_points.len(),
+        if out == "-" { "stdout" } else { out },
+        branch.termination.reason
+    );
+    for sp in &branch.special_points {
+        let x: Vec<String> = branch
+            .variables
+            .iter()
+            .zip(&sp.x)
+            .map(|(v, x)| format!("{v}={x:.6}"))
+            .collect();
+        let mut line = format!(
+            "  {:<5} {}={:<.10} {}",
+            sp.label,
+            branch.continuation_parameter,
+            sp.parameter,
+            x.join(" ")
+        );
+        for (name, value) in &sp.normal_form.0 {
+            line.push_str(&format!(" {name}={value:.6e}"));
+        }
+        if let Some(omega) = sp.frequency {
+            line.push_str(&format!(" omega={omega:.6}"));
+        }
+        line.push_str(&format!(" (residual {:.1e})\n", sp.residual));
+        text.push_str(&line);
+    }
+    text
+}
