@@ -20,6 +20,10 @@ enum Command {
     Problems(commands::problems::Args),
     /// Trace a branch of equilibria in one parameter and write it as branch JSON.
     Continue(commands::continue_cmd::Args),
+    /// Integrate the half-car equations of motion and extract the harmonic amplitudes.
+    Simulate(commands::simulate::Args),
+    /// Slow frequency sweep up and down with the half-car equations of motion.
+    Sweep(commands::sweep::Args),
 }
 
 fn main() {
@@ -27,6 +31,8 @@ fn main() {
     let result = match cli.command {
         Command::Problems(args) => commands::problems::run(&args),
         Command::Continue(args) => commands::continue_cmd::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Sweep(args) => commands::sweep::run(&args),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

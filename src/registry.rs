@@ -5,7 +5,9 @@ use continuation::DynProblem;
 
 /// Every built-in problem, in listing order.
 pub fn builtin() -> Vec<Box<dyn DynProblem>> {
-    samples::all()
+    let mut v = samples::all();
+    v.extend(halfcar::all());
+    v
 }
 
 /// The built-in problem called `name`, or an error listing the known names.

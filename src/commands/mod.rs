@@ -2,3 +2,5 @@
 
 pub mod continue_cmd;
 pub mod problems;
+pub mod simulate;
+pub mod sweep;
