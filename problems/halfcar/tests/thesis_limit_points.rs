@@ -1,0 +1,165 @@
+//! The 1:1 slow flow at the thesis parameters reproduces the limit points printed in
+//! section 4.4: (-58.74, a1 = 0.531, a2 = 0.006226) and (-58.39, a1 = 0.5294, a2 = 0.00623)
+//! on a curve detached from the small-amplitude branch (an isola).
+//!
+//! The engine's continuation is not used here: a small pseudo-arclength loop written in the
+//! test follows the curve, and a Newton solve on the fold system `f = 0, J v = 0, v.v0 = 1`
+//! locates each limit point.
+
+#![allow(clippy::needless_range_loop)]
+
+use continuation::DynProblem;
+use halfcar::{Case, HalfCar};
+use nalgebra::{SMatrix, SVector};
+use num_dual::Dual64;
+
+type V5 = SVector<f64, 5>;
+
+/// `f` and the 4x5 Jacobian with respect to `(x, sigma)` at `y = (x, sigma)`.
+fn eval(problem: &HalfCar, p: &[f64], y: &V5) -> (SVector<f64, 4>, SMatrix<f64, 4, 5>) {
+    let mut f = SVector::<f64, 4>::zeros();
+    let mut jac = SMatrix::<f64, 4, 5>::zeros();
+    for j in 0..5 {
+        let xd: Vec<Dual64> = (0..4)
+            .map(|i| Dual64::new(y[i], if i == j { 1.0 } else { 0.0 }))
+            .collect();
+        let mut pd: Vec<Dual64> = p.iter().map(|&v| Dual64::from(v)).collect();
+        pd[0] = Dual64::new(y[4], if j == 4 { 1.0 } else { 0.0 });
+        let mut fd = vec![Dual64::from(0.0); 4];
+        problem.rhs_dual(&xd, &pd, &mut fd);
+        for i in 0..4 {
+            f[i] = fd[i].re;
+            jac[(i, j)] = fd[i].eps;
+        }
+    }
+    (f, jac)
+}
+
+/// Unit tangent of the solution curve, oriented along `previous`.
+fn tangent(jac: &SMatrix<f64, 4, 5>, previous: &V5) -> V5 {
+    let mut a = SMatrix::<f64, 5, 5>::zeros();
+    a.fixed_view_mut::<4, 5>(0, 0).copy_from(jac);
+    a.set_row(4, &previous.transpose());
+    let mut rhs = V5::zeros();
+    rhs[4] = 1.0;
+    let t = a.lu().solve(&rhs).expect("regular bordered matrix");
+    t.normalize()
+}
+
+/// Newton on `f(y) = 0` with the pseudo-arclength condition `t.(y - y_pred) = 0`.
+fn correct(problem: &HalfCar, p: &[f64], mut y: V5, t: &V5) -> Option<V5> {
+    let y_pred = y;
+    for _ in 0..20 {
+        let (f, jac) = eval(problem, p, &y);
+        let mut a = SMatrix::<f64, 5, 5>::zeros();
+        a.fixed_view_mut::<4, 5>(0, 0).copy_from(&jac);
+        a.set_row(4, &t.transpose());
+        let mut r = V5::zeros();
+        r.fixed_rows_mut::<4>(0).copy_from(&f);
+        r[4] = t.dot(&(y - y_pred));
+        let dy = a.lu().solve(&(-r))?;
+        y += dy;
+        if dy.norm() < 1e-13 {
+            return Some(y);
+        }
+    }
+    None
+}
+
+/// Newton on the fold system in `(x, sigma, v)`; the Jacobian by central differences.
+fn locate_fold(problem: &HalfCar, p: &[f64], y: &V5, v0: &SVector<f64, 4>) -> V5 {
+    let residual = |z: &SVector<f64, 9>| -> SVector<f64, 9> {
+        let y = V5::from_iterator(z.iter().take(5).copied());
+        let v = SVector::<f64, 4>::from_iterator(z.iter().skip(5).copied());
+        let (f, jac) = eval(problem, p, &y);
+        let jx = jac.fixed_view::<4, 4>(0, 0).into_owned();
+        let jv = jx * v;
+        let mut r = SVector::<f64, 9>::zeros();
+        r.fixed_rows_mut::<4>(0).copy_from(&f);
+        r.fixed_rows_mut::<4>(4).copy_from(&jv);
+        r[8] = v.dot(v0) - 1.0;
+        r
+    };
+    let mut z = SVector::<f64, 9>::zeros();
+    z.fixed_rows_mut::<5>(0).copy_from(y);
+    z.fixed_rows_mut::<4>(5).copy_from(v0);
+    for _ in 0..30 {
+        let r = residual(&z);
+        let mut jac = SMatrix::<f64, 9, 9>::zeros();
+        for j in 0..9 {
+            let h = 1e-7 * (1.0 + z[j].abs());
+            let (mut zp, mut zm) = (z, z);
+            zp[j] += h;
+            zm[j] -= h;
+            jac.set_column(j, &((residual(&zp) - residual(&zm)) / (2.0 * h)));
+        }
+        let dz = jac.lu().solve(&(-r)).expect("regular fold system");
+        z += dz;
+        if dz.norm() < 1e-12 {
+            break;
+        }
+    }
+    assert!(residual(&z).norm() < 1e-10, "fold Newton did not converge");
+    V5::from_iterator(z.iter().take(5).copied())
+}
+
+#[test]
+fn one_to_one_isola_has_the_printed_limit_points() {
+    let problem = HalfCar::new(Case::OneToOne);
+    let p = problem.info().default_parameters();
+    // Seeds on the isola: Newton at sigma = -58.55 from points on the circle a1 = 0.53.
+    let mut start = None;
+    for k in 0..36 {
+        let g = k as f64 * std::f64::consts::TAU / 36.0;
+        let guess = V5::new(0.53 * g.cos(), 0.53 * g.sin(), 0.0, 0.0, -58.55);
+        let mut t = V5::zeros();
+        t[4] = 1.0;
+        // Fixed sigma: the arclength row with t = e_sigma pins sigma.
+        if let Some(y) = correct(&problem, &p, guess, &t) {
+            if y[0].hypot(y[1]) > 0.3 {
+                start = Some(y);
+                break;
+            }
+        }
+    }
+    let y0 = start.expect("no seed on the isola");
+    // Pseudo-arclength around the curve until it closes.
+    let (_, jac) = eval(&problem, &p, &y0);
+    let mut t = tangent(&jac, &V5::new(0.0, 0.0, 0.0, 0.0, 1.0));
+    let mut y = y0;
+    let ds = 2e-3;
+    let mut folds = Vec::new();
+    let mut closed = false;
+    for step in 0..20000 {
+        let y_new = correct(&problem, &p, y + t * ds, &t).expect("corrector failed");
+        let (_, jac) = eval(&problem, &p, &y_new);
+        let t_new = tangent(&jac, &t);
+        if t[4] * t_new[4] < 0.0 {
+            let v0 = SVector::<f64, 4>::from_iterator(t_new.iter().take(4).copied()).normalize();
+            folds.push(locate_fold(&problem, &p, &y_new, &v0));
+        }
+        y = y_new;
+        t = t_new;
+        if step > 10 && (y - y0).norm() < 0.5 * ds {
+            closed = true;
+            break;
+        }
+    }
+    assert!(
+        closed,
+        "the curve through the seed did not close: not an isola?"
+    );
+    assert_eq!(folds.len(), 2, "limit points found: {folds:?}");
+    let mut lps: Vec<(f64, f64, f64)> = folds
+        .iter()
+        .map(|y| (y[4], y[0].hypot(y[1]), y[2].hypot(y[3])))
+        .collect();
+    lps.sort_by(|a, b| a.0.total_cmp(&b.0));
+    eprintln!("limit points (sigma, a1, a2): {lps:?}");
+    let printed = [(-58.74, 0.531, 0.006226), (-58.39, 0.5294, 0.00623)];
+    for ((s, a1, a2), (ps, pa1, pa2)) in lps.iter().zip(printed) {
+        assert!((s - ps).abs() < 0.005, "sigma {s} vs printed {ps}");
+        assert!((a1 - pa1).abs() < 0.0005, "a1 {a1} vs printed {pa1}");
+        assert!((a2 - pa2).abs() < 0.000005, "a2 {a2} vs printed {pa2}");
+    }
+}
