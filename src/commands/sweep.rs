@@ -134,9 +134,25 @@ pub fn run(args: &Args) -> Result<()> {
         })
         .collect();
     let (jump_up, jump_down) = (largest_jump(&up), largest_jump(&down));
+    let describe = |j: &serde_json::Value| match j {
+        serde_json::Value::Null => "none".to_owned(),
+        j => format!(
+            "{} -> {} (a1 {:.4e} -> {:.4e})",
+            j["from"],
+            j["to"],
+            j["a1_before"].as_f64().unwrap_or(f64::NAN),
+            j["a1_after"].as_f64().unwrap_or(f64::NAN)
+        ),
+    };
     eprintln!(
-        "{}: sweep of {} over [{}, {}], {} steps each way; largest a1 change up: {}, down: {}",
-        args.problem, args.param, args.min, args.max, args.steps, jump_up, jump_down
+        "{}: sweep of {} over [{}, {}], {} steps each way; largest a1 jump up: {}; down: {}",
+        args.problem,
+        args.param,
+        args.min,
+        args.max,
+        args.steps,
+        describe(&jump_up),
+        describe(&jump_down)
     );
     let value = json!({
         "schema": "bifurcar.sweep/1",
