@@ -163,3 +163,75 @@ fn one_to_one_isola_has_the_printed_limit_points() {
         assert!((a2 - pa2).abs() < 0.000005, "a2 {a2} vs printed {pa2}");
     }
 }
+
+/// Follows the branch of `case` in `sigma1` (parameter 0) from the zero-state solution at
+/// `from` towards `to` by pseudo-arclength; returns the point of largest `a1` and the folds.
+fn trace_sigma1(
+    case: Case,
+    set: &[(&str, f64)],
+    from: f64,
+    to: f64,
+) -> ((f64, f64, f64), Vec<(f64, f64, f64)>) {
+    let problem = HalfCar::new(case);
+    let info = problem.info();
+    let mut p = info.default_parameters();
+    for (name, value) in set {
+        p[info.parameter_index(name).unwrap()] = *value;
+    }
+    let mut pin = V5::zeros();
+    pin[4] = 1.0;
+    let mut y = correct(&problem, &p, V5::new(0.0, 0.0, 0.0, 0.0, from), &pin).unwrap();
+    let (_, jac) = eval(&problem, &p, &y);
+    let dir = if to > from { 1.0 } else { -1.0 };
+    let mut t = tangent(&jac, &(pin * dir));
+    let mut best = (from, 0.0, 0.0);
+    let mut folds = Vec::new();
+    let mut ds = 0.02;
+    for _ in 0..200_000 {
+        let Some(y_new) = correct(&problem, &p, y + t * ds, &t) else {
+            ds *= 0.5;
+            assert!(ds > 1e-8, "step size underflow at {y:?}");
+            continue;
+        };
+        ds = (ds * 1.5).min(0.02);
+        let (_, jac) = eval(&problem, &p, &y_new);
+        let t_new = tangent(&jac, &t);
+        let (a1, a2) = (y_new[0].hypot(y_new[1]), y_new[2].hypot(y_new[3]));
+        if a1 > best.1 {
+            best = (y_new[4], a1, a2);
+        }
+        if t[4] * t_new[4] < 0.0 {
+            let v0 = SVector::<f64, 4>::from_iterator(t_new.iter().take(4).copied()).normalize();
+            let f = locate_fold(&problem, &p, &y_new, &v0);
+            folds.push((f[4], f[0].hypot(f[1]), f[2].hypot(f[3])));
+        }
+        y = y_new;
+        t = t_new;
+        if (y[4] - to) * dir > 0.0 {
+            break;
+        }
+    }
+    (best, folds)
+}
+
+#[test]
+fn one_to_three_maxima_are_near_the_printed_points() {
+    // Fig. 4.4(a): "maximum" (-15.15, 0.2701); fig. 4.5(a): (-21.42, 0.1936). The thesis
+    // notes say these are points near the maxima; the maxima are at the upper folds.
+    for (case, printed) in [
+        (Case::OneToThreePrimary, (-15.15, 0.2701)),
+        (Case::OneToThreeSuperharmonic, (-21.42, 0.1936)),
+    ] {
+        let (best, folds) = trace_sigma1(case, &[], 10.0, -40.0);
+        eprintln!("{case:?}: max a1 at {best:?}; folds (sigma1, a1, a2) {folds:?}");
+        assert_eq!(folds.len(), 2, "{case:?}: an S-shaped curve has two folds");
+        assert!(
+            (best.0 - printed.0).abs() < 0.1,
+            "{case:?}: {best:?} vs {printed:?}"
+        );
+        assert!(
+            (best.1 - printed.1).abs() < 0.01 * printed.1,
+            "{case:?}: {best:?} vs {printed:?}"
+        );
+    }
+}
