@@ -14,6 +14,8 @@ use nalgebra::{SMatrix, SVector};
 use num_dual::Dual64;
 
 type V5 = SVector<f64, 5>;
+/// `(sigma1, a1, a2)` of a point on a curve.
+type CurvePoint = (f64, f64, f64);
 
 /// `f` and the 4x5 Jacobian with respect to `(x, sigma)` at `y = (x, sigma)`.
 fn eval(problem: &HalfCar, p: &[f64], y: &V5) -> (SVector<f64, 4>, SMatrix<f64, 4, 5>) {
@@ -171,7 +173,7 @@ fn trace_sigma1(
     set: &[(&str, f64)],
     from: f64,
     to: f64,
-) -> ((f64, f64, f64), Vec<(f64, f64, f64)>) {
+) -> (CurvePoint, Vec<CurvePoint>) {
     let problem = HalfCar::new(case);
     let info = problem.info();
     let mut p = info.default_parameters();
