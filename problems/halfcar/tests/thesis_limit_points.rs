@@ -132,6 +132,7 @@ fn one_to_one_isola_has_the_printed_limit_points() {
     let ds = 2e-3;
     let mut folds = Vec::new();
     let mut closed = false;
+    let mut stability = Vec::new();
     for step in 0..20000 {
         let y_new = correct(&problem, &p, y + t * ds, &t).expect("corrector failed");
         let (_, jac) = eval(&problem, &p, &y_new);
@@ -140,6 +141,13 @@ fn one_to_one_isola_has_the_printed_limit_points() {
             let v0 = SVector::<f64, 4>::from_iterator(t_new.iter().take(4).copied()).normalize();
             folds.push(locate_fold(&problem, &p, &y_new, &v0));
         }
+        let jx = jac.fixed_view::<4, 4>(0, 0).into_owned();
+        let re = jx
+            .complex_eigenvalues()
+            .iter()
+            .map(|l| l.re)
+            .fold(f64::NEG_INFINITY, f64::max);
+        stability.push((y_new[4], y_new[0].hypot(y_new[1]), re < 0.0));
         y = y_new;
         t = t_new;
         if step > 10 && (y - y0).norm() < 0.5 * ds {
@@ -150,6 +158,30 @@ fn one_to_one_isola_has_the_printed_limit_points() {
     assert!(
         closed,
         "the curve through the seed did not close: not an isola?"
+    );
+    let stable: Vec<_> = stability.iter().filter(|s| s.2).collect();
+    let range = |k: usize| {
+        stable
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                let v = if k == 0 { s.0 } else { s.1 };
+                (lo.min(v), hi.max(v))
+            })
+    };
+    eprintln!(
+        "isola: {} points (ds = {ds}), {} stable; stable sigma range {:?}, a1 range {:?}",
+        stability.len(),
+        stable.len(),
+        range(0),
+        range(1)
+    );
+    // With the sign of (4.10) corrected the whole isola is unstable: on it the net front
+    // damping B2/2 + 3 B3 a1^2/8 is ~0, so d(a1')/d(a1) = -(B2/2 + 9 B3 a1^2/8) ~ +5 > 0
+    // (negative cubic damping wins above a1 = 0.53). The printed sign makes it look stable.
+    assert!(
+        stable.is_empty(),
+        "stable points on the isola: {}",
+        stable.len()
     );
     assert_eq!(folds.len(), 2, "limit points found: {folds:?}");
     let mut lps: Vec<(f64, f64, f64)> = folds
