@@ -125,15 +125,15 @@ pub const PHYSICAL: [&str; 14] = [
 /// parameters. Index `b[k]` is `B_k` for `k = 1..=14` (`b[0]` is unused and zero).
 #[derive(Clone, Copy, Debug)]
 pub struct Coefficients<S> {
-    /// Front natural frequency `omega1 = sqrt((1/M + a^2/I) K1f)` [rad/s].
+    /// Front natural frequency `omega1 = sqrt((1/M + a^2/I) K1f)` (rad/s).
     pub omega1: S,
-    /// Rear natural frequency `omega2 = sqrt((1/M + b^2/I) K1r)` [rad/s].
+    /// Rear natural frequency `omega2 = sqrt((1/M + b^2/I) K1r)` (rad/s).
     pub omega2: S,
     /// `B_1 .. B_14` at indices 1..=14.
     pub b: [S; 15],
     /// Forcing amplitude `F` of the non-dimensional equations.
     pub force: S,
-    /// Rear-wheel phase lag `phi` [rad].
+    /// Rear-wheel phase lag `phi` (rad).
     pub phi: S,
 }
 
