@@ -125,6 +125,7 @@ fn one_to_one_isola_has_the_printed_limit_points() {
         }
     }
     let y0 = start.expect("no seed on the isola");
+    eprintln!("isola seed (p1, q1, p2, q2, sigma): {:?}", y0.as_slice());
     // Pseudo-arclength around the curve until it closes.
     let (_, jac) = eval(&problem, &p, &y0);
     let mut t = tangent(&jac, &V5::new(0.0, 0.0, 0.0, 0.0, 1.0));
