@@ -18,6 +18,10 @@ struct Cli {
 enum Command {
     /// List the built-in problems with their variables, parameters and defaults.
     Problems(commands::problems::Args),
+    /// MR-damper quarter/half car on a random road: rms measures versus speed (covariance).
+    RandomRoad(commands::random_road::Args),
+    /// MR-damper random road: Monte Carlo of the nonlinear model versus the covariance.
+    RandomRoadMc(commands::random_road::McArgs),
     /// Trace a branch of equilibria in one parameter and write it as branch JSON.
     Continue(commands::continue_cmd::Args),
     /// Integrate the half-car equations of motion and extract the harmonic amplitudes.
@@ -30,6 +34,8 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Problems(args) => commands::problems::run(&args),
+        Command::RandomRoad(args) => commands::random_road::run(&args),
+        Command::RandomRoadMc(args) => commands::random_road::run_mc(&args),
         Command::Continue(args) => commands::continue_cmd::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),

@@ -152,7 +152,7 @@ fn evaluate<S: LinearSystem>(sys: &S, theta: &[f64]) -> Result<Eval, SolveError>
     let f = sys.state_matrix(&lin);
     let schur = RealSchur::new(&f)?;
     let abscissa = schur.spectral_abscissa();
-    if !(abscissa < 0.0) {
+    if abscissa.is_nan() || abscissa >= 0.0 {
         return Err(SolveError::Unstable(abscissa));
     }
     let w = sys.excitation(&f)?;
@@ -263,7 +263,9 @@ pub fn solve<S: LinearSystem>(
         None => to_vec(&initial_guess(sys)),
     };
     let m = theta.len();
-    let mut jac: Option<DMatrix<f64>> = jacobian.filter(|j| j.nrows() == m && j.ncols() == m).cloned();
+    let mut jac: Option<DMatrix<f64>> = jacobian
+        .filter(|j| j.nrows() == m && j.ncols() == m)
+        .cloned();
     let mut fresh = false;
     let mut solves = 1;
     let mut cur = match evaluate(sys, &theta) {
@@ -319,14 +321,10 @@ pub fn solve<S: LinearSystem>(
                 (Some((trial, e, _)), _) => {
                     // Broyden update J += (dR - J s) s^T / (s^T s).
                     if let Some(j) = jac.as_mut() {
-                        let s = DVector::from_iterator(
-                            m,
-                            trial.iter().zip(&theta).map(|(a, b)| a - b),
-                        );
-                        let dr = DVector::from_iterator(
-                            m,
-                            (0..m).map(|i| (e.g[i] - trial[i]) - r[i]),
-                        );
+                        let s =
+                            DVector::from_iterator(m, trial.iter().zip(&theta).map(|(a, b)| a - b));
+                        let dr =
+                            DVector::from_iterator(m, (0..m).map(|i| (e.g[i] - trial[i]) - r[i]));
                         let ss = s.dot(&s);
                         if ss > 0.0 {
                             let u = (dr - &*j * &s) / ss;
@@ -400,7 +398,12 @@ mod tests {
             for v in (5..=40).step_by(5) {
                 let sys = Quarter::new(p.quarter.clone(), p.road.clone(), d.clone(), v as f64);
                 let s = solve(&sys, None, None, &SolveOptions::default()).unwrap();
-                assert!(s.residual <= 1e-10, "{} A {v} m/s: {}", d.current, s.residual);
+                assert!(
+                    s.residual <= 1e-10,
+                    "{} A {v} m/s: {}",
+                    d.current,
+                    s.residual
+                );
                 assert!(s.lyapunov_residual < 1e-12, "{}", s.lyapunov_residual);
                 // The fixed point really is one: recompute G from P.
                 let g = wen_coefficients(d, &s.stats[0]);
@@ -471,7 +474,10 @@ mod tests {
         };
         let (e, n) = (run(Delay::Exact), run(Delay::Neglected));
         for ((name, a), (_, b)) in e.iter().zip(&n) {
-            assert!((a - b).abs() <= 1e-4 * b.abs() + 1e-12, "{name}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= 1e-4 * b.abs() + 1e-12,
+                "{name}: {a} vs {b}"
+            );
         }
     }
 

@@ -13,5 +13,6 @@
 pub mod covariance;
 pub mod lyapunov;
 pub mod model;
+pub mod montecarlo;
 pub mod params;
 pub mod sweep;

@@ -132,7 +132,7 @@ impl RealSchur {
                 continue;
             };
             let err = (&u * &t * u.transpose() - f).norm();
-            if !(err <= 1e-10 * norm) {
+            if err.is_nan() || err > 1e-10 * norm {
                 continue;
             }
             return Ok(RealSchur {
@@ -245,6 +245,7 @@ fn solve_quasi_triangular(
 }
 
 /// Gaussian elimination with partial pivoting on an m x m system (m <= 4).
+#[allow(clippy::needless_range_loop)]
 fn small_solve(k: &mut [[f64; 4]; 4], r: &mut [f64; 4], m: usize) -> Result<[f64; 4], LinalgError> {
     let scale = (0..m)
         .flat_map(|i| (0..m).map(move |j| (i, j)))
@@ -255,7 +256,8 @@ fn small_solve(k: &mut [[f64; 4]; 4], r: &mut [f64; 4], m: usize) -> Result<[f64
         let piv = (col..m)
             .max_by(|&a, &b| k[a][col].abs().total_cmp(&k[b][col].abs()))
             .unwrap_or(col);
-        if !(k[piv][col].abs() > tiny) {
+        let pivot = k[piv][col].abs();
+        if pivot.is_nan() || pivot <= tiny {
             return Err(LinalgError::Singular);
         }
         k.swap(col, piv);

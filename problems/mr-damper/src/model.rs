@@ -63,6 +63,7 @@ pub struct DamperRows {
 }
 
 /// Builds the rows of a damper between body point rows (`s`, `s_dot`) and wheel (`w`, `w_dot`).
+#[allow(clippy::too_many_arguments)]
 fn damper_rows(
     n: usize,
     d: &Damper,
@@ -465,7 +466,13 @@ pub fn quarter_rhs(car: &QuarterCar, d: &Damper, x: &[f64; 6], h: f64) -> ([f64;
 /// `x = [yc, yc', theta, theta', yf, yf', yr, yr', y1f, z1f, y1r, z1r]` and road heights
 /// (hf, hr); also returns the eight outputs in the order of [`Half::OUTPUTS`].
 #[inline]
-pub fn half_rhs(car: &HalfCar, d: &Damper, x: &[f64; 12], hf: f64, hr: f64) -> ([f64; 12], [f64; 8]) {
+pub fn half_rhs(
+    car: &HalfCar,
+    d: &Damper,
+    x: &[f64; 12],
+    hf: f64,
+    hr: f64,
+) -> ([f64; 12], [f64; 8]) {
     let [yc, vc, th, om, yf, vf, yr, vr, y1f, z1f, y1r, z1r] = *x;
     let (a, b) = (car.front_distance, car.rear_distance);
     let (sf, sf_dot) = (yc + a * th, vc + a * om);
@@ -498,7 +505,10 @@ mod tests {
         let p = Parameters::thesis();
         for d in &p.dampers {
             let m = Quarter::new(p.quarter.clone(), p.road.clone(), d.clone(), 20.0);
-            let lin = [Linearisation { c_h: -d.a, k_h: 0.0 }];
+            let lin = [Linearisation {
+                c_h: -d.a,
+                k_h: 0.0,
+            }];
             let f = m.state_matrix(&lin);
             let eps = 1e-10;
             for j in 0..7 {
@@ -516,13 +526,19 @@ mod tests {
                 let (fm, om) = quarter_rhs(&p.quarter, d, &xm, hm);
                 for i in 0..6 {
                     let fd = (fp[i] - fm[i]) / (2.0 * eps);
-                    assert!((fd - f[(i, j)]).abs() < 1e-6 * (1.0 + f[(i, j)].abs()), "F[{i},{j}]");
+                    assert!(
+                        (fd - f[(i, j)]).abs() < 1e-6 * (1.0 + f[(i, j)].abs()),
+                        "F[{i},{j}]"
+                    );
                 }
                 // Outputs: accel row = F row 1, control force row = force row.
                 let outs = m.outputs(&f);
                 for (k, (_, row)) in outs.iter().enumerate() {
                     let fd = (op[k] - om[k]) / (2.0 * eps);
-                    assert!((fd - row[j]).abs() < 1e-6 * (1.0 + row[j].abs()), "out {k} col {j}");
+                    assert!(
+                        (fd - row[j]).abs() < 1e-6 * (1.0 + row[j].abs()),
+                        "out {k} col {j}"
+                    );
                 }
             }
         }
@@ -532,10 +548,22 @@ mod tests {
     fn half_linear_matches_nonlinear_jacobian() {
         let p = Parameters::thesis();
         let d = p.damper(0.5).unwrap().clone();
-        let m = Half::new(p.half.clone(), p.road.clone(), d.clone(), 15.0, Delay::Exact);
+        let m = Half::new(
+            p.half.clone(),
+            p.road.clone(),
+            d.clone(),
+            15.0,
+            Delay::Exact,
+        );
         let lin = [
-            Linearisation { c_h: -d.a, k_h: 0.0 },
-            Linearisation { c_h: -d.a, k_h: 0.0 },
+            Linearisation {
+                c_h: -d.a,
+                k_h: 0.0,
+            },
+            Linearisation {
+                c_h: -d.a,
+                k_h: 0.0,
+            },
         ];
         let f = m.state_matrix(&lin);
         let outs = m.outputs(&f);
@@ -556,11 +584,17 @@ mod tests {
             let (fm, om) = half_rhs(&p.half, &d, &xm, hm[0], hm[1]);
             for i in 0..12 {
                 let fd = (fp[i] - fm[i]) / (2.0 * eps);
-                assert!((fd - f[(i, j)]).abs() < 1e-6 * (1.0 + f[(i, j)].abs()), "F[{i},{j}]");
+                assert!(
+                    (fd - f[(i, j)]).abs() < 1e-6 * (1.0 + f[(i, j)].abs()),
+                    "F[{i},{j}]"
+                );
             }
             for (k, (_, row)) in outs.iter().enumerate() {
                 let fd = (op[k] - om[k]) / (2.0 * eps);
-                assert!((fd - row[j]).abs() < 1e-6 * (1.0 + row[j].abs()), "out {k} col {j}");
+                assert!(
+                    (fd - row[j]).abs() < 1e-6 * (1.0 + row[j].abs()),
+                    "out {k} col {j}"
+                );
             }
         }
     }
@@ -570,7 +604,13 @@ mod tests {
     fn force_rows_match_c7_and_corrected_c8() {
         let p = Parameters::thesis();
         let d = p.damper(1.0).unwrap().clone();
-        let m = Half::new(p.half.clone(), p.road.clone(), d.clone(), 20.0, Delay::Exact);
+        let m = Half::new(
+            p.half.clone(),
+            p.road.clone(),
+            d.clone(),
+            20.0,
+            Delay::Exact,
+        );
         let s = d.c1 + d.c2;
         let (a, b) = (p.half.front_distance, p.half.rear_distance);
         let mut c7 = [0.0; 14];
@@ -592,8 +632,14 @@ mod tests {
         c8[10] = -d.k1 * d.c2 / s;
         c8[11] = -d.alpha * d.c2 / s;
         for j in 0..14 {
-            assert!((m.front.force[j] - c7[j]).abs() < 1e-9 * (1.0 + c7[j].abs()), "c7[{j}]");
-            assert!((m.rear.force[j] - c8[j]).abs() < 1e-9 * (1.0 + c8[j].abs()), "c8[{j}]");
+            assert!(
+                (m.front.force[j] - c7[j]).abs() < 1e-9 * (1.0 + c7[j].abs()),
+                "c7[{j}]"
+            );
+            assert!(
+                (m.rear.force[j] - c8[j]).abs() < 1e-9 * (1.0 + c8[j].abs()),
+                "c8[{j}]"
+            );
         }
     }
 }

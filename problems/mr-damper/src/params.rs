@@ -82,7 +82,9 @@ pub enum ParamError {
         reason: String,
     },
     /// A new `[[damper]]` entry without a required field.
-    #[error("{file}: `[[damper]]` entry for current {current} A (a new current) lacks key `{key}`")]
+    #[error(
+        "{file}: `[[damper]]` entry for current {current} A (a new current) lacks key `{key}`"
+    )]
     Missing {
         /// File name as given.
         file: String,
@@ -559,10 +561,7 @@ impl Parameters {
                     .ok_or_else(|| ParamError::UnknownKey {
                         file: file.into(),
                         key: key.clone(),
-                        hint: format!(
-                            " (valid keys: {})",
-                            Damper::KEYS.map(|(n, _)| n).join(", ")
-                        ),
+                        hint: format!(" (valid keys: {})", Damper::KEYS.map(|(n, _)| n).join(", ")),
                     })?;
                 rule.check(x).map_err(|r| invalid(file, &key, x, r))?;
                 if let Some(slot) = d.field_mut(k) {
@@ -586,7 +585,9 @@ impl Parameters {
         fn section<S: Section>(file: &str, s: &S) -> Result<(), ParamError> {
             for (k, v) in s.values() {
                 let key = format!("{}.{k}", S::NAME);
-                Rule::Positive.check(v).map_err(|r| invalid(file, &key, v, r))?;
+                Rule::Positive
+                    .check(v)
+                    .map_err(|r| invalid(file, &key, v, r))?;
             }
             Ok(())
         }

@@ -179,7 +179,7 @@ pub fn parse_range(text: &str) -> Result<Vec<f64>, String> {
         [a, b, c] => (num(a)?, num(b)?, num(c)?),
         _ => return Err(format!("`{text}`: expected start:stop:step")),
     };
-    if !(step > 0.0) {
+    if step.is_nan() || step <= 0.0 {
         return Err(format!("`{text}`: step must be positive"));
     }
     if stop < start {
@@ -192,7 +192,7 @@ pub fn parse_range(text: &str) -> Result<Vec<f64>, String> {
     Ok((0..n).map(|i| start + i as f64 * step).collect())
 }
 
-fn damper_for<'a>(params: &'a Parameters, current: f64) -> Result<&'a Damper, SweepError> {
+fn damper_for(params: &Parameters, current: f64) -> Result<&Damper, SweepError> {
     params
         .damper(current)
         .ok_or_else(|| SweepError::UnknownCurrent {
@@ -271,7 +271,13 @@ fn run_chunk(
                 point(&sys, current, v, start.as_ref(), opts)?
             }
             ModelKind::Half => {
-                let sys = Half::new(params.half.clone(), params.road.clone(), d.clone(), v, delay);
+                let sys = Half::new(
+                    params.half.clone(),
+                    params.road.clone(),
+                    d.clone(),
+                    v,
+                    delay,
+                );
                 point(&sys, current, v, start.as_ref(), opts)?
             }
         };
@@ -347,8 +353,11 @@ impl Report {
             .points
             .iter()
             .map(|p| {
-                let rms: Map<String, Value> =
-                    p.rms.iter().map(|(n, v)| (n.to_string(), json!(v))).collect();
+                let rms: Map<String, Value> = p
+                    .rms
+                    .iter()
+                    .map(|(n, v)| (n.to_string(), json!(v)))
+                    .collect();
                 json!({
                     "current": p.current,
                     "speed": p.speed,
@@ -401,7 +410,15 @@ mod tests {
         assert_eq!(parse_range("5:6:0.5").unwrap(), vec![5.0, 5.5, 6.0]);
         assert_eq!(parse_range("20").unwrap(), vec![20.0]);
         assert_eq!(parse_range("1:3").unwrap(), vec![1.0, 2.0, 3.0]);
-        for bad in ["a:2", "5:1", "1:2:0", "1:2:-1", "1:2:3:4", "inf", "0:1e9:1e-3"] {
+        for bad in [
+            "a:2",
+            "5:1",
+            "1:2:0",
+            "1:2:-1",
+            "1:2:3:4",
+            "inf",
+            "0:1e9:1e-3",
+        ] {
             assert!(parse_range(bad).is_err(), "{bad}");
         }
     }
@@ -424,8 +441,15 @@ mod tests {
             assert!(item["residual"].as_f64().unwrap() <= 1e-10);
         }
         // Continuation and cold starts agree.
-        let cold = solve_point(&p, ModelKind::Quarter, 1.0, 30.0, Delay::Exact, &spec.options)
-            .unwrap();
+        let cold = solve_point(
+            &p,
+            ModelKind::Quarter,
+            1.0,
+            30.0,
+            Delay::Exact,
+            &spec.options,
+        )
+        .unwrap();
         let warm = r.series(1.0)[2];
         for ((_, a), (_, b)) in cold.rms.iter().zip(&warm.rms) {
             assert!((a - b).abs() <= 1e-8 * a);

@@ -1,0 +1,383 @@
+//! `bifurcar random-road` and `bifurcar random-road-mc`: the MR-damper quarter and half car on
+//! a random road (thesis chapters 2-3), covariance analysis over speed and currents, figures,
+//! and the Monte Carlo check of the equivalent linearisation.
+
+use anyhow::{Context, Result};
+use mr_damper::model::Delay;
+use mr_damper::montecarlo::{compare, McOptions};
+use mr_damper::params::Parameters;
+use mr_damper::sweep::{parse_range, sweep, ModelKind, Report, SweepSpec};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// Vehicle model argument.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelArg {
+    /// Quarter car (7 states).
+    Quarter,
+    /// Half car (14 states).
+    Half,
+}
+
+impl From<ModelArg> for ModelKind {
+    fn from(m: ModelArg) -> Self {
+        match m {
+            ModelArg::Quarter => ModelKind::Quarter,
+            ModelArg::Half => ModelKind::Half,
+        }
+    }
+}
+
+/// Delay argument.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum DelayArg {
+    /// Exact front-rear delay tau = (a + b) / V (transition matrix exp(F tau)).
+    Exact,
+    /// Neglected (transition matrix = identity, as in the thesis).
+    Neglected,
+}
+
+fn delay_of(delay: Option<DelayArg>, no_delay: bool) -> Delay {
+    match (delay, no_delay) {
+        (Some(DelayArg::Neglected), _) | (None, true) => Delay::Neglected,
+        _ => Delay::Exact,
+    }
+}
+
+fn load_params(path: Option<&Path>) -> Result<Parameters> {
+    Ok(match path {
+        Some(p) => Parameters::from_file(p)?,
+        None => Parameters::thesis(),
+    })
+}
+
+/// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
+fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
+    }
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    std::fs::write(&tmp, text).with_context(|| format!("{}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("{}", path.display()))?;
+    Ok(())
+}
+
+/// Prints to standard output; a closed pipe (`| head`) ends the output quietly.
+fn print_stdout(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
+}
+
+/// Options of `bifurcar random-road`.
+#[derive(clap::Args)]
+#[command(
+    after_help = "Each (current, speed) point solves the stationary covariance \
+    F P + P F^T + W = 0 of the equivalent-linearised model coupled with Wen's n = 1 formulas \
+    for C_h, K_h (Newton), and reports rms values in SI units. Without --out the JSON \
+    (schema bifurcar.random-road/1) goes to standard output.\n\n\
+    Parameter files (TOML) override the defaults: sections [road], [quarter], [half] and \
+    [[damper]] entries keyed by current (see problems/mr-damper/MODEL.md).\n\n\
+    Examples:\n  \
+    bifurcar random-road quarter --out output/random-road-quarter.json --plots output\n  \
+    bifurcar random-road half --current 0.5 --current 1.5 --speeds 10:30:5 --delay neglected\n  \
+    bifurcar random-road quarter --params my-car.toml --speeds 20"
+)]
+pub struct Args {
+    /// Vehicle model.
+    #[arg(value_enum)]
+    pub model: ModelArg,
+    /// Damper current [A], repeatable; default: every current of the damper table.
+    #[arg(long = "current", allow_hyphen_values = true)]
+    pub currents: Vec<f64>,
+    /// Speeds [m/s] as start:stop:step (inclusive) or a single value.
+    #[arg(long, default_value = "5:40:1")]
+    pub speeds: String,
+    /// TOML file overriding the default parameters.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// Front-rear delay treatment (half car); default exact.
+    #[arg(long, value_enum)]
+    pub delay: Option<DelayArg>,
+    /// Same as --delay neglected.
+    #[arg(long, conflicts_with = "delay")]
+    pub no_delay: bool,
+    /// Output JSON file (written atomically).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Folder for the figures (thesis figs 2.3-2.4 or 3.2-3.5), SVG and PNG.
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
+}
+
+/// Runs `bifurcar random-road`.
+pub fn run(args: &Args) -> Result<()> {
+    let params = load_params(args.params.as_deref())?;
+    let model = ModelKind::from(args.model);
+    let mut spec = SweepSpec::thesis(model, &params);
+    if !args.currents.is_empty() {
+        spec.currents = args.currents.clone();
+    }
+    spec.speeds = parse_range(&args.speeds).map_err(|e| anyhow::anyhow!("--speeds {e}"))?;
+    spec.delay = delay_of(args.delay, args.no_delay);
+    let report = sweep(&params, &spec)?;
+    let text = serde_json::to_string_pretty(&report.to_json())?;
+    match &args.out {
+        Some(path) => {
+            write_atomic(path, &text)?;
+            print_summary(&report);
+            println!("wrote {}", path.display());
+        }
+        None => print_stdout(&text)?,
+    }
+    if let Some(dir) = &args.plots {
+        for file in figures(&report, dir)? {
+            if args.out.is_some() {
+                println!("wrote {}", file.display());
+            } else {
+                eprintln!("wrote {}", file.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+fn print_summary(report: &Report) {
+    let names = report.spec.model.outputs();
+    let max_it = report
+        .points
+        .iter()
+        .map(|p| p.iterations)
+        .max()
+        .unwrap_or(0);
+    let max_res = report.points.iter().map(|p| p.residual).fold(0.0, f64::max);
+    let max_lyap = report
+        .points
+        .iter()
+        .map(|p| p.lyapunov_residual)
+        .fold(0.0, f64::max);
+    println!(
+        "{} car, delay {}, {} points: max iterations {max_it}, max linearisation residual \
+         {max_res:.1e}, max Lyapunov residual {max_lyap:.1e}",
+        report.spec.model.name(),
+        report.to_json()["delay"].as_str().unwrap_or("exact"),
+        report.points.len()
+    );
+    print!("{:>7} {:>6}", "I [A]", "V[m/s]");
+    for n in names {
+        print!(" {:>12}", short(n));
+    }
+    println!();
+    let speeds = &report.spec.speeds;
+    let pick: Vec<f64> = [0, speeds.len() / 2, speeds.len().saturating_sub(1)]
+        .iter()
+        .map(|&i| speeds[i])
+        .collect();
+    for p in report.points.iter().filter(|p| pick.contains(&p.speed)) {
+        print!("{:>7} {:>6}", p.current, p.speed);
+        for (_, v) in &p.rms {
+            print!(" {v:>12.4e}");
+        }
+        println!();
+    }
+}
+
+fn short(name: &str) -> String {
+    name.replace("acceleration", "acc")
+        .replace("control_force", "force")
+        .replace("road_holding", "tyre")
+        .replace("suspension_", "")
+}
+
+fn label(name: &str) -> String {
+    let unit = ModelKind::unit(name);
+    let words = name.replace('_', " ");
+    format!("rms {words} [{unit}]")
+}
+
+/// Draws the thesis figures from a report into `dir`; returns the files written.
+fn figures(report: &Report, dir: &Path) -> Result<Vec<PathBuf>> {
+    let groups: Vec<(&str, [&str; 2])> = match report.spec.model {
+        ModelKind::Quarter => vec![
+            ("fig2_3", ["sprung_acceleration", "suspension_stroke"]),
+            ("fig2_4", ["road_holding", "control_force"]),
+        ],
+        ModelKind::Half => vec![
+            ("fig3_2", ["heave_acceleration", "pitch_acceleration"]),
+            ("fig3_3", ["front_stroke", "rear_stroke"]),
+            ("fig3_4", ["front_road_holding", "rear_road_holding"]),
+            ("fig3_5", ["front_control_force", "rear_control_force"]),
+        ],
+    };
+    let delay = match report.spec.model {
+        ModelKind::Quarter => String::new(),
+        ModelKind::Half => format!(", delay {}", report.spec.delay.name()),
+    };
+    let mut written = Vec::new();
+    for (fig, names) in groups {
+        let panels: Vec<plot::Panel> = names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| plot::Panel {
+                title: format!(
+                    "({}) {} car{delay}",
+                    ["a", "b"][k],
+                    report.spec.model.name()
+                ),
+                x_label: "vehicle speed V [m/s]".into(),
+                y_label: label(name),
+                series: report
+                    .spec
+                    .currents
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| plot::Series {
+                        label: format!("{c} A"),
+                        points: report
+                            .series(*c)
+                            .iter()
+                            .map(|p| (p.speed, p.get(name).unwrap_or(f64::NAN)))
+                            .collect(),
+                        dashed: false,
+                        color: i + 1,
+                    })
+                    .collect(),
+                markers: Vec::new(),
+            })
+            .collect();
+        for ext in ["svg", "png"] {
+            let path = dir.join(format!(
+                "random-road-{}-{fig}.{ext}",
+                report.spec.model.name()
+            ));
+            plot::render(&panels, 2, &path)?;
+            written.push(path);
+        }
+    }
+    Ok(written)
+}
+
+/// Options of `bifurcar random-road-mc`.
+#[derive(clap::Args)]
+#[command(
+    after_help = "Simulates the nonlinear model (Bouc-Wen z law, n = 1) on \
+    independent white-noise road paths with RK4 and compares the rms values with the \
+    covariance results: Monte Carlo standard error, relative difference, z-score, and the \
+    relative change when the time step is doubled (on the same road paths).\n\n\
+    Examples:\n  \
+    bifurcar random-road-mc quarter --current 1.0 --speed 20 --paths 200 --seed 1\n  \
+    bifurcar random-road-mc half --current 0.5 --speed 30 --paths 50 --out mc.json"
+)]
+pub struct McArgs {
+    /// Vehicle model.
+    #[arg(value_enum)]
+    pub model: ModelArg,
+    /// Damper current [A].
+    #[arg(long)]
+    pub current: f64,
+    /// Speed [m/s].
+    #[arg(long)]
+    pub speed: f64,
+    /// Number of independent paths.
+    #[arg(long, default_value_t = McOptions::default().paths)]
+    pub paths: usize,
+    /// Seed (path i uses stream i of ChaCha8 with this seed).
+    #[arg(long, default_value_t = McOptions::default().seed)]
+    pub seed: u64,
+    /// Time step [s].
+    #[arg(long, default_value_t = McOptions::default().dt)]
+    pub dt: f64,
+    /// Discarded initial time per path [s].
+    #[arg(long, default_value_t = McOptions::default().burn_in)]
+    pub burn_in: f64,
+    /// Averaging time per path [s].
+    #[arg(long, default_value_t = McOptions::default().duration)]
+    pub duration: f64,
+    /// Skip the rerun with step 2 dt.
+    #[arg(long)]
+    pub no_dt_check: bool,
+    /// TOML file overriding the default parameters.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// Front-rear delay treatment (half car); default exact.
+    #[arg(long, value_enum)]
+    pub delay: Option<DelayArg>,
+    /// Same as --delay neglected.
+    #[arg(long, conflicts_with = "delay")]
+    pub no_delay: bool,
+    /// Output JSON file (schema bifurcar.random-road-mc/1).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs `bifurcar random-road-mc`.
+pub fn run_mc(args: &McArgs) -> Result<()> {
+    let params = load_params(args.params.as_deref())?;
+    let opts = McOptions {
+        paths: args.paths,
+        seed: args.seed,
+        dt: args.dt,
+        burn_in: args.burn_in,
+        duration: args.duration,
+        check_dt: !args.no_dt_check,
+    };
+    let delay = delay_of(args.delay, args.no_delay);
+    let c = compare(
+        &params,
+        args.model.into(),
+        args.current,
+        args.speed,
+        delay,
+        &opts,
+    )?;
+    println!(
+        "{} car, {} A, {} m/s, {} paths x {} s (burn-in {} s), dt {} s, seed {}",
+        c.model.name(),
+        c.current,
+        c.speed,
+        opts.paths,
+        opts.duration,
+        opts.burn_in,
+        opts.dt,
+        opts.seed
+    );
+    println!(
+        "{:<22} {:>12} {:>12} {:>10} {:>9} {:>7} {:>11}",
+        "measure", "covariance", "monte carlo", "std err", "rel diff", "z", "dt->2dt"
+    );
+    for r in &c.rows {
+        println!(
+            "{:<22} {:>12.5e} {:>12.5e} {:>10.2e} {:>+9.4} {:>+7.2} {:>11}",
+            r.name,
+            r.covariance,
+            r.monte_carlo,
+            r.std_error,
+            r.relative_difference,
+            r.z_score,
+            r.dt_relative_change
+                .map(|d| format!("{d:+.1e}"))
+                .unwrap_or_else(|| "-".into())
+        );
+    }
+    if let Some(path) = &args.out {
+        let doc = json!({
+            "schema": "bifurcar.random-road-mc/1",
+            "model": c.model.name(),
+            "delay": match c.model { ModelKind::Quarter => "exact", ModelKind::Half => c.delay.name() },
+            "current": c.current,
+            "speed": c.speed,
+            "options": c.options,
+            "rows": c.rows,
+        });
+        write_atomic(path, &serde_json::to_string_pretty(&doc)?)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
