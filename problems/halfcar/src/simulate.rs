@@ -472,3 +472,171 @@ pub fn sweep(
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::HalfCar;
+    use continuation::Problem;
+
+    fn defaults(case: Case) -> Vec<f64> {
+        Problem::info(&HalfCar::new(case)).default_parameters()
+    }
+
+    #[test]
+    fn fourier_projection_separates_harmonics() {
+        let w = 0.8;
+        let n = 64 * 3;
+        let period = TAU / w;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 3.0 * period / n as f64).collect();
+        let z: Vec<f64> = t
+            .iter()
+            .map(|&t| 0.3 * (w * t).cos() - 0.7 * (w * t).sin() + 0.5 * (3.0 * w * t).sin() + 0.1)
+            .collect();
+        let (p, q) = fourier(&t, &z, w);
+        assert!(
+            (p - 0.3).abs() < 1e-13 && (q + 0.7).abs() < 1e-13,
+            "{p} {q}"
+        );
+        let (p3, q3) = fourier(&t, &z, 3.0 * w);
+        assert!(p3.abs() < 1e-13 && (q3 - 0.5).abs() < 1e-13, "{p3} {q3}");
+    }
+
+    #[test]
+    fn equations_of_motion_scale_the_coefficients_by_eps() {
+        let case = Case::OneToOne;
+        let mut p = defaults(case);
+        p[0] = -10.0;
+        p[case.eps_index()] = 0.01;
+        let eom = EquationsOfMotion::new(case, &p).unwrap();
+        let c = Coefficients::<f64>::from_physical(&p[1..15]);
+        let y = [0.1, -0.2, 0.05, 0.3];
+        let tau = 1.7;
+        let mut dy = [0.0; 4];
+        eom.rhs(tau, &y, &mut dy);
+        let b = c.b.map(|v| v * 0.01);
+        let w = 1.0 - 0.1;
+        let want1 = -y[0]
+            - (b[1] * y[0].powi(3)
+                + b[2] * y[1]
+                + b[3] * y[1].powi(3)
+                + b[4] * y[2]
+                + b[5] * y[2].powi(3)
+                + b[6] * y[3]
+                + b[7] * y[3].powi(3))
+            + 0.01 * c.force * (w * tau).sin();
+        assert!((dy[1] - want1).abs() < 1e-15, "{} {want1}", dy[1]);
+        assert_eq!(dy[0], y[1]);
+        assert!((eom.forcing_frequency() - w).abs() < 1e-15);
+        assert_eq!(eom.rear_frequency_squared(), 1.0);
+        // 1:3 cases impose w2 = 3 +- eps sigma2.
+        let mut p3 = defaults(Case::OneToThreePrimary);
+        p3[1] = 2.0;
+        p3[Case::OneToThreePrimary.eps_index()] = 0.01;
+        let e3 = EquationsOfMotion::new(Case::OneToThreePrimary, &p3).unwrap();
+        assert!((e3.rear_frequency_squared() - 3.02f64.powi(2)).abs() < 1e-12);
+        let e3s = EquationsOfMotion::new(Case::OneToThreeSuperharmonic, &p3).unwrap();
+        assert!((e3s.rear_frequency_squared() - 2.98f64.powi(2)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn linear_steady_state_matches_the_exact_response() {
+        // No cubic terms and no coupling (I = M a b): z1'' + eps B2 z1' + z1 = eps F sin(W t),
+        // whose steady state is Im(H e^{iWt}) with H = eps F / (1 - W^2 + i eps B2 W).
+        let case = Case::OneToOne;
+        let mut p = defaults(case);
+        let o = 1;
+        p[0] = -20.0;
+        p[o + 1] = p[o] * p[o + 2] * p[o + 3];
+        for k in [6, 7, 10, 11] {
+            p[o + k] = 0.0;
+        }
+        p[o + 12] = 1.0;
+        let eps = 0.01;
+        p[case.eps_index()] = eps;
+        let c = Coefficients::<f64>::from_physical(&p[o..o + 14]);
+        let w = 1.0 + eps * p[0];
+        let (re, im) = (1.0 - w * w, eps * c.b[2] * w);
+        let den = re * re + im * im;
+        let (h_re, h_im) = (eps * re / den, -eps * im / den);
+        let options = SimulationOptions {
+            periods: 150,
+            average_periods: 4,
+            record_periods: 2,
+            ..SimulationOptions::default()
+        };
+        let sim = simulate(case, &p, [0.0; 4], &options).unwrap();
+        let a = sim.amplitudes;
+        let scale = h_re.hypot(h_im);
+        assert!((a.p1 - h_im).abs() < 1e-6 * scale, "{} vs {h_im}", a.p1);
+        assert!((a.q1 - h_re).abs() < 1e-6 * scale, "{} vs {h_re}", a.q1);
+        assert!(sim.drift.unwrap() < 1e-6 * scale);
+        assert_eq!(sim.t.len(), 2 * 64);
+        assert!((sim.final_time - 150.0 * sim.period).abs() < 1e-9);
+    }
+
+    #[test]
+    fn initial_state_velocity_is_the_derivative() {
+        for case in Case::ALL {
+            let mut p = defaults(case);
+            p[case.eps_index()] = 0.01;
+            let x = [0.2, -0.1, 0.01, 0.03];
+            let (t, h) = (0.9, 1e-6);
+            let y = initial_state(case, &p, &x, t);
+            let (yp, ym) = (
+                initial_state(case, &p, &x, t + h),
+                initial_state(case, &p, &x, t - h),
+            );
+            for k in [0, 2] {
+                let d = (yp[k] - ym[k]) / (2.0 * h);
+                assert!(
+                    (d - y[k + 1]).abs() < 1e-6,
+                    "{case:?} {k}: {d} vs {}",
+                    y[k + 1]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn bad_options_and_parameters_are_errors() {
+        let case = Case::OneToThreePrimary;
+        let p = defaults(case);
+        let bad = |o: SimulationOptions| simulate(case, &p, [0.0; 4], &o).unwrap_err();
+        let d = SimulationOptions::default();
+        assert!(matches!(
+            bad(SimulationOptions { periods: 0, ..d }),
+            SimulateError::Options(_)
+        ));
+        assert!(matches!(
+            bad(SimulationOptions {
+                average_periods: 500,
+                ..d
+            }),
+            SimulateError::Options(_)
+        ));
+        let mut q = p.clone();
+        q[2] = -1.0; // M
+        let e = simulate(case, &q, [0.0; 4], &d).unwrap_err();
+        assert!(e.to_string().contains("parameter M = -1"), "{e}");
+        let e = simulate(case, &p, [f64::NAN, 0.0, 0.0, 0.0], &d).unwrap_err();
+        assert!(e.to_string().contains("not finite"));
+        let s = SweepOptions::default();
+        assert!(sweep(case, &p, 0, 1.0, 0.0, [0.0; 4], &s).is_err());
+        assert!(sweep(case, &p, 99, 0.0, 1.0, [0.0; 4], &s).is_err());
+    }
+
+    #[test]
+    fn blow_up_is_reported() {
+        // At eps = 1 with a big kick the negative cubic damping runs away.
+        let case = Case::OneToOne;
+        let p = defaults(case);
+        let e = simulate(
+            case,
+            &p,
+            [0.0, 5.0, 0.0, 0.0],
+            &SimulationOptions::default(),
+        );
+        assert!(matches!(e, Err(SimulateError::Ode(_))), "{e:?}");
+    }
+}
