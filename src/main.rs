@@ -28,6 +28,10 @@ enum Command {
     Simulate(commands::simulate::Args),
     /// Slow frequency sweep up and down with the half-car equations of motion.
     Sweep(commands::sweep::Args),
+    /// Draw branch files as an SVG or PNG figure (stable solid, unstable dashed).
+    Plot(commands::plot::Args),
+    /// Write a branch file as CSV: one row per point, one column per quantity.
+    Export(commands::export::Args),
 }
 
 fn main() {
@@ -39,6 +43,8 @@ fn main() {
         Command::Continue(args) => commands::continue_cmd::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
+        Command::Plot(args) => commands::plot::run(&args),
+        Command::Export(args) => commands::export::run(&args),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

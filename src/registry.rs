@@ -23,7 +23,13 @@ pub fn find(name: &str) -> Result<Box<dyn DynProblem>> {
     }
 }
 
-/// The problem named on the command line: a built-in problem name.
+/// The problem named on the command line: a model file when the argument ends in `.toml`
+/// or names an existing file (errors then give the file, line and column), otherwise a
+/// built-in problem name.
 pub fn resolve(name_or_path: &str) -> Result<Box<dyn DynProblem>> {
+    let path = std::path::Path::new(name_or_path);
+    if name_or_path.ends_with(".toml") || path.is_file() {
+        return Ok(Box::new(model::ModelProblem::load(path)?));
+    }
     find(name_or_path)
 }
