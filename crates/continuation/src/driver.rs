@@ -5,7 +5,9 @@
 
 use nalgebra::{Complex, Const, DMatrix, DefaultAllocator, Dyn};
 
-use crate::branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination, BRANCH_SCHEMA};
+use crate::branch::{
+    Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination, BRANCH_SCHEMA,
+};
 use crate::corrector::{max_norm, solve_equilibrium, Analysis, ExtVector, Kernel};
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
@@ -95,7 +97,9 @@ fn check_inputs<P: DynProblem + ?Sized>(
             )));
         }
     }
-    settings.validate().map_err(ContinuationError::InvalidInput)?;
+    settings
+        .validate()
+        .map_err(ContinuationError::InvalidInput)?;
     let lambda = params[free];
     if lambda < settings.param_min || lambda > settings.param_max {
         return Err(ContinuationError::InvalidInput(format!(
@@ -103,13 +107,73 @@ fn check_inputs<P: DynProblem + ?Sized>(
             info.parameters[free].name, settings.param_min, settings.param_max
         )));
     }
-    problem.validate(params).map_err(ContinuationError::InvalidInput)
+    problem
+        .validate(params)
+        .map_err(ContinuationError::InvalidInput)
 }
 
-/// An accepted point of one run.
-struct RawPoint {
-    y: Vec<f64>,
+/// Accepted points of one run, stored flat (no allocation per point): `m = n + 1` entries
+/// of `y` and `n` eigenvalues per point (`NaN` where they failed).
+struct Points {
+    m: usize,
+    ys: Vec<f64>,
     eigenvalues: Vec<Complex<f64>>,
+}
+
+impl Points {
+    fn new(m: usize) -> Self {
+        Points {
+            m,
+            ys: Vec::new(),
+            eigenvalues: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, y: &[f64], eigenvalues: &[Complex<f64>]) {
+        self.ys.extend_from_slice(y);
+        if eigenvalues.len() == self.m - 1 {
+            self.eigenvalues.extend_from_slice(eigenvalues);
+        } else {
+            let nan = Complex::new(f64::NAN, f64::NAN);
+            self.eigenvalues
+                .extend(std::iter::repeat_n(nan, self.m - 1));
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.ys.len() / self.m
+    }
+
+    fn y(&self, i: usize) -> &[f64] {
+        &self.ys[i * self.m..(i + 1) * self.m]
+    }
+
+    fn eigenvalues(&self, i: usize) -> &[Complex<f64>] {
+        let n = self.m - 1;
+        let ev = &self.eigenvalues[i * n..(i + 1) * n];
+        if ev.iter().any(|z| z.re.is_nan()) {
+            &[]
+        } else {
+            ev
+        }
+    }
+
+    /// The points in reverse order, without the first one (the shared start).
+    fn reversed_without_start(&self) -> Points {
+        let mut out = Points::new(self.m);
+        for i in (1..self.len()).rev() {
+            out.ys.extend_from_slice(self.y(i));
+            let n = self.m - 1;
+            out.eigenvalues
+                .extend_from_slice(&self.eigenvalues[i * n..(i + 1) * n]);
+        }
+        out
+    }
+
+    fn append(&mut self, other: Points) {
+        self.ys.extend(other.ys);
+        self.eigenvalues.extend(other.eigenvalues);
+    }
 }
 
 /// A located special point of one run, between points `index` and `index + 1` at
@@ -127,7 +191,7 @@ struct RawSpecial {
 
 /// One run in one direction.
 struct Run {
-    points: Vec<RawPoint>,
+    points: Points,
     specials: Vec<RawSpecial>,
     reason: String,
     closed: bool,
@@ -220,10 +284,8 @@ where
     let mut y = y0.clone();
     let mut an = oriented(an0, sign);
     let t_start = an.tangent.clone();
-    let mut points = vec![RawPoint {
-        y: y.as_slice().to_vec(),
-        eigenvalues: an.eigenvalues.clone(),
-    }];
+    let mut points = Points::new(n + 1);
+    points.push(y.as_slice(), &an.eigenvalues);
     let mut specials = Vec::new();
     let mut ds = settings.ds.abs().clamp(settings.ds_min, settings.ds_max);
     let mut y_new = kernel.zeros();
@@ -231,11 +293,16 @@ where
     let mut steps = 0;
     let (reason, closed) = loop {
         if steps >= settings.max_steps {
-            break (format!("maximum number of steps reached ({})", settings.max_steps), false);
+            break (
+                format!("maximum number of steps reached ({})", settings.max_steps),
+                false,
+            );
         }
         // One step: retry smaller until Newton converges and the tangent turns little.
         let accepted = loop {
-            if let Some(iterations) = kernel.correct(eval, &mut y_new, &y, &an.tangent, ds, settings) {
+            if let Some(iterations) =
+                kernel.correct(eval, &mut y_new, &y, &an.tangent, ds, settings)
+            {
                 if let Some(an_new) = kernel.analyze(eval, &y_new, &an.tangent, true) {
                     let cos = an.tangent.dot(&an_new.tangent).clamp(-1.0, 1.0);
                     let angle = cos.acos();
@@ -279,7 +346,17 @@ where
         if let Some(bound) = bound {
             let f0 = y[n] - bound;
             let f1 = lambda_new - bound;
-            if let Some((s, yb, ab)) = locate(eval, kernel, &y, &an.tangent, ds, f0, f1, settings, |yy, _| Some(yy[n] - bound)) {
+            if let Some((s, yb, ab)) = locate(
+                eval,
+                kernel,
+                &y,
+                &an.tangent,
+                ds,
+                f0,
+                f1,
+                settings,
+                |yy, _| Some(yy[n] - bound),
+            ) {
                 y_new = yb;
                 an_new = ab;
                 y_new[n] = bound;
@@ -287,26 +364,41 @@ where
             }
         }
 
-        specials.extend(detect(eval, kernel, &y, &an, &y_new, &an_new, ds_taken, points.len() - 1, settings));
+        specials.extend(detect(
+            eval,
+            kernel,
+            &y,
+            &an,
+            &y_new,
+            &an_new,
+            ds_taken,
+            points.len() - 1,
+            settings,
+        ));
         arclength += ds_taken;
         let previous = y.clone();
         y.copy_from(&y_new);
         an = an_new;
-        points.push(RawPoint {
-            y: y.as_slice().to_vec(),
-            eigenvalues: an.eigenvalues.clone(),
-        });
+        points.push(y.as_slice(), &an.eigenvalues);
 
         if let Some(bound) = bound {
             break (format!("parameter bound reached ({bound})"), false);
         }
         if max_norm(&y.as_slice()[..n]) > settings.state_bound {
-            break (format!("state bound exceeded (|x| > {})", settings.state_bound), false);
+            break (
+                format!("state bound exceeded (|x| > {})", settings.state_bound),
+                false,
+            );
         }
-        if steps >= 4 && arclength > 2.0 * ds_taken && an.tangent.dot(&t_start) > 0.9 {
-            if segment_distance(previous.as_slice(), y.as_slice(), y0.as_slice()) < 0.1 * ds_taken {
-                break ("closed curve: the branch returned to its start".to_owned(), true);
-            }
+        let near_start = steps >= 4
+            && arclength > 2.0 * ds_taken
+            && an.tangent.dot(&t_start) > 0.9
+            && segment_distance(previous.as_slice(), y.as_slice(), y0.as_slice()) < 0.1 * ds_taken;
+        if near_start {
+            break (
+                "closed curve: the branch returned to its start".to_owned(),
+                true,
+            );
         }
 
         let mut factor = match iterations {
@@ -412,7 +504,7 @@ where
         }
     }
     for (event, f0, f1) in candidates {
-        if !(f0 * f1 < 0.0) {
+        if f0 * f1 >= 0.0 || f0.is_nan() || f1.is_nan() {
             continue;
         }
         let test = |_: &ExtVector<D>, a: &Analysis<D>| match event {
@@ -437,7 +529,11 @@ where
         };
         found.push(special);
     }
-    found.sort_by(|a, b| a.fraction.partial_cmp(&b.fraction).unwrap_or(std::cmp::Ordering::Equal));
+    found.sort_by(|a, b| {
+        a.fraction
+            .partial_cmp(&b.fraction)
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     found
 }
 
@@ -463,7 +559,11 @@ where
     let tangent_x: Vec<f64> = an.tangent.as_slice()[..n].to_vec();
     let scale = 1.0 + ys.amax();
     let refined = refine_fold(eval, ys.as_slice(), settings.tolerance, 20).filter(|fp| {
-        let moved = fp.y.iter().zip(ys.iter()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let moved =
+            fp.y.iter()
+                .zip(ys.iter())
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
         moved <= 1e-6 * scale
     });
     let (y, mut q, mut p, residual) = match refined {
@@ -587,7 +687,7 @@ where
 /// increasing arclength from the backward end.
 fn join(backward: Run, forward: Run) -> Run {
     let lb = backward.points.len();
-    let mut points: Vec<RawPoint> = backward.points.into_iter().skip(1).rev().collect();
+    let mut points = backward.points.reversed_without_start();
     let mut specials: Vec<RawSpecial> = backward
         .specials
         .into_iter()
@@ -598,7 +698,7 @@ fn join(backward: Run, forward: Run) -> Run {
             s
         })
         .collect();
-    points.extend(forward.points);
+    points.append(forward.points);
     specials.extend(forward.specials.into_iter().map(|mut s| {
         s.index += lb - 1;
         s
@@ -616,7 +716,11 @@ fn pairs(ev: &[Complex<f64>]) -> Vec<[f64; 2]> {
     ev.iter().map(|z| [z.re, z.im]).collect()
 }
 
-fn assemble<P: DynProblem + ?Sized>(eval: &mut Evaluator<P>, run: Run, settings: &Settings) -> Branch {
+fn assemble<P: DynProblem + ?Sized>(
+    eval: &mut Evaluator<P>,
+    run: Run,
+    settings: &Settings,
+) -> Branch {
     let info = eval.problem().info().clone();
     let n = info.dim();
     let free = eval.free();
@@ -625,20 +729,18 @@ fn assemble<P: DynProblem + ?Sized>(eval: &mut Evaluator<P>, run: Run, settings:
         eval.derived(y, &mut derived_buf);
         NamedValues::from_names(&info.derived, &derived_buf)
     };
-    let points = run
-        .points
-        .iter()
-        .enumerate()
-        .map(|(index, p)| {
-            let unstable = count_unstable(&p.eigenvalues);
+    let points = (0..run.points.len())
+        .map(|index| {
+            let (y, ev) = (run.points.y(index), run.points.eigenvalues(index));
+            let unstable = count_unstable(ev);
             Point {
                 index,
-                parameter: p.y[n],
-                x: p.y[..n].to_vec(),
-                derived: derived(eval, &p.y),
-                stable: !p.eigenvalues.is_empty() && unstable == 0,
+                parameter: y[n],
+                x: y[..n].to_vec(),
+                derived: derived(eval, y),
+                stable: !ev.is_empty() && unstable == 0,
                 unstable,
-                eigenvalues: pairs(&p.eigenvalues),
+                eigenvalues: pairs(ev),
                 parameters: None,
             }
         })

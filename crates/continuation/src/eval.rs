@@ -78,7 +78,8 @@ impl<'a, P: DynProblem + ?Sized> Evaluator<'a, P> {
     /// `F(y)` into `f` (`n` entries).
     pub fn residual(&mut self, y: &[f64], f: &mut [f64]) {
         self.f64_p[self.free] = y[self.n];
-        self.problem.rhs_f64(&y[..self.n], &self.f64_p, &mut f[..self.n]);
+        self.problem
+            .rhs_f64(&y[..self.n], &self.f64_p, &mut f[..self.n]);
     }
 
     /// `F(y)` into `f` and the first `cols` columns of `F_y` into `jac`, column `j` at
@@ -217,9 +218,21 @@ mod tests {
         e.second(&y, &[0.0, 0.0, 1.0], &[0.0, 0.0, 1.0], &mut out);
         assert!((out[1] - 6.0 * a).abs() < 1e-14);
         // D^3 F [e_x, e_x, e_x] = (0, -cos x); [e_x, e_x, e_y] = (2 a, 0).
-        e.third(&y, &[1.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &mut out);
+        e.third(
+            &y,
+            &[1.0, 0.0, 0.0],
+            &[1.0, 0.0, 0.0],
+            &[1.0, 0.0, 0.0],
+            &mut out,
+        );
         assert!(out[0].abs() < 1e-14 && (out[1] + x.cos()).abs() < 1e-14);
-        e.third(&y, &[1.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &[0.0, 1.0, 0.0], &mut out);
+        e.third(
+            &y,
+            &[1.0, 0.0, 0.0],
+            &[1.0, 0.0, 0.0],
+            &[0.0, 1.0, 0.0],
+            &mut out,
+        );
         assert!((out[0] - 2.0 * a).abs() < 1e-14);
     }
 }

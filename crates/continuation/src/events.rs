@@ -123,7 +123,7 @@ mod tests {
 
     #[test]
     fn brent_refuses_brackets_without_sign_change_or_evaluation() {
-        assert!(brent(|s| Some(s), 1.0, 2.0, 1.0, 2.0, 1e-12, 50).is_none());
+        assert!(brent(Some, 1.0, 2.0, 1.0, 2.0, 1e-12, 50).is_none());
         assert!(brent(|_| None, -1.0, 2.0, -1.0, 2.0, 1e-12, 50).is_none());
     }
 }

@@ -24,7 +24,9 @@ impl<D: Dim> Storage<D> for DefaultAllocator where DefaultAllocator: Allocator<D
 
 /// Why eigenvalues could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("eigenvalue computation failed for a {0}x{0} matrix (non-finite entries or no convergence)")]
+#[error(
+    "eigenvalue computation failed for a {0}x{0} matrix (non-finite entries or no convergence)"
+)]
 pub struct EigenError(pub usize);
 
 /// Eigenvalues of the `n x n` column-major matrix `a`, sorted by decreasing real part
@@ -96,12 +98,13 @@ pub fn count_unstable(ev: &[Complex<f64>]) -> usize {
         .count()
 }
 
+/// A complex column vector.
+pub type ComplexVector = DVector<Complex<f64>>;
+
 /// Right and left null vectors `(q, p)` of a square complex matrix `m` that is singular
 /// to rounding: `m q ~ 0`, `p^H m ~ 0`, `|q| = |p| = 1`. From the singular value
 /// decomposition (bounded iteration); `None` if it does not converge.
-pub fn complex_null_vectors(
-    m: &DMatrix<Complex<f64>>,
-) -> Option<(DVector<Complex<f64>>, DVector<Complex<f64>>)> {
+pub fn complex_null_vectors(m: &DMatrix<Complex<f64>>) -> Option<(ComplexVector, ComplexVector)> {
     let svd = m.clone().try_svd(true, true, f64::EPSILON, 1000)?;
     let (k, _) = svd
         .singular_values
@@ -176,7 +179,10 @@ mod tests {
             let mut sorted = roots.to_vec();
             sorted.sort_by(|a, b| b.partial_cmp(a).unwrap());
             for (z, r) in ev.iter().zip(&sorted) {
-                assert!((z.re - r).abs() < 1e-4 && z.im.abs() < 1e-4, "{ev:?} vs {roots:?}");
+                assert!(
+                    (z.re - r).abs() < 1e-4 && z.im.abs() < 1e-4,
+                    "{ev:?} vs {roots:?}"
+                );
             }
         }
     }

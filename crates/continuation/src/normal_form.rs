@@ -24,7 +24,12 @@ use crate::problem::DynProblem;
 type C64 = Complex<f64>;
 
 /// `B(u, v)` for complex `u`, `v` (state directions, `n` entries).
-fn bilinear<P: DynProblem + ?Sized>(eval: &mut Evaluator<P>, y: &[f64], u: &[C64], v: &[C64]) -> Vec<C64> {
+fn bilinear<P: DynProblem + ?Sized>(
+    eval: &mut Evaluator<P>,
+    y: &[f64],
+    u: &[C64],
+    v: &[C64],
+) -> Vec<C64> {
     let n = eval.dim();
     let parts = |w: &[C64], imag: bool| -> Vec<f64> {
         w.iter()
@@ -186,7 +191,10 @@ mod tests {
             let mut eval = Evaluator::new(&problem, &[0.0, omega, s], 0);
             let fx = [0.0, omega, -omega, 0.0];
             let l1 = first_lyapunov_coefficient(&mut eval, &[0.0, 0.0, 0.0], &fx, omega).unwrap();
-            assert!((l1 - 2.0 * s / omega).abs() < 1e-12, "omega {omega}, s {s}: {l1}");
+            assert!(
+                (l1 - 2.0 * s / omega).abs() < 1e-12,
+                "omega {omega}, s {s}: {l1}"
+            );
         }
     }
 

@@ -105,7 +105,7 @@ impl Settings {
             ("event_tolerance", self.event_tolerance),
         ];
         for (name, value) in positive {
-            if !(value > 0.0) || value.is_nan() {
+            if value.is_nan() || value <= 0.0 {
                 return Err(format!("setting {name} = {value} must be positive"));
             }
         }
@@ -115,8 +115,7 @@ impl Settings {
                 self.ds_min, self.ds_max
             ));
         }
-        if self.param_min.is_nan() || self.param_max.is_nan() || self.param_min >= self.param_max
-        {
+        if self.param_min.is_nan() || self.param_max.is_nan() || self.param_min >= self.param_max {
             return Err(format!(
                 "parameter bounds [{}, {}] are empty",
                 self.param_min, self.param_max

@@ -43,7 +43,11 @@ fn a_closed_curve_stops_when_it_returns_to_its_start() {
         ..Settings::default()
     };
     let branch = continue_branch(&problem, &[0.0], 0, &[1.2], &settings).unwrap();
-    assert!(branch.termination.reason.contains("closed curve"), "{}", branch.termination.reason);
+    assert!(
+        branch.termination.reason.contains("closed curve"),
+        "{}",
+        branch.termination.reason
+    );
     assert_eq!(kinds(&branch), vec![SpecialKind::LP, SpecialKind::LP]);
     for lp in &branch.special_points {
         assert!((lp.parameter.abs() - 1.0).abs() < 1e-12 && lp.x[0].abs() < 1e-6);
@@ -52,11 +56,19 @@ fn a_closed_curve_stops_when_it_returns_to_its_start() {
     let length: f64 = branch
         .points
         .windows(2)
-        .map(|w| ((w[1].x[0] - w[0].x[0]).powi(2) + (w[1].parameter - w[0].parameter).powi(2)).sqrt())
+        .map(|w| {
+            ((w[1].x[0] - w[0].x[0]).powi(2) + (w[1].parameter - w[0].parameter).powi(2)).sqrt()
+        })
         .sum();
-    assert!((length - 2.0 * std::f64::consts::PI).abs() < 0.2, "{length}");
+    assert!(
+        (length - 2.0 * std::f64::consts::PI).abs() < 0.2,
+        "{length}"
+    );
     // Upper half (x > 0) unstable (f_x = 2x), lower half stable.
-    assert!(branch.points.iter().all(|p| p.x[0].abs() < 1e-9 || p.stable == (p.x[0] < 0.0)));
+    assert!(branch
+        .points
+        .iter()
+        .all(|p| p.x[0].abs() < 1e-9 || p.stable == (p.x[0] < 0.0)));
 }
 
 /// x1' = (1 + lambda) x1, x2' = -x2 + x1: eigenvalues 1 + lambda and -1, whose sum
@@ -103,7 +115,9 @@ impl Problem for DrivenCusp {
 fn driven_cusp(n: usize) -> Branch {
     let names: Vec<String> = (0..n).map(|i| format!("x{i}")).collect();
     let refs: Vec<&str> = names.iter().map(|s| s.as_str()).collect();
-    let start: Vec<f64> = (0..n).map(|i| if i == 0 { -1.3 } else { -1.3 / i as f64 }).collect();
+    let start: Vec<f64> = (0..n)
+        .map(|i| if i == 0 { -1.3 } else { -1.3 / i as f64 })
+        .collect();
     let problem = DrivenCusp(info(&refs, &[("mu", -1.0)], start.clone()));
     let settings = Settings {
         param_min: -1.0,
@@ -148,7 +162,11 @@ impl Problem for Brusselator3 {
 
 #[test]
 fn hopf_in_three_dimensions_matches_the_planar_brusselator() {
-    let problem = Brusselator3(info(&["x", "y", "z"], &[("A", 1.5), ("B", 1.0)], vec![1.5, 0.7, 0.0]));
+    let problem = Brusselator3(info(
+        &["x", "y", "z"],
+        &[("A", 1.5), ("B", 1.0)],
+        vec![1.5, 0.7, 0.0],
+    ));
     let settings = Settings {
         param_max: 4.0,
         ..Settings::default()
@@ -183,7 +201,14 @@ fn the_state_bound_stops_a_diverging_branch() {
         ..Settings::default()
     };
     let branch = continue_branch(&problem, &[1.0], 0, &[1.0], &settings).unwrap();
-    assert!(branch.termination.reason.contains("state bound"), "{}", branch.termination.reason);
+    assert!(
+        branch.termination.reason.contains("state bound"),
+        "{}",
+        branch.termination.reason
+    );
     assert!(branch.points.last().unwrap().x[0] > 100.0);
-    assert!(branch.points.iter().all(|p| (p.parameter * p.x[0] - 1.0).abs() < 1e-9));
+    assert!(branch
+        .points
+        .iter()
+        .all(|p| (p.parameter * p.x[0] - 1.0).abs() < 1e-9));
 }

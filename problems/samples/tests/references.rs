@@ -79,13 +79,23 @@ fn duffing_folds(mu: f64, alpha: f64, k: f64) -> Option<Vec<(f64, f64)>> {
 
 #[test]
 fn duffing_folds_match_the_frequency_response_relation_and_no_hopf() {
-    let branch = run(&Duffing::default(), &[], "sigma", &[0.0, 0.0], bounded(-1.0, 3.0));
+    let branch = run(
+        &Duffing::default(),
+        &[],
+        "sigma",
+        &[0.0, 0.0],
+        bounded(-1.0, 3.0),
+    );
     assert_eq!(kinds(&branch), vec![SpecialKind::LP, SpecialKind::LP]);
     let expected = duffing_folds(0.1, 1.0, 0.3).unwrap();
     let mut found: Vec<_> = branch.special_points.iter().collect();
     found.sort_by(|a, b| a.parameter.partial_cmp(&b.parameter).unwrap());
     for (sp, (sigma, a)) in found.iter().zip(&expected) {
-        assert!(rel(sp.parameter, *sigma) < 1e-10, "{} vs {sigma}", sp.parameter);
+        assert!(
+            rel(sp.parameter, *sigma) < 1e-10,
+            "{} vs {sigma}",
+            sp.parameter
+        );
         assert!(rel(sp.derived.get("a").unwrap(), *a) < 1e-8);
         assert!(sp.residual < 1e-12);
         assert!(sp.normal_form.get("a").unwrap().abs() > 1e-3);
@@ -103,7 +113,13 @@ fn duffing_folds_match_the_frequency_response_relation_and_no_hopf() {
 
 #[test]
 fn duffing_middle_branch_is_unstable_with_one_positive_eigenvalue() {
-    let branch = run(&Duffing::default(), &[], "sigma", &[0.0, 0.0], bounded(-1.0, 3.0));
+    let branch = run(
+        &Duffing::default(),
+        &[],
+        "sigma",
+        &[0.0, 0.0],
+        bounded(-1.0, 3.0),
+    );
     let lp1 = branch.special_points[0].index;
     let lp2 = branch.special_points[1].index;
     for p in &branch.points[lp1 + 1..=lp2] {
@@ -116,7 +132,13 @@ fn duffing_middle_branch_is_unstable_with_one_positive_eigenvalue() {
 
 #[test]
 fn cusp_folds_at_plus_minus_two_over_three_root_three() {
-    let branch = run(&Cusp::default(), &[("mu", -1.0)], "mu", &[-1.3], bounded(-1.0, 1.0));
+    let branch = run(
+        &Cusp::default(),
+        &[("mu", -1.0)],
+        "mu",
+        &[-1.3],
+        bounded(-1.0, 1.0),
+    );
     assert_eq!(kinds(&branch), vec![SpecialKind::LP, SpecialKind::LP]);
     let mu_fold = 2.0 / (3.0 * 3f64.sqrt());
     let (lp1, lp2) = (&branch.special_points[0], &branch.special_points[1]);
@@ -131,7 +153,13 @@ fn cusp_folds_at_plus_minus_two_over_three_root_three() {
 
 #[test]
 fn pitchfork_has_a_branch_point_not_a_fold() {
-    let branch = run(&Pitchfork::new(false), &[], "mu", &[0.0], bounded(-1.0, 1.0));
+    let branch = run(
+        &Pitchfork::new(false),
+        &[],
+        "mu",
+        &[0.0],
+        bounded(-1.0, 1.0),
+    );
     assert_eq!(kinds(&branch), vec![SpecialKind::BP]);
     let bp = &branch.special_points[0];
     assert!(bp.parameter.abs() < 1e-10, "{}", bp.parameter);
@@ -160,11 +188,20 @@ fn imperfect_pitchfork_has_a_fold_and_no_branch_point() {
 
 #[test]
 fn transcritical_branch_point_at_the_origin() {
-    let branch = run(&Transcritical::default(), &[], "mu", &[0.0], bounded(-1.0, 1.0));
+    let branch = run(
+        &Transcritical::default(),
+        &[],
+        "mu",
+        &[0.0],
+        bounded(-1.0, 1.0),
+    );
     assert_eq!(kinds(&branch), vec![SpecialKind::BP]);
     assert!(branch.special_points[0].parameter.abs() < 1e-10);
     // The trivial branch is stable for mu < 0 and unstable for mu > 0.
-    assert!(branch.points.iter().all(|p| p.stable == (p.parameter < 0.0)));
+    assert!(branch
+        .points
+        .iter()
+        .all(|p| p.stable == (p.parameter < 0.0)));
 }
 
 #[test]
@@ -192,7 +229,13 @@ fn both_directions_join_into_one_ordered_branch() {
         direction: Direction::Both,
         ..bounded(-1.0, 3.0)
     };
-    let branch = run(&Duffing::default(), &[("sigma", 1.5)], "sigma", &[0.0, 0.0], settings);
+    let branch = run(
+        &Duffing::default(),
+        &[("sigma", 1.5)],
+        "sigma",
+        &[0.0, 0.0],
+        settings,
+    );
     assert_eq!(branch.points.first().unwrap().parameter, -1.0);
     assert_eq!(branch.points.last().unwrap().parameter, 3.0);
     for (i, p) in branch.points.iter().enumerate() {
@@ -219,15 +262,24 @@ fn bounds_steps_and_bad_starts_end_runs_with_reasons() {
     };
     let branch = run(&Duffing::default(), &[], "sigma", &[0.0, 0.0], settings);
     assert_eq!(branch.points.len(), 6);
-    assert!(branch.termination.reason.contains("maximum number of steps"));
+    assert!(branch
+        .termination
+        .reason
+        .contains("maximum number of steps"));
 
     let info = Transcritical::default();
     let err = continue_branch(&info, &[0.5], 0, &[1e300], &Settings::default()).unwrap_err();
     assert!(err.to_string().contains("did not converge"), "{err}");
     let err = continue_branch(&info, &[f64::NAN], 0, &[0.0], &Settings::default()).unwrap_err();
     assert!(err.to_string().contains("mu = NaN"), "{err}");
-    let err = continue_branch(&Brusselator::default(), &[0.0, 1.0], 1, &[1.0, 1.0], &Settings::default())
-        .unwrap_err();
+    let err = continue_branch(
+        &Brusselator::default(),
+        &[0.0, 1.0],
+        1,
+        &[1.0, 1.0],
+        &Settings::default(),
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("A = 0"), "{err}");
 }
 
