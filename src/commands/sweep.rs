@@ -2,6 +2,8 @@
 //! motion, each step starting from the previous end state, so that the jumps at the limit
 //! points of the slow flow show.
 
+use std::io::IsTerminal;
+
 use anyhow::{bail, Result};
 use halfcar::{SimulationOptions, SweepOptions, SweepStep};
 use serde_json::json;
@@ -120,8 +122,30 @@ pub fn run(args: &Args) -> Result<()> {
             ode: ode_options(args.rtol, args.atol)?,
         },
     };
-    let steps = halfcar::sweep(case, &p, index, args.min, args.max, [0.0; 4], &options)
-        .map_err(anyhow::Error::msg)?;
+    let terminal = std::io::stderr().is_terminal();
+    let steps = halfcar::sweep_with_progress(
+        case,
+        &p,
+        index,
+        args.min,
+        args.max,
+        [0.0; 4],
+        &options,
+        |done, total, step| {
+            if terminal {
+                eprint!(
+                    "\r  step {done}/{total}: {} = {:.4}, a1 = {:.4e}   ",
+                    args.param,
+                    step.value,
+                    step.amplitudes.a1()
+                );
+                if done == total {
+                    eprintln!();
+                }
+            }
+        },
+    )
+    .map_err(anyhow::Error::msg)?;
     let (up, down): (Vec<SweepStep>, Vec<SweepStep>) = steps.iter().partition(|s| s.up);
     let points: Vec<serde_json::Value> = steps
         .iter()

@@ -30,8 +30,8 @@ pub mod ode;
 mod simulate;
 
 pub use simulate::{
-    amplitudes, fourier, initial_state, simulate, sweep, Amplitudes, EquationsOfMotion,
-    SimulateError, Simulation, SimulationOptions, SweepOptions, SweepStep,
+    amplitudes, fourier, initial_state, simulate, sweep, sweep_with_progress, Amplitudes,
+    EquationsOfMotion, SimulateError, Simulation, SimulationOptions, SweepOptions, SweepStep,
 };
 
 use continuation::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
@@ -145,29 +145,36 @@ impl<S: Scalar> Coefficients<S> {
         let (k1f, k1r, k2f, k2r) = (q[4], q[5], q[6], q[7]);
         let (c1f, c1r, c2f, c2r) = (q[8], q[9], q[10], q[11]);
         let inv_m = m.recip();
-        let front = inv_m + a * a / inertia;
-        let cross = inv_m - a * b / inertia;
-        let rear = inv_m + b * b / inertia;
+        let inv_i = inertia.recip();
+        let front = inv_m + a * a * inv_i;
+        let cross = inv_m - a * b * inv_i;
+        let rear = inv_m + b * b * inv_i;
         let w1sq = front * k1f;
         let w1 = w1sq.sqrt();
         let w2 = (rear * k1r).sqrt();
+        // Reciprocals once: a dual division costs several multiplications.
+        let inv_w1sq = w1sq.recip();
+        let inv_w1 = w1 * inv_w1sq;
+        let (fk, fc, fv) = (front * inv_w1sq, front * inv_w1, front * w1);
+        let (xk, xc, xv) = (cross * inv_w1sq, cross * inv_w1, cross * w1);
+        let (rk, rc, rv) = (rear * inv_w1sq, rear * inv_w1, rear * w1);
         let zero = S::from(0.0);
         let b = [
             zero,
-            front * k2f / w1sq,
-            front * c1f / w1,
-            front * c2f * w1,
-            cross * k1r / w1sq,
-            cross * k2r / w1sq,
-            cross * c1r / w1,
-            cross * c2r * w1,
-            cross * k1f / w1sq,
-            cross * k2f / w1sq,
-            cross * c1f / w1,
-            cross * c2f * w1,
-            rear * k2r / w1sq,
-            rear * c1r / w1,
-            rear * c2r * w1,
+            fk * k2f,
+            fc * c1f,
+            fv * c2f,
+            xk * k1r,
+            xk * k2r,
+            xc * c1r,
+            xv * c2r,
+            xk * k1f,
+            xk * k2f,
+            xc * c1f,
+            xv * c2f,
+            rk * k2r,
+            rc * c1r,
+            rv * c2r,
         ];
         Coefficients {
             omega1: w1,

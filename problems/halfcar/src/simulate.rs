@@ -427,6 +427,22 @@ pub fn sweep(
     y0: [f64; 4],
     options: &SweepOptions,
 ) -> Result<Vec<SweepStep>, SimulateError> {
+    sweep_with_progress(case, p, index, min, max, y0, options, |_, _, _| {})
+}
+
+/// [`sweep()`] that calls `progress(done, total, step)` after each step (for a progress
+/// display).
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_with_progress(
+    case: Case,
+    p: &[f64],
+    index: usize,
+    min: f64,
+    max: f64,
+    y0: [f64; 4],
+    options: &SweepOptions,
+    mut progress: impl FnMut(usize, usize, &SweepStep),
+) -> Result<Vec<SweepStep>, SimulateError> {
     if index >= case.n_parameters() {
         return Err(SimulateError::Options(format!(
             "parameter index {index} out of range"
@@ -459,16 +475,19 @@ pub fn sweep(
     let mut q = p.to_vec();
     let mut y = y0;
     let mut out = Vec::with_capacity(values.len());
+    let total = values.len();
     for (up, value) in values {
         q[index] = value;
         let sim = simulate(case, &q, y, &options.simulation)?;
         y = sim.final_state;
-        out.push(SweepStep {
+        let step = SweepStep {
             up,
             value,
             amplitudes: sim.amplitudes,
             drift: sim.drift,
-        });
+        };
+        out.push(step);
+        progress(out.len(), total, &step);
     }
     Ok(out)
 }
