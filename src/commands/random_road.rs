@@ -220,6 +220,11 @@ fn figures(report: &Report, dir: &Path) -> Result<Vec<PathBuf>> {
         ModelKind::Quarter => String::new(),
         ModelKind::Half => format!(", delay {}", report.spec.delay.name()),
     };
+    // Neglected-delay half-car figures get their own names so both sets can sit side by side.
+    let stem = match (report.spec.model, report.spec.delay) {
+        (ModelKind::Half, Delay::Neglected) => "half-neglected".to_string(),
+        (m, _) => m.name().to_string(),
+    };
     let mut written = Vec::new();
     for (fig, names) in groups {
         let panels: Vec<plot::Panel> = names
@@ -253,10 +258,7 @@ fn figures(report: &Report, dir: &Path) -> Result<Vec<PathBuf>> {
             })
             .collect();
         for ext in ["svg", "png"] {
-            let path = dir.join(format!(
-                "random-road-{}-{fig}.{ext}",
-                report.spec.model.name()
-            ));
+            let path = dir.join(format!("random-road-{stem}-{fig}.{ext}"));
             plot::render(&panels, 2, &path)?;
             written.push(path);
         }

@@ -492,6 +492,39 @@ mod tests {
         assert!((&pk - &s.p).norm() < 1e-8 * s.p.norm());
     }
 
+    /// The thesis's plain fixed point does not converge here (measured: from the cold start it
+    /// diverges to an unstable F within 9-16 iterations; from 0.1 % off the solution it is
+    /// still at a residual of 1e-6..1e-3 after 200 iterations), while Newton converges.
+    #[test]
+    fn plain_fixed_point_fails_where_newton_converges() {
+        let p = Parameters::thesis();
+        let fp = SolveOptions {
+            method: Method::FixedPoint,
+            max_iterations: 200,
+            ..SolveOptions::default()
+        };
+        for d in &p.dampers {
+            for v in [5.0, 20.0, 40.0] {
+                let sys = Quarter::new(p.quarter.clone(), p.road.clone(), d.clone(), v);
+                let newton = solve(&sys, None, None, &SolveOptions::default()).unwrap();
+                assert!(newton.iterations <= 20);
+                assert!(solve(&sys, None, None, &fp).is_err());
+                let near: Vec<Linearisation> = newton
+                    .lin
+                    .iter()
+                    .map(|l| Linearisation {
+                        c_h: l.c_h,
+                        k_h: l.k_h * 1.001,
+                    })
+                    .collect();
+                match solve(&sys, Some(&near), None, &fp) {
+                    Err(SolveError::NoConvergence { residual, .. }) => assert!(residual > 1e-8),
+                    other => panic!("plain fixed point unexpectedly {other:?}"),
+                }
+            }
+        }
+    }
+
     #[test]
     fn warm_start_converges_in_fewer_iterations() {
         let p = Parameters::thesis();
