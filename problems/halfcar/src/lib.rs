@@ -25,6 +25,32 @@
 //! The slow-flow state `(p_i, q_i)` means `z_i ~ p_i cos(w_i tau) + q_i sin(w_i tau)` where `w_i`
 //! is the response frequency of mode `i` ([`Case::response_frequencies`]), so the amplitudes
 //! extracted from a simulation compare directly with slow-flow equilibria.
+//!
+//! ```
+//! use continuation::DynProblem;
+//! use halfcar::{initial_state, simulate, Case, HalfCar, SimulationOptions};
+//!
+//! let case = Case::OneToThreePrimary;
+//! let problem = HalfCar::new(case);
+//! let info = problem.info();
+//! let mut p = info.default_parameters();
+//! p[info.parameter_index("eps").unwrap()] = 0.002; // the multiple-scales ordering
+//! p[info.parameter_index("sigma1").unwrap()] = -25.0;
+//! // Slow-flow rates at a state (rates per unit tau: eps times d/dT1).
+//! let mut f = [0.0; 4];
+//! problem.rhs_f64(&[0.02, 0.0, 0.0, 0.0], &p, &mut f);
+//! // The equations of motion from the first-order response of a slow-flow state.
+//! let y0 = initial_state(case, &p, &[0.0, 0.0214, 0.0, 0.0], 0.0);
+//! let options = SimulationOptions { periods: 20, average_periods: 5, ..Default::default() };
+//! let sim = simulate(case, &p, y0, &options).unwrap();
+//! assert!((sim.amplitudes.a1() - 0.0214).abs() < 0.005);
+//! ```
+//!
+//! Public entry points for other tools (for example `bifurcar reproduce`): [`HalfCar`] /
+//! [`all`] (problems), [`slow_flow`] (the right-hand side itself), [`Coefficients`],
+//! [`simulate()`], [`sweep()`] / [`sweep_with_progress`], [`amplitudes`], [`fourier`],
+//! [`initial_state`], [`EquationsOfMotion`] and the integrator in [`ode`]. The derivation
+//! and the differences from the printed equations are in `DERIVATION.md` beside this crate.
 
 pub mod ode;
 mod simulate;
