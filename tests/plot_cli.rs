@@ -17,8 +17,7 @@ fn dir(name: &str) -> PathBuf {
 }
 
 fn run(cmd: &mut Command) -> Output {
-    let out = cmd.output().expect("the binary runs");
-    out
+    cmd.output().expect("the binary runs")
 }
 
 fn stderr(out: &Output) -> String {

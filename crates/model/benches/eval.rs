@@ -1,14 +1,14 @@
 //! Right-hand side plus Jacobian (one dual-number evaluation per column) of the Duffing
 //! slow flow: the model file `problems/models/duffing.toml` against the native
-//! `samples::Duffing`.
+//! `samples::Duffing`; and a whole continuation run of each, per accepted point.
 //!
 //! Run: `cargo bench -p model --bench eval`.
 
 use std::hint::black_box;
 use std::path::Path;
 
-use continuation::DynProblem;
-use criterion::{criterion_group, criterion_main, Criterion};
+use continuation::{continue_branch, DynProblem, Settings};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use num_dual::Dual64;
 
 /// f(x, p) and the n x n Jacobian f_x, column by column with dual numbers.
@@ -68,5 +68,32 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// A whole continuation run (Duffing, sigma from -1 to 3, engine defaults), reported per
+/// accepted point: criterion's throughput in elements is points.
+fn bench_continuation(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../problems/models/duffing.toml");
+    let model = model::ModelProblem::load(&path).expect("duffing.toml loads");
+    let native = samples::Duffing::default();
+    let settings = Settings {
+        param_min: -1.0,
+        param_max: 3.0,
+        ..Settings::default()
+    };
+    let mut group = c.benchmark_group("duffing_continuation_per_point");
+    for (name, problem) in [
+        ("native", &native as &dyn DynProblem),
+        ("model", &model as &dyn DynProblem),
+    ] {
+        let info = problem.info();
+        let params = info.default_parameters();
+        let free = info.parameter_index("sigma").expect("sigma");
+        let run = || continue_branch(problem, black_box(&params), free, &info.start, &settings);
+        let points = run().expect("the run starts").points.len();
+        group.throughput(Throughput::Elements(points as u64));
+        group.bench_function(name, |b| b.iter(|| run().expect("the run starts")));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench, bench_continuation);
 criterion_main!(benches);

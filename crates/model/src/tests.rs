@@ -217,3 +217,18 @@ fn nesting_is_bounded() {
     p.eval(&[1.0], &[], &mut out);
     assert_eq!(out[0], 100_000.0);
 }
+
+#[test]
+fn duffing_program_is_small() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../problems/models/duffing.toml"
+    ))
+    .unwrap();
+    let m = crate::ModelProblem::parse(&text, "duffing.toml", "duffing").unwrap();
+    let p = m.rhs_program();
+    // 6 inputs, the constants 3, 8, 2, and the shared detuning computed once.
+    assert_eq!(p.constants(), &[3.0, 8.0, 2.0]);
+    assert_eq!(p.registers(), 6 + 3 + p.ops().len());
+    assert!(p.ops().len() <= 16, "{:?}", p.ops());
+}

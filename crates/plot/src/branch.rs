@@ -53,8 +53,9 @@ fn special_quantity(branch: &Branch, sp: &SpecialPoint, name: &str) -> Option<f6
 /// quantity `x` across and `y` up.
 ///
 /// Each branch has its own colour; it is split into runs by stability, stable runs drawn
-/// solid and unstable runs dashed (neighbouring runs share their boundary point, so the line
-/// is unbroken). Special points become markers labelled with their label (`LP1`, `H1`, ...).
+/// solid and unstable runs dashed. Neighbouring runs join (the line is unbroken) at the
+/// special point located between them when there is one (so the style changes at the Hopf
+/// point or fold, not at the next computed point), else at the last point of the first run. Special points become markers labelled with their label (`LP1`, `H1`, ...).
 /// The legend names each branch with a solid line of its colour; when any branch has an
 /// unstable part, two black legend-only entries explain the line styles.
 /// The axis labels are the quantity names. An unknown name gives
@@ -88,18 +89,37 @@ pub fn branch_panel(branches: &[(&str, &Branch)], x: &str, y: &str) -> Result<Pa
             dashed: false,
             color,
         });
+        // Where stability changes between points k-1 and k, a special point located in
+        // between (index k-1) is the junction; otherwise the runs share point k-1.
+        let junction = |before: usize| -> Option<(f64, f64)> {
+            branch
+                .special_points
+                .iter()
+                .filter(|sp| sp.index == before)
+                .find_map(|sp| {
+                    let q = (
+                        special_quantity(branch, sp, x)?,
+                        special_quantity(branch, sp, y)?,
+                    );
+                    (q.0.is_finite() && q.1.is_finite()).then_some(q)
+                })
+        };
         let mut current: Option<Series> = None;
-        for point in &branch.points {
+        for (k, point) in branch.points.iter().enumerate() {
             let xy = (value(point, x), value(point, y));
             let dashed = !point.stable;
             match current.as_mut() {
                 Some(s) if s.dashed == dashed => s.points.push(xy),
                 _ => {
                     let mut points = Vec::new();
-                    if let Some(prev) = current.take() {
-                        // Share the boundary point so that the runs join.
-                        if let Some(&last) = prev.points.last() {
-                            points.push(last);
+                    if let Some(mut prev) = current.take() {
+                        let before = branch.points[k - 1].index;
+                        let join = junction(before).or_else(|| prev.points.last().copied());
+                        if let Some(join) = join {
+                            if prev.points.last() != Some(&join) {
+                                prev.points.push(join);
+                            }
+                            points.push(join);
                         }
                         panel.series.push(prev);
                     }

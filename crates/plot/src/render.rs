@@ -38,8 +38,8 @@ const DESC_SIZE: f64 = 23.0;
 const TICK_SIZE: f64 = 19.0;
 const LEGEND_SIZE: f64 = 19.0;
 const MARKER_SIZE: f64 = 18.0;
-/// Number of tick labels asked for on each axis.
-const TICKS: usize = 8;
+/// Most tick labels asked for on each axis (plotters picks a 1-2-5 step giving at most this).
+const TICKS: usize = 10;
 
 fn ensure_font() {
     static ONCE: Once = Once::new();
@@ -321,7 +321,8 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         .y_label_formatter(&y_fmt)
         .label_style((FAMILY, TICK_SIZE).into_font())
         .axis_desc_style((FAMILY, DESC_SIZE).into_font())
-        .light_line_style(RGBColor(235, 235, 235))
+        .max_light_lines(1)
+        .light_line_style(RGBColor(238, 238, 238))
         .bold_line_style(RGBColor(215, 215, 215))
         .draw()?;
 

@@ -260,3 +260,23 @@ fn branch_figure_renders_in_both_formats() {
         (800, 560)
     );
 }
+
+#[test]
+fn runs_join_at_the_special_point_between_them() {
+    let mut b = branch();
+    // Stability changes between points 9 and 10; the LP is located between them.
+    b.special_points[0].index = 9;
+    let panel = branch_panel(&[("one", &b)], "sigma", "a").unwrap();
+    let data: Vec<&Series> = panel
+        .series
+        .iter()
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    let lp = (1.0, 0.9);
+    assert_eq!(*data[0].points.last().unwrap(), lp);
+    assert_eq!(data[1].points[0], lp);
+    assert_eq!(data[0].points.len(), 11);
+    // The second change (19 -> 20) has no special point: shared computed point.
+    assert_eq!(data[2].points[0], *data[1].points.last().unwrap());
+    assert_eq!(data[1].points.len(), 11);
+}
