@@ -10,6 +10,8 @@
 //! See `MODEL.md` in this crate for the equations, the deviations from the printed thesis and
 //! the measured results.
 
+#![warn(missing_docs)]
+
 pub mod covariance;
 pub mod lyapunov;
 pub mod model;

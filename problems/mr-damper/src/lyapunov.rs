@@ -6,7 +6,8 @@
 //! matrices (a known upstream bug): it is always called with a bounded iteration count, and on
 //! failure retried after a deterministic pseudo-random orthogonal similarity (up to
 //! [`SCHUR_RETRIES`] times). Every factorisation is checked (`|U T U^T - F|` small, `T`
-//! quasi-triangular) before use.
+//! quasi-triangular) before use. (faer 0.24 keeps its real Schur routine crate-private, so it
+//! is not used here.)
 
 use nalgebra::DMatrix;
 

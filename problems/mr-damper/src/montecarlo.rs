@@ -213,8 +213,12 @@ fn check_options(o: &McOptions) -> Result<(), McError> {
         return bad("duration", o.duration, "must be finite and positive");
     }
     let steps = (o.burn_in + o.duration) / o.dt;
-    if steps > 1e8 {
-        return bad("dt", o.dt, "more than 1e8 steps per path");
+    if steps > 2e7 {
+        return bad(
+            "dt",
+            o.dt,
+            "more than 2e7 steps per path (the road path is kept in memory)",
+        );
     }
     Ok(())
 }
