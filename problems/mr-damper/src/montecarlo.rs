@@ -460,6 +460,51 @@ mod tests {
         }
     }
 
+    /// Half car with the exact delay: pitch acceleration differs by 44 % between the delay
+    /// treatments at 20 m/s, so this also checks the exact-delay covariance (eq 3.20 with
+    /// exp(F tau)) against a simulation with the delayed rear road.
+    #[test]
+    fn half_monte_carlo_agrees_with_exact_delay_covariance() {
+        let p = Parameters::thesis();
+        let opts = McOptions {
+            paths: 6,
+            seed: 5,
+            dt: 4e-5,
+            burn_in: 2.0,
+            duration: 5.0,
+            check_dt: false,
+        };
+        let c = compare(&p, ModelKind::Half, 1.0, 20.0, Delay::Exact, &opts).unwrap();
+        for r in &c.rows {
+            let tol = 4.0 * r.std_error + LINEARISATION_ERROR * r.monte_carlo;
+            assert!(
+                (r.covariance - r.monte_carlo).abs() <= tol,
+                "{}: covariance {} vs MC {} +- {}",
+                r.name,
+                r.covariance,
+                r.monte_carlo,
+                r.std_error
+            );
+        }
+        let pitch = c
+            .rows
+            .iter()
+            .find(|r| r.name == "pitch_acceleration")
+            .unwrap();
+        let neglected = solve_point(
+            &p,
+            ModelKind::Half,
+            1.0,
+            20.0,
+            Delay::Neglected,
+            &SolveOptions::default(),
+        )
+        .unwrap()
+        .get("pitch_acceleration")
+        .unwrap();
+        assert!((neglected - pitch.monte_carlo).abs() > 8.0 * pitch.std_error);
+    }
+
     #[test]
     fn same_seed_same_result_different_seed_different() {
         let p = Parameters::thesis();

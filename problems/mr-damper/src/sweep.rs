@@ -456,6 +456,31 @@ mod tests {
         }
     }
 
+    /// The full thesis grids (4 currents x 36 speeds) converge for both models and both delay
+    /// treatments, with small linearisation and Lyapunov residuals.
+    #[test]
+    fn full_thesis_grids_converge() {
+        let p = Parameters::thesis();
+        for (model, delay) in [
+            (ModelKind::Quarter, Delay::Exact),
+            (ModelKind::Half, Delay::Exact),
+            (ModelKind::Half, Delay::Neglected),
+        ] {
+            let spec = SweepSpec {
+                delay,
+                ..SweepSpec::thesis(model, &p)
+            };
+            let r = sweep(&p, &spec).unwrap();
+            assert_eq!(r.points.len(), 4 * 36);
+            for pt in &r.points {
+                assert!(pt.residual <= 1e-10, "{pt:?}");
+                assert!(pt.lyapunov_residual < 1e-13, "{pt:?}");
+                assert!(pt.iterations <= 20, "{pt:?}");
+                assert!(pt.spectral_abscissa < 0.0);
+            }
+        }
+    }
+
     #[test]
     fn bad_inputs_are_errors() {
         let p = Parameters::thesis();
