@@ -460,7 +460,7 @@ mod tests {
         }
     }
 
-    /// Half car with the exact delay: pitch acceleration differs by 44 % between the delay
+    /// Half car with the exact delay: pitch acceleration differs by 58 % between the delay
     /// treatments at 20 m/s, so this also checks the exact-delay covariance (eq 3.20 with
     /// exp(F tau)) against a simulation with the delayed rear road.
     #[test]
