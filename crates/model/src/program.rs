@@ -248,7 +248,11 @@ impl Program {
 
     #[inline(always)]
     fn exec<S: Scalar>(&self, r: &mut [S], x: &[S], p: &[S], out: &mut [S]) {
-        for (dst, src) in r.iter_mut().zip(x.iter().chain(p)).take(self.inputs) {
+        let nx = x.len().min(self.inputs);
+        for (dst, src) in r[..nx].iter_mut().zip(x) {
+            *dst = *src;
+        }
+        for (dst, src) in r[nx..self.inputs].iter_mut().zip(p) {
             *dst = *src;
         }
         let base = self.inputs + self.constants.len();
