@@ -44,6 +44,8 @@
 //! equations), producing a flat register program ([`Program`]) that evaluates without
 //! allocating.
 
+#![warn(missing_docs)]
+
 mod expr;
 mod file;
 mod lexer;

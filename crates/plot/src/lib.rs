@@ -12,6 +12,8 @@
 //! `assets/DejaVuSans-LICENSE.txt`), so figures render the same on a machine without any
 //! system fonts.
 
+#![warn(missing_docs)]
+
 mod branch;
 mod render;
 
