@@ -6,7 +6,7 @@
 //! systems keeps every matrix on the stack (no heap allocation inside the Newton loop),
 //! `Dyn` serves any size.
 
-use nalgebra::{Complex, Const, DMatrix, DVector, DefaultAllocator, Dim, OMatrix, OVector, LU};
+use nalgebra::{Complex, Const, DMatrix, DVector, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
 
 use crate::eval::Evaluator;
 use crate::linalg::{eigenvalues, AugDim, Storage};
@@ -48,9 +48,9 @@ pub fn solve_equilibrium<P: DynProblem + ?Sized>(
         if !residual.is_finite() {
             return Err((it, residual));
         }
-        let lu = LU::new(DMatrix::from_column_slice(n, n, &jac));
         let mut dx = DVector::from_iterator(n, f.iter().map(|v| -v));
-        if !lu.solve_mut(&mut dx) || dx.iter().any(|v| !v.is_finite()) {
+        let solved = Dyn::solve_in_place(DMatrix::from_column_slice(n, n, &jac), &mut dx);
+        if solved.is_none() || dx.iter().any(|v| !v.is_finite()) {
             return Err((it, residual));
         }
         for (yi, d) in y.iter_mut().zip(dx.iter()) {
@@ -180,10 +180,7 @@ where
             }
             self.r[n] = constraint;
             self.r.neg_mut();
-            let lu = LU::new(self.a.clone());
-            if !lu.solve_mut(&mut self.r) {
-                return None;
-            }
+            D::solve_in_place(self.a.clone(), &mut self.r)?;
             let step = self.r.amax();
             if !step.is_finite() {
                 return None;
@@ -225,15 +222,15 @@ where
         for j in 0..m {
             self.a[(n, j)] = reference[j];
         }
-        let lu = LU::new(self.a.clone());
         let mut tangent = self.zeros();
         tangent[n] = 1.0;
-        if !lu.solve_mut(&mut tangent) || tangent.iter().any(|v| !v.is_finite()) {
+        let det = D::solve_in_place(self.a.clone(), &mut tangent)?;
+        if tangent.iter().any(|v| !v.is_finite()) {
             return None;
         }
         let norm = tangent.norm();
         tangent /= norm;
-        let bp_test = lu.determinant() * norm;
+        let bp_test = det * norm;
         let eigenvalues = if with_eigenvalues {
             eigenvalues(&self.fx, n).unwrap_or_default()
         } else {
@@ -256,7 +253,6 @@ where
 mod tests {
     use super::*;
     use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
-    use nalgebra::Dyn;
 
     /// Circle x^2 + lambda^2 = 1 as a one-dimensional "equilibrium" problem.
     struct Circle(ProblemInfo);

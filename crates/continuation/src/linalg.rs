@@ -7,13 +7,78 @@
 //! `Schur::try_new` with an iteration cap, retries after an orthogonal similarity, and
 //! falls back to faer's eigenvalue solver.
 
-use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, DimMin, Schur};
+use nalgebra::{
+    Complex, Const, DMatrix, DVector, DefaultAllocator, Dim, DimMin, Dyn, OMatrix, OVector, Schur,
+};
 
-/// Dimension of the extended (bordered) system: `Const<M>` for small systems, `Dyn`
-/// otherwise. Together with `DefaultAllocator: Allocator<D, D> + Allocator<D>` it is all
-/// an LU factorisation needs.
-pub trait AugDim: Dim + DimMin<Self, Output = Self> {}
-impl<D: Dim + DimMin<D, Output = D>> AugDim for D {}
+/// Dimension of the extended (bordered) system: `Const<M>` for small systems (matrices on
+/// the stack), `Dyn` otherwise; each knows how to solve its dense systems.
+pub trait AugDim: Dim + DimMin<Self, Output = Self> {
+    /// Factors `a` (partial-pivoting LU) and solves `a x = b` in place. Returns `det(a)`,
+    /// or `None` when `a` is singular.
+    fn solve_in_place(a: OMatrix<f64, Self, Self>, b: &mut OVector<f64, Self>) -> Option<f64>
+    where
+        DefaultAllocator: Storage<Self>;
+}
+
+impl<const M: usize> AugDim for Const<M>
+where
+    Const<M>: DimMin<Const<M>, Output = Const<M>>,
+{
+    fn solve_in_place(a: OMatrix<f64, Self, Self>, b: &mut OVector<f64, Self>) -> Option<f64> {
+        nalgebra_solve(a, b)
+    }
+}
+
+impl AugDim for Dyn {
+    fn solve_in_place(a: DMatrix<f64>, b: &mut DVector<f64>) -> Option<f64> {
+        #[cfg(feature = "lapack")]
+        if a.nrows() >= LAPACK_MIN_DIM {
+            return lapack_solve(a, b);
+        }
+        nalgebra_solve(a, b)
+    }
+}
+
+/// Dense systems at least this large go to LAPACK when the `lapack` feature is on; below
+/// it nalgebra's LU is faster (measured with `cargo bench -p continuation --features
+/// lapack --bench lu`, see README).
+#[cfg(feature = "lapack")]
+pub const LAPACK_MIN_DIM: usize = 96;
+
+fn nalgebra_solve<D: Dim + DimMin<D, Output = D>>(
+    a: OMatrix<f64, D, D>,
+    b: &mut OVector<f64, D>,
+) -> Option<f64>
+where
+    DefaultAllocator: Storage<D>,
+{
+    let lu = nalgebra::LU::new(a);
+    lu.solve_mut(b).then(|| lu.determinant())
+}
+
+/// LU solve by LAPACK (`dgetrf`/`dgetrs` through nalgebra-lapack); the determinant from
+/// the diagonal of U and the pivot sign.
+#[cfg(feature = "lapack")]
+pub fn lapack_solve(a: DMatrix<f64>, b: &mut DVector<f64>) -> Option<f64> {
+    let lu = nalgebra_lapack::LU::new(a);
+    let u = lu.u();
+    let mut det: f64 = u.diagonal().iter().product();
+    for (i, &p) in lu.permutation_indices().iter().enumerate() {
+        if p as usize != i + 1 {
+            det = -det;
+        }
+    }
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let mut rhs = DMatrix::from_column_slice(b.len(), 1, b.as_slice());
+    if !lu.solve_mut(&mut rhs) {
+        return None;
+    }
+    b.copy_from_slice(rhs.as_slice());
+    Some(det)
+}
 
 /// Re-export so the generic kernels can name their allocator bound in one place.
 pub use nalgebra::allocator::Allocator;
@@ -224,6 +289,23 @@ mod tests {
             let sum: f64 = ev.iter().map(|z| z.re).sum();
             prop_assert!((sum - m.trace()).abs() < 1e-9);
         }
+    }
+
+    #[cfg(feature = "lapack")]
+    #[test]
+    fn lapack_and_nalgebra_solves_agree_on_a_large_system() {
+        let n = 150;
+        let a = DMatrix::from_fn(n, n, |i, j| {
+            ((i * 7 + j * 13) % 17) as f64 / 17.0 + if i == j { 3.0 } else { 0.0 }
+        });
+        let b = DVector::from_fn(n, |i, _| (i as f64).sin());
+        let mut x_lapack = b.clone();
+        let det_lapack = lapack_solve(a.clone(), &mut x_lapack).unwrap();
+        let mut x_nalgebra = b.clone();
+        let det_nalgebra = nalgebra_solve(a.clone(), &mut x_nalgebra).unwrap();
+        assert!((&x_lapack - &x_nalgebra).amax() < 1e-12);
+        assert!(((det_lapack - det_nalgebra) / det_nalgebra).abs() < 1e-10);
+        assert!((&a * &x_lapack - &b).amax() < 1e-12);
     }
 
     #[test]
