@@ -66,10 +66,15 @@ mod tests {
     #[test]
     fn assignments_parse_and_bad_ones_are_explained() {
         assert_eq!(parse_assignment("k=0.5"), Ok(("k".into(), 0.5)));
-        assert_eq!(parse_assignment(" sigma = -1e-3 "), Ok(("sigma".into(), -1e-3)));
+        assert_eq!(
+            parse_assignment(" sigma = -1e-3 "),
+            Ok(("sigma".into(), -1e-3))
+        );
         assert!(parse_assignment("k").unwrap_err().contains("NAME=VALUE"));
         assert!(parse_assignment("=1").unwrap_err().contains("no name"));
-        assert!(parse_assignment("k=abc").unwrap_err().contains("not a number"));
+        assert!(parse_assignment("k=abc")
+            .unwrap_err()
+            .contains("not a number"));
         assert!(parse_assignment("k=NaN").unwrap_err().contains("finite"));
         assert!(parse_assignment("k=inf").unwrap_err().contains("finite"));
     }

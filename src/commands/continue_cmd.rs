@@ -1,6 +1,7 @@
 //! `bifurcar continue`: trace a branch of equilibria in one parameter and write it as
 //! branch JSON.
 
+use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
@@ -110,13 +111,22 @@ pub fn run(args: &Args) -> Result<()> {
     let params = parameters(info, &args.sets)?;
     let start = start_state(info, &args.starts)?;
     let branch = continue_branch(problem.as_ref(), &params, free, &start, &args.settings())
-        .with_context(|| format!("cannot start the continuation of '{}' in {}", info.name, args.param))?;
+        .with_context(|| {
+            format!(
+                "cannot start the continuation of '{}' in {}",
+                info.name, args.param
+            )
+        })?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| format!("output/{}-{}.json", info.name, args.param));
     if out == "-" {
-        println!("{}", branch.to_json());
+        let mut stdout = std::io::stdout().lock();
+        match writeln!(stdout, "{}", branch.to_json()) {
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => return Err(e.into()),
+            _ => {}
+        }
     } else {
         branch.write(&PathBuf::from(&out))?;
     }

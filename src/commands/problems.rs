@@ -1,5 +1,7 @@
 //! `bifurcar problems`: list the built-in problems.
 
+use std::io::Write;
+
 use anyhow::Result;
 
 /// Options of `bifurcar problems`.
@@ -8,18 +10,26 @@ use anyhow::Result;
 pub struct Args {}
 
 /// Prints each problem's name, description, variables, parameters and defaults.
+/// A closed pipe (`bifurcar problems | head`) ends the listing quietly.
 pub fn run(_args: &Args) -> Result<()> {
+    match write_listing(&mut std::io::stdout().lock()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => Ok(other?),
+    }
+}
+
+fn write_listing(out: &mut impl Write) -> std::io::Result<()> {
     for problem in crate::registry::builtin() {
         let info = problem.info();
-        println!("{}", info.name);
-        println!("  {}", info.description);
-        println!("  variables: {}", info.variables.join(", "));
+        writeln!(out, "{}", info.name)?;
+        writeln!(out, "  {}", info.description)?;
+        writeln!(out, "  variables: {}", info.variables.join(", "))?;
         if !info.derived.is_empty() {
-            println!("  derived:   {}", info.derived.join(", "));
+            writeln!(out, "  derived:   {}", info.derived.join(", "))?;
         }
-        println!("  parameters:");
+        writeln!(out, "  parameters:")?;
         for p in &info.parameters {
-            println!("    {:<10} = {:<12} {}", p.name, p.default, p.description);
+            writeln!(out, "    {:<10} = {:<12} {}", p.name, p.default, p.description)?;
         }
         let start: Vec<String> = info
             .variables
@@ -27,8 +37,8 @@ pub fn run(_args: &Args) -> Result<()> {
             .zip(&info.start)
             .map(|(v, x)| format!("{v}={x}"))
             .collect();
-        println!("  start:     {}", start.join(", "));
-        println!();
+        writeln!(out, "  start:     {}", start.join(", "))?;
+        writeln!(out)?;
     }
     Ok(())
 }
