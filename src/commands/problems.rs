@@ -29,7 +29,11 @@ fn write_listing(out: &mut impl Write) -> std::io::Result<()> {
         }
         writeln!(out, "  parameters:")?;
         for p in &info.parameters {
-            writeln!(out, "    {:<10} = {:<12} {}", p.name, p.default, p.description)?;
+            writeln!(
+                out,
+                "    {:<10} = {:<12} {}",
+                p.name, p.default, p.description
+            )?;
         }
         let start: Vec<String> = info
             .variables
