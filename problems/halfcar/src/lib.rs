@@ -52,6 +52,8 @@
 //! [`initial_state`], [`EquationsOfMotion`] and the integrator in [`ode`]. The derivation
 //! and the differences from the printed equations are in `DERIVATION.md` beside this crate.
 
+#![warn(missing_docs)]
+
 pub mod ode;
 mod simulate;
 
