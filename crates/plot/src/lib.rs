@@ -35,7 +35,8 @@ pub struct Panel {
     pub markers: Vec<Marker>,
 }
 
-/// A polyline. A point with a non-finite coordinate (NaN) breaks the line.
+/// A polyline. A point with a non-finite coordinate (NaN), or one beyond +-1e100, breaks
+/// the line.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Series {
     /// Legend entry; empty for none. A series with a label and no points is a legend-only

@@ -120,10 +120,20 @@ fn color(index: usize) -> RGBColor {
     RGBColor(r, g, b)
 }
 
-/// Axis range covering `values` with 5 % padding; a sensible range when empty or flat.
+/// Largest magnitude drawn: coordinates beyond it are treated like NaN (they break the
+/// line), since tick placement cannot work near the limits of `f64`.
+pub(crate) const MAX_COORD: f64 = 1e100;
+
+/// Whether a coordinate can be drawn.
+fn drawable(v: f64) -> bool {
+    v.is_finite() && v.abs() <= MAX_COORD
+}
+
+/// Axis range covering `values` with 5 % padding; a sensible range when empty or flat (a
+/// span below 1e-9 of the magnitude, or below 1e-100, is widened).
 fn axis_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite()) {
+    for v in values.filter(|v| drawable(*v)) {
         lo = lo.min(v);
         hi = hi.max(v);
     }
@@ -131,17 +141,17 @@ fn axis_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
         return (0.0, 1.0);
     }
     let span = hi - lo;
-    if span <= 1e-12 * lo.abs().max(hi.abs()) || span == 0.0 {
-        let pad = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+    let magnitude = lo.abs().max(hi.abs());
+    if span <= 1e-9 * magnitude || span < 1e-100 {
+        let pad = if magnitude < 1e-100 {
+            1.0
+        } else {
+            0.1 * magnitude
+        };
         return (lo - pad, hi + pad);
     }
     let pad = 0.05 * span;
-    let (a, b) = (lo - pad, hi + pad);
-    if a.is_finite() && b.is_finite() {
-        (a, b)
-    } else {
-        (lo, hi)
-    }
+    (lo - pad, hi + pad)
 }
 
 /// A "nice" step (1, 2 or 5 times a power of ten) giving about `n` ticks over `span`.
@@ -248,7 +258,7 @@ fn runs(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
     let mut out = Vec::new();
     let mut current = Vec::new();
     for &(x, y) in points {
-        if x.is_finite() && y.is_finite() {
+        if drawable(x) && drawable(y) {
             current.push((x, y));
         } else if !current.is_empty() {
             out.push(std::mem::take(&mut current));
@@ -269,7 +279,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             .iter()
             .flat_map(|s| s.points.iter().copied())
             .chain(panel.markers.iter().map(|m| (m.x, m.y)))
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .filter(|(x, y)| drawable(*x) && drawable(*y))
     };
     let xr = axis_range(all_points().map(|p| p.0));
     let yr = axis_range(all_points().map(|p| p.1));
@@ -382,7 +392,7 @@ fn draw_marker<DB: DrawingBackend>(
     xr: (f64, f64),
     yr: (f64, f64),
 ) -> DrawResult<DB> {
-    if !(marker.x.is_finite() && marker.y.is_finite()) {
+    if !(drawable(marker.x) && drawable(marker.y)) {
         return Ok(());
     }
     // Put the label on the side with room, so that it is never clipped at the frame.

@@ -280,3 +280,33 @@ fn runs_join_at_the_special_point_between_them() {
     assert_eq!(data[2].points[0], *data[1].points.last().unwrap());
     assert_eq!(data[1].points.len(), 11);
 }
+
+#[test]
+fn extreme_values_do_not_panic() {
+    let dir = out_dir("extreme");
+    for points in [
+        vec![(-1e308, 1e308), (1e308, -1e308)],
+        vec![(1e-300, 1e-300), (2e-300, 3e-300)],
+        vec![(f64::MAX, f64::MIN), (0.0, 0.0)],
+        vec![(1e15, 1.0), (1e15 + 1.0, 1.0)],
+        vec![(-1e100, 1e-100), (1e100, -1e-100)],
+        vec![(1e-99, 5e-100), (3e-99, 7e-100)],
+    ] {
+        let panel = Panel {
+            series: vec![Series {
+                label: "s".into(),
+                points,
+                ..Series::default()
+            }],
+            markers: vec![Marker {
+                x: f64::NAN,
+                y: 0.0,
+                label: "nan".into(),
+            }],
+            ..Panel::default()
+        };
+        // Either a figure or an error, never a panic.
+        let _ = render(std::slice::from_ref(&panel), 1, &dir.join("e.svg"));
+        let _ = render(&[panel], 1, &dir.join("e.png"));
+    }
+}
