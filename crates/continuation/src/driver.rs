@@ -355,6 +355,7 @@ where
                 f0,
                 f1,
                 settings,
+                false,
                 |yy, _| Some(yy[n] - bound),
             ) {
                 y_new = yb;
@@ -442,7 +443,8 @@ fn segment_distance(a: &[f64], b: &[f64], p: &[f64]) -> f64 {
 }
 
 /// Brent's method on a test function along the step from `y` (tangent `t`, length `ds`).
-/// Returns the arclength, the corrected point and its analysis.
+/// Eigenvalues are computed at the trials only if `needs_eigenvalues` (the Hopf test).
+/// Returns the arclength, the corrected point and its analysis (with eigenvalues).
 #[allow(clippy::too_many_arguments)]
 fn locate<P: DynProblem + ?Sized, D: AugDim>(
     eval: &mut Evaluator<P>,
@@ -453,6 +455,7 @@ fn locate<P: DynProblem + ?Sized, D: AugDim>(
     f0: f64,
     f1: f64,
     settings: &Settings,
+    needs_eigenvalues: bool,
     test: impl Fn(&ExtVector<D>, &Analysis<D>) -> Option<f64>,
 ) -> Option<(f64, ExtVector<D>, Analysis<D>)>
 where
@@ -462,16 +465,24 @@ where
     let mut ys = kernel.zeros();
     // A trial that lands exactly on a singular point (a branch point makes the bordered
     // matrix singular there) is nudged by the location tolerance.
-    let mut trial = |s: f64| {
+    let mut trial = |s: f64, with_eigenvalues: bool| {
         [s, s + tol, s - tol].into_iter().find_map(|s| {
             kernel.correct(eval, &mut ys, y, t, s, settings)?;
-            let an = kernel.analyze(eval, &ys, t, true)?;
+            let an = kernel.analyze(eval, &ys, t, with_eigenvalues)?;
             let value = test(&ys, &an)?;
             Some((s, ys.clone(), an, value))
         })
     };
-    let s = brent(|s| trial(s).map(|r| r.3), 0.0, ds, f0, f1, tol, 200)?;
-    trial(s).map(|(s, ys, an, _)| (s, ys, an))
+    let s = brent(
+        |s| trial(s, needs_eigenvalues).map(|r| r.3),
+        0.0,
+        ds,
+        f0,
+        f1,
+        tol,
+        200,
+    )?;
+    trial(s, true).map(|(s, ys, an, _)| (s, ys, an))
 }
 
 /// Detects sign changes of the enabled test functions over one step and locates them.
@@ -512,7 +523,18 @@ where
             Event::BranchPoint => Some(a.bp_test),
             Event::Hopf => a.hopf_test(),
         };
-        let located = locate(eval, kernel, y, &an.tangent, ds, f0, f1, settings, test);
+        let located = locate(
+            eval,
+            kernel,
+            y,
+            &an.tangent,
+            ds,
+            f0,
+            f1,
+            settings,
+            event == Event::Hopf,
+            test,
+        );
         // If location fails, report the end of the step nearer to the root.
         let (s, ys, an_s) = located.unwrap_or_else(|| {
             if f0.abs() <= f1.abs() {
