@@ -32,6 +32,8 @@ enum Command {
     Plot(commands::plot::Args),
     /// Write a branch file as CSV: one row per point, one column per quantity.
     Export(commands::export::Args),
+    /// Regenerate the thesis figures (Chapter 4) with their branch files and a report
+    Reproduce(commands::reproduce::Args),
 }
 
 fn main() {
@@ -45,6 +47,7 @@ fn main() {
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
         Command::Export(args) => commands::export::run(&args),
+        Command::Reproduce(args) => commands::reproduce::run(&args),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

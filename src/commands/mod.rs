@@ -5,5 +5,6 @@ pub mod export;
 pub mod plot;
 pub mod problems;
 pub mod random_road;
+pub mod reproduce;
 pub mod simulate;
 pub mod sweep;

@@ -1,0 +1,134 @@
+//! End-to-end test of `bifurcar reproduce`: the real binary, a temporary output folder and
+//! the reduced seed grid.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bifurcar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
+        .args(args)
+        .output()
+        .expect("the bifurcar binary runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "bifurcar-reproduce-cli-{}-{name}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Rounds to `decimals` decimal places.
+fn round(v: f64, decimals: i32) -> f64 {
+    let scale = 10f64.powi(decimals);
+    (v * scale).round() / scale
+}
+
+#[test]
+fn reproduce_writes_figures_branches_and_report_with_the_isola() {
+    let dir = temp_dir("run");
+    let out = bifurcar(&[
+        "reproduce",
+        "--out-dir",
+        dir.to_str().unwrap(),
+        "--seeds",
+        "reduced",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "reproduce failed: {stderr}");
+
+    for fig in ["fig4_3", "fig4_4", "fig4_5"] {
+        for ext in ["svg", "png"] {
+            let path = dir.join(format!("{fig}.{ext}"));
+            let size = std::fs::metadata(&path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+                .len();
+            assert!(size > 1000, "{} is only {size} bytes", path.display());
+        }
+    }
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let figures = summary["figures"].as_array().unwrap();
+    assert_eq!(figures.len(), 3);
+    // Every curve's branch file exists and is a branch file.
+    for fig in figures {
+        for run in fig["runs"].as_array().unwrap() {
+            let curves = run["curves"].as_array().unwrap();
+            assert!(!curves.is_empty(), "no curve in {run}");
+            for c in curves {
+                let file = dir.join(c["file"].as_str().unwrap());
+                let text = std::fs::read_to_string(&file)
+                    .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+                assert!(text.contains("bifurcar.branch/1"));
+            }
+        }
+    }
+
+    // Fig. 4.3: the isola with a1 ~ 0.53 and a2 ~ 0.006 is found, closed, and its two limit
+    // points round to the printed -58.74 and -58.39.
+    let fig43 = &figures[0];
+    assert_eq!(fig43["figure"], "fig4_3");
+    let curves = fig43["runs"][0]["curves"].as_array().unwrap();
+    let isola = curves
+        .iter()
+        .find(|c| {
+            let sps = c["special_points"].as_array().unwrap();
+            sps.iter().any(|sp| {
+                sp["kind"] == "LP"
+                    && (sp["a1"].as_f64().unwrap() - 0.53).abs() < 0.01
+                    && sp["a2"].as_f64().unwrap() < 0.01
+            })
+        })
+        .expect("the 1:1 isola (a1 ~ 0.53, a2 ~ 0.006) was not found");
+    assert_eq!(isola["closed"], true, "the isola is not reported closed");
+    let mut lps: Vec<f64> = isola["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|sp| sp["kind"] == "LP")
+        .map(|sp| sp["parameter"].as_f64().unwrap())
+        .collect();
+    lps.sort_by(f64::total_cmp);
+    assert_eq!(lps.len(), 2, "limit points on the isola: {lps:?}");
+    assert_eq!(round(lps[0], 2), -58.74, "{lps:?}");
+    assert_eq!(round(lps[1], 2), -58.39, "{lps:?}");
+    // The small-amplitude branch is open.
+    assert!(curves.iter().any(|c| c["closed"] == false));
+
+    let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    for needle in [
+        "## Fig. 4.3",
+        "## Fig. 4.4",
+        "## Fig. 4.5",
+        "| curve | label | sigma |",
+        "| curve | label | sigma1 |",
+        "isola",
+        "printed",
+        "-58.74",
+        "-58.39",
+        "Local maxima of a1",
+    ] {
+        assert!(report.contains(needle), "REPORT.md lacks '{needle}'");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_out_dir_that_is_a_file_is_a_clear_error() {
+    let dir = temp_dir("file");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("not-a-folder");
+    std::fs::write(&file, "x").unwrap();
+    let out = bifurcar(&["reproduce", "--out-dir", file.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("--out-dir") && stderr.contains("not a folder"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
