@@ -160,7 +160,7 @@ pub fn summary(branch: &Branch, out: &str) -> String {
             x.join(" ")
         );
         for (name, value) in &sp.normal_form.0 {
-            line.push_str(&format!(" {name}={value:.6e}"));
+            line.push_str(&format!(" [normal form {name} = {value:.6e}]"));
         }
         if let Some(omega) = sp.frequency {
             line.push_str(&format!(" omega={omega:.6}"));
