@@ -69,7 +69,7 @@ impl SeedGrid {
                 a1_count: 20,
                 a1_max: 1.0,
                 phases1: 8,
-                a2_values: vec![0.3],
+                a2_values: vec![0.2, 0.5],
                 phases2: 4,
             },
             SeedDensity::Reduced => SeedGrid {
@@ -336,6 +336,7 @@ struct SearchStats {
     parameter_values: usize,
     guesses: usize,
     converged: usize,
+    converged_free: usize,
     outside_cap: usize,
     distinct: usize,
     on_traced: usize,
@@ -396,24 +397,105 @@ fn polyline_distance(branch: &Branch, y: &[f64]) -> f64 {
     }
 }
 
-/// The distinct Newton solutions at each parameter value (in parameter order).
+/// Solves the `n x n` system `a z = b` (column-major `a`) by Gaussian elimination with
+/// partial pivoting; `None` when it is singular.
+fn solve_small(mut a: Vec<f64>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    for c in 0..n {
+        let pivot = (c..n).max_by(|&i, &j| a[c * n + i].abs().total_cmp(&a[c * n + j].abs()))?;
+        if a[c * n + pivot].abs() < 1e-300 || !a[c * n + pivot].is_finite() {
+            return None;
+        }
+        if pivot != c {
+            for col in 0..n {
+                a.swap(col * n + c, col * n + pivot);
+            }
+            b.swap(c, pivot);
+        }
+        for r in c + 1..n {
+            let factor = a[c * n + r] / a[c * n + c];
+            for col in c..n {
+                a[col * n + r] -= factor * a[col * n + c];
+            }
+            b[r] -= factor * b[c];
+        }
+    }
+    let mut z = vec![0.0; n];
+    for r in (0..n).rev() {
+        let mut v = b[r];
+        for col in r + 1..n {
+            v -= a[col * n + r] * z[col];
+        }
+        z[r] = v / a[r * n + r];
+    }
+    z.iter().all(|v| v.is_finite()).then_some(z)
+}
+
+/// Newton on `f(x, lambda) = 0` with `lambda` free: minimal-norm steps
+/// `dy = -J^T (J J^T)^-1 f` in `y = (x, lambda)`. From a guess near a curve it lands on the
+/// curve wherever it passes, also between the seed values of the parameter (so that a
+/// narrow isola is not missed only because no seed value falls inside it).
+fn free_parameter_newton<P: DynProblem + ?Sized>(
+    eval: &mut Evaluator<P>,
+    guess: &[f64],
+    lambda: f64,
+) -> Option<Vec<f64>> {
+    let n = eval.dim();
+    let m = n + 1;
+    let mut y: Vec<f64> = guess.iter().copied().chain([lambda]).collect();
+    let mut f = vec![0.0; n];
+    let mut jac = vec![0.0; n * m];
+    for _ in 0..NEWTON_ITERATIONS {
+        eval.jacobian(&y, &mut f, &mut jac, n, m);
+        if f.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        // J J^T (n x n, column-major) and the step.
+        let mut jjt = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                jjt[j * n + i] = (0..m).map(|c| jac[c * n + i] * jac[c * n + j]).sum();
+            }
+        }
+        let w = solve_small(jjt, f.iter().map(|v| -v).collect())?;
+        let mut step = 0.0f64;
+        for (c, yc) in y.iter_mut().enumerate() {
+            let d: f64 = (0..n).map(|i| jac[c * n + i] * w[i]).sum();
+            *yc += d;
+            step = step.max(d.abs());
+        }
+        if !step.is_finite() {
+            return None;
+        }
+        if step <= 1e-12 * (1.0 + y.iter().fold(0.0f64, |a, v| a.max(v.abs()))) {
+            return Some(y);
+        }
+    }
+    None
+}
+
+/// The distinct solutions `(x, parameter)` found from the guesses at each seed value of
+/// the parameter (in parameter order): Newton at the fixed seed value, and Newton with
+/// the parameter free (polished at fixed parameter) when it lands inside `[min, max]`.
+#[allow(clippy::too_many_arguments)]
 fn seed_solutions(
     problem: &HalfCar,
     params: &[f64],
     free: usize,
     lambdas: &[f64],
+    bounds: (f64, f64),
     guesses: &[[f64; 4]],
     cap: f64,
     stats: &mut SearchStats,
-) -> Vec<(f64, Vec<Vec<f64>>)> {
+) -> Vec<Vec<Vec<f64>>> {
     let settings = Settings::default();
     let threads = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1)
         .clamp(1, 8);
     let chunk = lambdas.len().div_ceil(threads).max(1);
-    // (lambda, solutions, converged, outside cap)
-    type Found = (f64, Vec<Vec<f64>>, usize, usize);
+    // (solutions, converged at fixed parameter, converged with free parameter, outside cap)
+    type Found = (Vec<Vec<f64>>, usize, usize, usize);
     let results: Vec<Found> = std::thread::scope(|scope| {
         let handles: Vec<_> = lambdas
             .chunks(chunk)
@@ -424,31 +506,50 @@ fn seed_solutions(
                     part.iter()
                         .map(|&lambda| {
                             let mut found: Vec<Vec<f64>> = Vec::new();
-                            let (mut converged, mut outside) = (0, 0);
+                            let (mut fixed, mut loose, mut outside) = (0, 0, 0);
+                            let mut keep = |y: Vec<f64>, found: &mut Vec<Vec<f64>>| {
+                                if y.iter().take(4).any(|v| !v.is_finite() || v.abs() > cap) {
+                                    outside += 1;
+                                    return;
+                                }
+                                let scale = 1.0 + y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                                let duplicate = found.iter().any(|s| {
+                                    s.iter().zip(&y).all(|(a, b)| (a - b).abs() <= 1e-7 * scale)
+                                });
+                                if !duplicate {
+                                    found.push(y);
+                                }
+                            };
                             for g in guesses {
-                                let Ok(x) = solve_equilibrium(
+                                if let Ok(x) = solve_equilibrium(
                                     &mut eval,
                                     g,
                                     lambda,
                                     settings,
                                     NEWTON_ITERATIONS,
-                                ) else {
+                                ) {
+                                    fixed += 1;
+                                    keep(x.into_iter().chain([lambda]).collect(), &mut found);
+                                }
+                                let Some(y) = free_parameter_newton(&mut eval, g, lambda) else {
                                     continue;
                                 };
-                                converged += 1;
-                                if x.iter().any(|v| !v.is_finite() || v.abs() > cap) {
-                                    outside += 1;
+                                let l = y[4];
+                                if !(l > bounds.0 && l < bounds.1) {
                                     continue;
                                 }
-                                let scale = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                                let duplicate = found.iter().any(|s| {
-                                    s.iter().zip(&x).all(|(a, b)| (a - b).abs() <= 1e-7 * scale)
-                                });
-                                if !duplicate {
-                                    found.push(x);
+                                if let Ok(x) = solve_equilibrium(
+                                    &mut eval,
+                                    &y[..4],
+                                    l,
+                                    settings,
+                                    NEWTON_ITERATIONS,
+                                ) {
+                                    loose += 1;
+                                    keep(x.into_iter().chain([l]).collect(), &mut found);
                                 }
                             }
-                            (lambda, found, converged, outside)
+                            (found, fixed, loose, outside)
                         })
                         .collect::<Vec<Found>>()
                 })
@@ -463,11 +564,12 @@ fn seed_solutions(
     stats.guesses = lambdas.len() * guesses.len();
     results
         .into_iter()
-        .map(|(lambda, found, converged, outside)| {
-            stats.converged += converged;
+        .map(|(found, fixed, loose, outside)| {
+            stats.converged += fixed;
+            stats.converged_free += loose;
             stats.outside_cap += outside;
             stats.distinct += found.len();
-            (lambda, found)
+            found
         })
         .collect()
 }
@@ -492,7 +594,16 @@ fn run_search(spec: &RunSpec, density: SeedDensity) -> Result<RunResult> {
     let guesses = grid.guesses();
     let cap = STATE_CAP_FACTOR * grid.a1_max;
     let mut stats = SearchStats::default();
-    let seeds = seed_solutions(&problem, &params, free, &lambdas, &guesses, cap, &mut stats);
+    let seeds = seed_solutions(
+        &problem,
+        &params,
+        free,
+        &lambdas,
+        (spec.min, spec.max),
+        &guesses,
+        cap,
+        &mut stats,
+    );
     let settings = Settings {
         ds: spec.ds,
         ds_max: spec.ds_max,
@@ -505,9 +616,8 @@ fn run_search(spec: &RunSpec, density: SeedDensity) -> Result<RunResult> {
     // A seed closer than this to a traced polyline lies on that curve.
     let tolerance = 0.5 * spec.ds_max;
     let mut curves: Vec<Curve> = Vec::new();
-    for (lambda, solutions) in seeds {
-        for x in solutions {
-            let y: Vec<f64> = x.iter().copied().chain([lambda]).collect();
+    for solutions in seeds {
+        for y in solutions {
             if curves
                 .iter()
                 .any(|c| polyline_distance(&c.branch, &y) < tolerance)
@@ -515,8 +625,9 @@ fn run_search(spec: &RunSpec, density: SeedDensity) -> Result<RunResult> {
                 stats.on_traced += 1;
                 continue;
             }
+            let (x, lambda) = (&y[..4], y[4]);
             params[free] = lambda;
-            match continue_branch(&problem, &params, free, &x, &settings) {
+            match continue_branch(&problem, &params, free, x, &settings) {
                 Ok(branch) => {
                     let closed = is_closed(&branch);
                     let file = format!("{}-curve{}.json", spec.id, curves.len() + 1);
@@ -589,12 +700,7 @@ fn local_maxima(curve: &Curve, name: &str) -> Vec<(f64, f64, f64, f64)> {
         let prev = v[(k + len - 1) % len];
         let next = v[(k + 1) % len];
         if v[k] > prev && v[k] >= next {
-            out.push((
-                b.points[k].parameter,
-                v[k],
-                derived(b, k, "a1"),
-                derived(b, k, "a2"),
-            ));
+            out.push(refined_maximum(b, k, name, curve.closed));
         }
     }
     out
@@ -626,9 +732,96 @@ fn curve_name(k: usize, curve: &Curve) -> String {
     )
 }
 
-/// Writes the branch files and the figure of one figure spec.
+/// Colour index of curve `k` in [`plot::PALETTE`] (the one `plot::branch_panel` gives the
+/// `k`-th branch of a panel).
+fn curve_color(k: usize) -> usize {
+    1 + k % (plot::PALETTE.len() - 1)
+}
+
+/// A panel of the curves `which` (indices into `curves`) with `y` against `free`, each
+/// curve in its own colour (the same in every panel of the figure), special points other
+/// than neutral saddles marked (prefixed by the curve number when the run has several).
+fn curves_panel(
+    curves: &[Curve],
+    which: &[usize],
+    free: &str,
+    y: &str,
+    title: String,
+    with_markers: &dyn Fn(usize) -> bool,
+) -> Result<plot::Panel> {
+    let names: Vec<String> = which.iter().map(|&k| curve_name(k, &curves[k])).collect();
+    let named: Vec<(&str, &Branch)> = names
+        .iter()
+        .zip(which)
+        .map(|(n, &k)| (n.as_str(), &curves[k].branch))
+        .collect();
+    let mut panel = plot::branch_panel(&named, free, y)?;
+    panel.title = title;
+    let palette = plot::PALETTE.len() - 1;
+    for series in &mut panel.series {
+        if series.color != 0 && which.len() <= palette {
+            series.color = curve_color(which[series.color - 1]);
+        }
+    }
+    let mut markers = Vec::new();
+    for &k in which {
+        if !with_markers(k) {
+            continue;
+        }
+        for sp in &curves[k].branch.special_points {
+            if sp.kind == SpecialKind::NSE {
+                continue;
+            }
+            let Some(value) = sp.derived.get(y) else {
+                continue;
+            };
+            let label = if curves.len() > 1 {
+                format!("c{} {}", k + 1, sp.label)
+            } else {
+                sp.label.clone()
+            };
+            markers.push(plot::Marker {
+                x: sp.parameter,
+                y: value,
+                label,
+            });
+        }
+    }
+    panel.markers = markers;
+    Ok(panel)
+}
+
+/// The closed curves of a run grouped by the order of magnitude of `y` on them (so that an
+/// enlarged panel shows curves of similar size together).
+fn isola_groups(curves: &[Curve], y: &str) -> Vec<Vec<usize>> {
+    let mut groups: Vec<(i32, Vec<usize>)> = Vec::new();
+    for (k, c) in curves.iter().enumerate() {
+        if !c.closed {
+            continue;
+        }
+        let b = &c.branch;
+        let mean = (0..b.points.len())
+            .map(|i| derived(b, i, y).abs())
+            .sum::<f64>()
+            / b.points.len().max(1) as f64;
+        let order = if mean > 0.0 {
+            mean.log10().floor() as i32
+        } else {
+            i32::MIN
+        };
+        match groups.iter_mut().find(|(o, _)| *o == order) {
+            Some((_, g)) => g.push(k),
+            None => groups.push((order, vec![k])),
+        }
+    }
+    groups.sort_by_key(|(o, _)| std::cmp::Reverse(*o));
+    groups.into_iter().map(|(_, g)| g).collect()
+}
+
+/// Writes the branch files and the figure of one figure spec; returns the figure files.
 fn write_figure(dir: &Path, fig: &FigureSpec, results: &[RunResult]) -> Result<Vec<String>> {
-    let mut panels = Vec::new();
+    // One row per plotted quantity: the full panel, then enlarged panels of the isolas.
+    let mut rows: Vec<Vec<plot::Panel>> = Vec::new();
     for (spec, result) in fig.runs.iter().zip(results) {
         for curve in &result.curves {
             let path = dir.join(&curve.file);
@@ -637,64 +830,65 @@ fn write_figure(dir: &Path, fig: &FigureSpec, results: &[RunResult]) -> Result<V
                 .write(&path)
                 .with_context(|| format!("cannot write {}", path.display()))?;
         }
-        let names: Vec<String> = result
-            .curves
-            .iter()
-            .enumerate()
-            .map(|(k, c)| curve_name(k, c))
-            .collect();
-        let named: Vec<(&str, &Branch)> = names
-            .iter()
-            .zip(&result.curves)
-            .map(|(n, c)| (n.as_str(), &c.branch))
-            .collect();
-        if named.is_empty() {
+        let curves = &result.curves;
+        if curves.is_empty() {
             continue;
         }
         for (y, caption) in spec.panels {
-            let mut panel = plot::branch_panel(&named, spec.free, y)?;
-            panel.title = (*caption).to_owned();
-            // Marker labels name their curve when there are several curves.
-            if named.len() > 1 {
-                let mut markers = Vec::new();
-                for (k, curve) in result.curves.iter().enumerate() {
-                    for sp in &curve.branch.special_points {
-                        let Some(value) = sp.derived.get(y) else {
-                            continue;
-                        };
-                        markers.push(plot::Marker {
-                            x: sp.parameter,
-                            y: value,
-                            label: format!("{}:{}", k + 1, sp.label),
-                        });
-                    }
-                }
-                panel.markers = markers;
+            let groups = if curves.len() > 1 {
+                isola_groups(curves, y)
+            } else {
+                Vec::new()
+            };
+            let enlarged = !groups.is_empty();
+            // The full panel leaves out isolas far larger in `y` than every open curve (they
+            // would flatten the open curves to a line); the enlarged panels show them.
+            let largest = |k: usize| {
+                let b = &curves[k].branch;
+                (0..b.points.len()).fold(0.0f64, |m, i| m.max(derived(b, i, y).abs()))
+            };
+            let open_max = (0..curves.len())
+                .filter(|&k| !curves[k].closed)
+                .map(largest)
+                .fold(f64::NAN, f64::max);
+            let (shown, left_out): (Vec<usize>, Vec<usize>) = (0..curves.len()).partition(|&k| {
+                !curves[k].closed || open_max.is_nan() || largest(k) <= 10.0 * open_max
+            });
+            let title = if left_out.is_empty() {
+                (*caption).to_owned()
+            } else {
+                let list: Vec<String> = left_out.iter().map(|k| (k + 1).to_string()).collect();
+                format!("{caption} (isola(s) {} at right)", list.join(", "))
+            };
+            // With enlarged panels the full panel leaves the isolas' labels out.
+            let mut row = vec![curves_panel(curves, &shown, spec.free, y, title, &|k| {
+                !(enlarged && curves[k].closed)
+            })?];
+            for group in groups {
+                let list: Vec<String> = group.iter().map(|k| (k + 1).to_string()).collect();
+                row.push(curves_panel(
+                    curves,
+                    &group,
+                    spec.free,
+                    y,
+                    format!("{caption}: isola(s) {} enlarged", list.join(", ")),
+                    &|_| true,
+                )?);
             }
-            panels.push(panel);
-        }
-        // Zoomed panels of each isola, so that its limit points are readable.
-        for (k, curve) in result.curves.iter().enumerate() {
-            if !curve.closed || result.curves.len() < 2 {
-                continue;
-            }
-            let name = curve_name(k, curve);
-            for (y, caption) in spec.panels {
-                let mut panel =
-                    plot::branch_panel(&[(name.as_str(), &curve.branch)], spec.free, y)?;
-                panel.title = format!("{caption}, {name} enlarged");
-                panels.push(panel);
-            }
+            rows.push(row);
         }
     }
     let mut files = Vec::new();
-    if panels.is_empty() {
+    if rows.is_empty() {
         return Ok(files);
     }
-    let columns = if panels.len() == 4 {
-        2
-    } else {
+    // Several rows when isolas are enlarged (one row per quantity), else all side by side.
+    let widest = rows.iter().map(Vec::len).max().unwrap_or(1);
+    let panels: Vec<plot::Panel> = rows.into_iter().flatten().collect();
+    let columns = if widest == 1 {
         panels.len().min(3)
+    } else {
+        widest
     };
     for ext in ["svg", "png"] {
         let name = format!("{}.{ext}", fig.id);
@@ -743,7 +937,9 @@ fn report_figure(
             out,
             "Curve search: Newton at {} values of {} (spacing {:.3}) from {} generated guesses \
              each ({} front amplitudes up to {} x {} phases, plus zero; rear amplitudes {:?} x {} \
-             phases, plus zero), {} seeds in all: {} converged ({} beyond |x| = {} dropped), {} \
+             phases, plus zero), {} seeds in all. Newton at the fixed seed value converged from {}; \
+             Newton with {} free (minimal-norm steps, then polished at fixed {}) converged inside \
+             the range from {}; {} solutions beyond |x| = {} dropped; {} \
              distinct solutions, {} of them on a curve already traced, {} continuation starts \
              failed. **{} curve(s) found, {} of them closed (isolas)**, in {:.2} s.\n",
             s.parameter_values,
@@ -757,6 +953,9 @@ fn report_figure(
             grid.phases2,
             s.guesses,
             s.converged,
+            spec.free,
+            spec.free,
+            s.converged_free,
             s.outside_cap,
             STATE_CAP_FACTOR * grid.a1_max,
             s.distinct,
@@ -768,29 +967,35 @@ fn report_figure(
         );
         let _ = writeln!(
             out,
-            "| curve | file | points | closed (isola) | seed at {} | {} range | a1 range | stop reason |",
+            "Limits of the search: a curve that lies entirely between two seed values of {} \
+             (narrower than {:.3}) or whose amplitudes are far from every guess can be missed; \
+             a seed closer than {} (half of ds_max) to a traced curve in (p1, q1, p2, q2, {}) \
+             counts as on it.\n",
+            spec.free,
+            grid.step,
+            0.5 * spec.ds_max,
+            spec.free
+        );
+        let _ = writeln!(
+            out,
+            "| curve | file | points | closed (isola) | seed at {} | {} range | a1 range | a2 range | stop reason |",
             spec.free, spec.free
         );
-        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
         for (k, c) in result.curves.iter().enumerate() {
             let b = &c.branch;
-            let (mut lo, mut hi, mut alo, mut ahi) = (
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-            );
-            for (i, p) in b.points.iter().enumerate() {
-                lo = lo.min(p.parameter);
-                hi = hi.max(p.parameter);
-                let a1 = derived(b, i, "a1");
-                alo = alo.min(a1);
-                ahi = ahi.max(a1);
-            }
+            let range = |f: &dyn Fn(usize) -> f64| {
+                (0..b.points.len()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), i| {
+                    (lo.min(f(i)), hi.max(f(i)))
+                })
+            };
+            let (lo, hi) = range(&|i| b.points[i].parameter);
+            let (a1lo, a1hi) = range(&|i| derived(b, i, "a1"));
+            let (a2lo, a2hi) = range(&|i| derived(b, i, "a2"));
             let stable = b.points.iter().filter(|p| p.stable).count();
             let _ = writeln!(
                 out,
-                "| {} | `{}` | {} ({} stable) | {} | {:.4} | [{:.4}, {:.4}] | [{:.4}, {:.4}] | {} |",
+                "| {} | `{}` | {} ({} stable) | {} | {:.4} | [{:.4}, {:.4}] | [{}, {}] | [{}, {}] | {} |",
                 k + 1,
                 c.file,
                 b.points.len(),
@@ -799,160 +1004,310 @@ fn report_figure(
                 c.seed_parameter,
                 lo,
                 hi,
-                alo,
-                ahi,
+                fmt_sig(a1lo),
+                fmt_sig(a1hi),
+                fmt_sig(a2lo),
+                fmt_sig(a2hi),
                 b.termination.reason
             );
         }
         let _ = writeln!(out);
 
-        // Limit points and Hopf points.
-        let _ = writeln!(
-            out,
-            "Located limit points (LP) and Hopf points (H); the printed values are the thesis's \
-             (reference data), the relative difference is (computed - printed) / |printed|.\n"
-        );
-        let _ = writeln!(
-            out,
-            "| curve | label | {} | a1 | a2 | residual | l1 / a | frequency | printed ({}, a1, a2) | rel. diff. ({}, a1, a2) |",
-            spec.free, spec.free, spec.free
-        );
-        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
-        let lps_printed: Vec<&Printed> = spec
-            .printed
-            .iter()
-            .filter(|p| p.maximum_of.is_none())
+        let mut matched = report_special_points(out, spec, result);
+        matched.extend(report_maxima(out, spec, result));
+        let extra: Vec<String> = (0..result.curves.len())
+            .filter(|k| !matched.contains(k))
+            .map(|k| curve_name(k, &result.curves[k]))
             .collect();
-        let mut any = false;
-        for (k, c) in result.curves.iter().enumerate() {
-            for sp in &c.branch.special_points {
-                if !matches!(sp.kind, SpecialKind::LP | SpecialKind::H) {
-                    continue;
-                }
-                any = true;
-                let a1 = sp.derived.get("a1").unwrap_or(f64::NAN);
-                let a2 = sp.derived.get("a2").unwrap_or(f64::NAN);
-                let coefficient = sp
-                    .normal_form
-                    .0
-                    .iter()
-                    .map(|(n, v)| format!("{n} = {v:.4e}"))
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                let frequency = sp.frequency.map(|w| format!("{w:.6}")).unwrap_or_default();
-                let (printed, diff) = if sp.kind == SpecialKind::LP {
-                    match nearest_printed(&lps_printed, sp.parameter) {
-                        Some(p) => (
-                            format!(
-                                "{}, {}, {}",
-                                p.parameter,
-                                p.a1.map(|v| v.to_string()).unwrap_or("-".into()),
-                                p.a2.map(|v| v.to_string()).unwrap_or("-".into())
-                            ),
-                            format!(
-                                "{}, {}, {}",
-                                rel(sp.parameter, p.parameter),
-                                p.a1.map(|v| rel(a1, v)).unwrap_or("-".into()),
-                                p.a2.map(|v| rel(a2, v)).unwrap_or("-".into())
-                            ),
-                        ),
-                        None => ("not printed".into(), "-".into()),
-                    }
-                } else {
-                    ("not printed".into(), "-".into())
-                };
-                let _ = writeln!(
-                    out,
-                    "| {} | {} | {:.10} | {} | {} | {:.1e} | {} | {} | {} | {} |",
-                    k + 1,
-                    sp.label,
-                    sp.parameter,
-                    fmt_sig(a1),
-                    fmt_sig(a2),
-                    sp.residual,
-                    coefficient,
-                    frequency,
-                    printed,
-                    diff
-                );
-            }
-        }
-        if !any {
-            let _ = writeln!(out, "| - | none located | | | | | | | | |");
-        }
-        let _ = writeln!(out);
-
-        // Maxima.
-        let maxima_printed: Vec<&Printed> = spec
-            .printed
-            .iter()
-            .filter(|p| p.maximum_of.is_some())
-            .collect();
-        for p in maxima_printed {
-            let Some(q) = p.maximum_of else { continue };
-            let printed_value = if q == "a1" { p.a1 } else { p.a2 }.unwrap_or(f64::NAN);
+        if !extra.is_empty() {
             let _ = writeln!(
                 out,
-                "Local maxima of {q} along the curves, next to the thesis's printed {} \
-                 ({} = {}, {q} = {}; reference data). Maxima are computed points of the \
-                 branch (spacing at most ds_max = {} in arclength).\n",
-                p.what, spec.free, p.parameter, printed_value, spec.ds_max
+                "**More curves than the thesis describes:** {} {} none of the printed points \
+                 of this run; the thesis's text does not mention them. They are plotted and \
+                 their branch files are written like the others.\n",
+                extra.join(", "),
+                if extra.len() == 1 { "carries" } else { "carry" }
             );
-            let _ = writeln!(
-                out,
-                "| curve | {} | {q} | a1 | a2 | rel. diff. {} | rel. diff. {q} | nearest to the print |",
-                spec.free, spec.free
-            );
-            let _ = writeln!(out, "|---|---|---|---|---|---|---|---|");
-            let mut all: Vec<(usize, (f64, f64, f64, f64))> = Vec::new();
-            for (k, c) in result.curves.iter().enumerate() {
-                for m in local_maxima(c, q) {
-                    all.push((k, m));
-                }
-            }
-            let nearest = all
-                .iter()
-                .enumerate()
-                .min_by(|a, b| {
-                    let da = ((a.1 .1 .0 - p.parameter) / (spec.max - spec.min)).abs()
-                        + ((a.1 .1 .1 - printed_value) / printed_value).abs();
-                    let db = ((b.1 .1 .0 - p.parameter) / (spec.max - spec.min)).abs()
-                        + ((b.1 .1 .1 - printed_value) / printed_value).abs();
-                    da.total_cmp(&db)
-                })
-                .map(|(i, _)| i);
-            for (i, (k, (lambda, v, a1, a2))) in all.iter().enumerate() {
-                let _ = writeln!(
-                    out,
-                    "| {} | {:.4} | {} | {} | {} | {} | {} | {} |",
-                    k + 1,
-                    lambda,
-                    fmt_sig(*v),
-                    fmt_sig(*a1),
-                    fmt_sig(*a2),
-                    rel(*lambda, p.parameter),
-                    rel(*v, printed_value),
-                    if Some(i) == nearest { "yes" } else { "" }
-                );
-            }
-            if all.is_empty() {
-                let _ = writeln!(out, "| - | no interior maximum | | | | | | |");
-            }
-            let _ = writeln!(out);
         }
     }
 }
 
-/// The printed limit point closest in parameter to `parameter`.
-fn nearest_printed<'a>(printed: &[&'a Printed], parameter: f64) -> Option<&'a Printed> {
-    printed
+/// Relative mismatch of a located point with a printed one, over the printed fields.
+fn mismatch(p: &Printed, parameter: f64, a1: f64, a2: f64) -> f64 {
+    let mut d = ((parameter - p.parameter) / p.parameter.abs().max(1e-12)).abs();
+    if let Some(v) = p.a1 {
+        d += ((a1 - v) / v).abs();
+    }
+    if let Some(v) = p.a2 {
+        d += ((a2 - v) / v).abs();
+    }
+    d
+}
+
+/// The table of located limit points and Hopf points of one run. Each printed limit point
+/// is set beside the located limit point that matches it best (in parameter, a1 and a2).
+/// Returns the curves that carry a printed point.
+fn report_special_points(out: &mut String, spec: &RunSpec, result: &RunResult) -> Vec<usize> {
+    let _ = writeln!(
+        out,
+        "Located limit points (LP) and Hopf points (H). *Printed* values are the thesis's \
+         (reference data), each set beside the located point that matches it best; the \
+         relative difference is (computed - printed) / |printed|. `a` is the fold's \
+         normal-form coefficient, `l1` the first Lyapunov coefficient.\n"
+    );
+    let _ = writeln!(
+        out,
+        "| curve | label | {0} | a1 | a2 | residual | a / l1 | frequency | printed ({0}, a1, a2) | rel. diff. ({0}, a1, a2) |",
+        spec.free
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
+    let mut located: Vec<(usize, &continuation::SpecialPoint)> = Vec::new();
+    for (k, c) in result.curves.iter().enumerate() {
+        for sp in &c.branch.special_points {
+            if matches!(sp.kind, SpecialKind::LP | SpecialKind::H) {
+                located.push((k, sp));
+            }
+        }
+    }
+    let quantity =
+        |sp: &continuation::SpecialPoint, name: &str| sp.derived.get(name).unwrap_or(f64::NAN);
+    // printed index -> located index
+    let mut matched: Vec<Option<&Printed>> = vec![None; located.len()];
+    for p in spec.printed.iter().filter(|p| p.maximum_of.is_none()) {
+        let best =
+            located
+                .iter()
+                .enumerate()
+                .filter(|(_, (_, sp))| sp.kind == SpecialKind::LP)
+                .min_by(|(_, (_, a)), (_, (_, b))| {
+                    mismatch(p, a.parameter, quantity(a, "a1"), quantity(a, "a2")).total_cmp(
+                        &mismatch(p, b.parameter, quantity(b, "a1"), quantity(b, "a2")),
+                    )
+                })
+                .map(|(i, _)| i);
+        if let Some(i) = best {
+            matched[i] = Some(p);
+        }
+    }
+    for ((k, sp), printed) in located.iter().zip(&matched) {
+        let (a1, a2) = (quantity(sp, "a1"), quantity(sp, "a2"));
+        let coefficient = sp
+            .normal_form
+            .0
+            .iter()
+            .map(|(n, v)| format!("{n} = {v:.4e}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let frequency = sp.frequency.map(|w| format!("{w:.6}")).unwrap_or_default();
+        let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_else(|| "-".into());
+        let (printed_text, diff) = match printed {
+            Some(p) => (
+                format!("{}, {}, {}", p.parameter, opt(p.a1), opt(p.a2)),
+                format!(
+                    "{}, {}, {}",
+                    rel(sp.parameter, p.parameter),
+                    p.a1.map(|v| rel(a1, v)).unwrap_or_else(|| "-".into()),
+                    p.a2.map(|v| rel(a2, v)).unwrap_or_else(|| "-".into())
+                ),
+            ),
+            None => ("not printed".into(), "-".into()),
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {} | {:.10} | {} | {} | {:.1e} | {} | {} | {} | {} |",
+            k + 1,
+            sp.label,
+            sp.parameter,
+            fmt_sig(a1),
+            fmt_sig(a2),
+            sp.residual,
+            coefficient,
+            frequency,
+            printed_text,
+            diff
+        );
+    }
+    if located.is_empty() {
+        let _ = writeln!(out, "| - | none located | | | | | | | | |");
+    }
+    let neutral: usize = result
+        .curves
         .iter()
-        .min_by(|a, b| {
-            (a.parameter - parameter)
-                .abs()
-                .total_cmp(&(b.parameter - parameter).abs())
+        .map(|c| {
+            c.branch
+                .special_points
+                .iter()
+                .filter(|sp| sp.kind == SpecialKind::NSE)
+                .count()
         })
-        .copied()
+        .sum();
+    let _ = writeln!(out);
+    if neutral > 0 {
+        let _ = writeln!(
+            out,
+            "Also located: {neutral} neutral saddle(s) (NSE: real eigenvalues +-lambda, not a \
+             bifurcation), listed in the branch files and not marked in the figures.\n"
+        );
+    }
+    located
+        .iter()
+        .zip(&matched)
+        .filter(|(_, m)| m.is_some())
+        .map(|((k, _), _)| *k)
+        .collect()
+}
+
+/// A maximum refined by the parabola through the computed point `k` and its neighbours
+/// (in arclength): `(parameter, value, a1, a2)`.
+fn refined_maximum(branch: &Branch, k: usize, name: &str, closed: bool) -> (f64, f64, f64, f64) {
+    let len = branch.points.len();
+    let idx = [(k + len - 1) % len, k, (k + 1) % len];
+    let y = |i: usize| -> Vec<f64> {
+        let p = &branch.points[i];
+        p.x.iter().copied().chain([p.parameter]).collect()
+    };
+    let dist = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(u, v)| (u - v) * (u - v))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let fallback = (
+        branch.points[k].parameter,
+        derived(branch, k, name),
+        derived(branch, k, "a1"),
+        derived(branch, k, "a2"),
+    );
+    if !closed && (k == 0 || k + 1 >= len) {
+        return fallback;
+    }
+    let s = [
+        -dist(&y(idx[0]), &y(idx[1])),
+        0.0,
+        dist(&y(idx[1]), &y(idx[2])),
+    ];
+    // Lagrange parabola through (s_i, v_i), evaluated at `at`.
+    let parabola = |v: [f64; 3], at: f64| -> f64 {
+        (0..3)
+            .map(|i| {
+                let mut w = v[i];
+                for j in 0..3 {
+                    if j != i {
+                        w *= (at - s[j]) / (s[i] - s[j]);
+                    }
+                }
+                w
+            })
+            .sum()
+    };
+    let values = idx.map(|i| derived(branch, i, name));
+    // Vertex of the parabola through the three values.
+    let (d0, d2) = (s[0] - s[1], s[2] - s[1]);
+    let (f0, f2) = (values[0] - values[1], values[2] - values[1]);
+    let denominator = f0 * d2 - f2 * d0;
+    if denominator == 0.0 || !(d0 < 0.0 && d2 > 0.0) {
+        return fallback;
+    }
+    let at = 0.5 * (f0 * d2 * d2 - f2 * d0 * d0) / denominator;
+    if !at.is_finite() || at < s[0] || at > s[2] {
+        return fallback;
+    }
+    let field = |name: &str| parabola(idx.map(|i| derived(branch, i, name)), at);
+    let parameter = parabola(idx.map(|i| branch.points[i].parameter), at);
+    (parameter, parabola(values, at), field("a1"), field("a2"))
+}
+
+/// Values of `name` where a curve crosses `parameter` (linear interpolation between
+/// computed points).
+fn values_at(curve: &Curve, parameter: f64, name: &str) -> Vec<f64> {
+    let b = &curve.branch;
+    let mut out = Vec::new();
+    for k in 1..b.points.len() {
+        let (l0, l1) = (b.points[k - 1].parameter, b.points[k].parameter);
+        if (l0 - parameter) * (l1 - parameter) <= 0.0 && l0 != l1 {
+            let t = (parameter - l0) / (l1 - l0);
+            let (v0, v1) = (derived(b, k - 1, name), derived(b, k, name));
+            out.push(v0 + t * (v1 - v0));
+        }
+    }
+    out
+}
+
+/// The tables of local maxima of one run next to the printed "maximum" points. Returns the
+/// curves that carry the maximum nearest to a printed one.
+fn report_maxima(out: &mut String, spec: &RunSpec, result: &RunResult) -> Vec<usize> {
+    let mut matched = Vec::new();
+    for p in spec.printed.iter().filter(|p| p.maximum_of.is_some()) {
+        let Some(q) = p.maximum_of else { continue };
+        let printed_value = if q == "a1" { p.a1 } else { p.a2 }.unwrap_or(f64::NAN);
+        let _ = writeln!(
+            out,
+            "Local maxima of {q} along the curves (refined by a parabola through the computed \
+             point and its two neighbours), next to the thesis's printed {} ({} = {}, {q} = {}; \
+             reference data).\n",
+            p.what, spec.free, p.parameter, printed_value
+        );
+        let _ = writeln!(
+            out,
+            "| curve | {0} | {q} | a1 | a2 | rel. diff. {0} | rel. diff. {q} | nearest to the print |",
+            spec.free
+        );
+        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|");
+        let mut all: Vec<(usize, (f64, f64, f64, f64))> = Vec::new();
+        for (k, c) in result.curves.iter().enumerate() {
+            for m in local_maxima(c, q) {
+                all.push((k, m));
+            }
+        }
+        let width = spec.max - spec.min;
+        let score = |m: &(f64, f64, f64, f64)| {
+            ((m.0 - p.parameter) / width).abs() + ((m.1 - printed_value) / printed_value).abs()
+        };
+        let nearest = all
+            .iter()
+            .enumerate()
+            .min_by(|a, b| score(&a.1 .1).total_cmp(&score(&b.1 .1)))
+            .map(|(i, _)| i);
+        if let Some(i) = nearest {
+            matched.push(all[i].0);
+        }
+        for (i, (k, (lambda, v, a1, a2))) in all.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "| {} | {:.4} | {} | {} | {} | {} | {} | {} |",
+                k + 1,
+                lambda,
+                fmt_sig(*v),
+                fmt_sig(*a1),
+                fmt_sig(*a2),
+                rel(*lambda, p.parameter),
+                rel(*v, printed_value),
+                if Some(i) == nearest { "yes" } else { "" }
+            );
+        }
+        if all.is_empty() {
+            let _ = writeln!(out, "| - | no interior maximum | | | | | | |");
+        }
+        let mut crossings = Vec::new();
+        for (k, c) in result.curves.iter().enumerate() {
+            for v in values_at(c, p.parameter, q) {
+                crossings.push(format!("{} (curve {})", fmt_sig(v), k + 1));
+            }
+        }
+        let _ = writeln!(
+            out,
+            "\nThe computed curves at the printed {} = {}: {q} = {}.\n",
+            spec.free,
+            p.parameter,
+            if crossings.is_empty() {
+                "no curve passes there".to_owned()
+            } else {
+                crossings.join(", ")
+            }
+        );
+    }
+    matched
 }
 
 /// Machine-readable summary of the curves (for scripts and tests).
