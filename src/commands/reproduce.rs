@@ -905,6 +905,7 @@ fn report_figure(
     results: &[RunResult],
     density: SeedDensity,
     figure_files: &[String],
+    summary: &mut Vec<String>,
 ) {
     let _ = writeln!(out, "## {}\n", fig.title);
     let _ = writeln!(out, "Thesis caption: *{}*\n", fig.caption);
@@ -1013,8 +1014,8 @@ fn report_figure(
         }
         let _ = writeln!(out);
 
-        let mut matched = report_special_points(out, spec, result);
-        matched.extend(report_maxima(out, spec, result));
+        let mut matched = report_special_points(out, spec, result, fig.id, summary);
+        matched.extend(report_maxima(out, spec, result, fig.id, summary));
         let extra: Vec<String> = (0..result.curves.len())
             .filter(|k| !matched.contains(k))
             .map(|k| curve_name(k, &result.curves[k]))
@@ -1047,7 +1048,13 @@ fn mismatch(p: &Printed, parameter: f64, a1: f64, a2: f64) -> f64 {
 /// The table of located limit points and Hopf points of one run. Each printed limit point
 /// is set beside the located limit point that matches it best (in parameter, a1 and a2).
 /// Returns the curves that carry a printed point.
-fn report_special_points(out: &mut String, spec: &RunSpec, result: &RunResult) -> Vec<usize> {
+fn report_special_points(
+    out: &mut String,
+    spec: &RunSpec,
+    result: &RunResult,
+    fig: &str,
+    summary: &mut Vec<String>,
+) -> Vec<usize> {
     let _ = writeln!(
         out,
         "Located limit points (LP) and Hopf points (H). *Printed* values are the thesis's \
@@ -1112,6 +1119,18 @@ fn report_special_points(out: &mut String, spec: &RunSpec, result: &RunResult) -
             ),
             None => ("not printed".into(), "-".into()),
         };
+        if let Some(p) = printed {
+            summary.push(format!(
+                "| {fig} | {} ({}) | {printed_text} | curve {} {} | {:.6}, {}, {} | {diff} | |",
+                p.what,
+                spec.free,
+                k + 1,
+                sp.label,
+                sp.parameter,
+                fmt_sig(a1),
+                fmt_sig(a2)
+            ));
+        }
         let _ = writeln!(
             out,
             "| {} | {} | {:.10} | {} | {} | {:.1e} | {} | {} | {} | {} |",
@@ -1236,7 +1255,13 @@ fn values_at(curve: &Curve, parameter: f64, name: &str) -> Vec<f64> {
 
 /// The tables of local maxima of one run next to the printed "maximum" points. Returns the
 /// curves that carry the maximum nearest to a printed one.
-fn report_maxima(out: &mut String, spec: &RunSpec, result: &RunResult) -> Vec<usize> {
+fn report_maxima(
+    out: &mut String,
+    spec: &RunSpec,
+    result: &RunResult,
+    fig: &str,
+    summary: &mut Vec<String>,
+) -> Vec<usize> {
     let mut matched = Vec::new();
     for p in spec.printed.iter().filter(|p| p.maximum_of.is_some()) {
         let Some(q) = p.maximum_of else { continue };
@@ -1269,8 +1294,28 @@ fn report_maxima(out: &mut String, spec: &RunSpec, result: &RunResult) -> Vec<us
             .enumerate()
             .min_by(|a, b| score(&a.1 .1).total_cmp(&score(&b.1 .1)))
             .map(|(i, _)| i);
+        let mut crossings = Vec::new();
+        for (k, c) in result.curves.iter().enumerate() {
+            for v in values_at(c, p.parameter, q) {
+                crossings.push(format!("{} (curve {})", fmt_sig(v), k + 1));
+            }
+        }
         if let Some(i) = nearest {
-            matched.push(all[i].0);
+            let (k, (lambda, v, _, _)) = all[i];
+            matched.push(k);
+            summary.push(format!(
+                "| {fig} | {} ({q} vs {}) | {}, {q} = {} | curve {} local max of {q} | {:.6}, {q} = {} | {}, {} | {} |",
+                p.what,
+                spec.free,
+                p.parameter,
+                printed_value,
+                k + 1,
+                lambda,
+                fmt_sig(v),
+                rel(lambda, p.parameter),
+                rel(v, printed_value),
+                crossings.join(", ")
+            ));
         }
         for (i, (k, (lambda, v, a1, a2))) in all.iter().enumerate() {
             let _ = writeln!(
@@ -1288,12 +1333,6 @@ fn report_maxima(out: &mut String, spec: &RunSpec, result: &RunResult) -> Vec<us
         }
         if all.is_empty() {
             let _ = writeln!(out, "| - | no interior maximum | | | | | | |");
-        }
-        let mut crossings = Vec::new();
-        for (k, c) in result.curves.iter().enumerate() {
-            for v in values_at(c, p.parameter, q) {
-                crossings.push(format!("{} (curve {})", fmt_sig(v), k + 1));
-            }
         }
         let _ = writeln!(
             out,
@@ -1378,6 +1417,8 @@ pub fn run(args: &Args) -> Result<()> {
         args.seeds
     );
     let mut sections = String::new();
+    let mut summary: Vec<String> = Vec::new();
+    let mut counts: Vec<String> = Vec::new();
     for fig in &figs {
         let mut runs = Vec::new();
         for spec in &fig.runs {
@@ -1390,12 +1431,42 @@ pub fn run(args: &Args) -> Result<()> {
                 result.stats.guesses,
                 result.seconds
             );
+            counts.push(format!(
+                "| {} | `{}` in {} | {} | {} | {} |",
+                fig.id,
+                spec.case.name(),
+                spec.free,
+                result.stats.guesses,
+                result.curves.len(),
+                result.curves.iter().filter(|c| c.closed).count()
+            ));
             runs.push(result);
         }
         let files = write_figure(&args.out_dir, fig, &runs)?;
-        report_figure(&mut sections, fig, &runs, args.seeds, &files);
+        report_figure(&mut sections, fig, &runs, args.seeds, &files, &mut summary);
         results.push(runs);
     }
+    let _ = writeln!(
+        report,
+        "## Summary\n\nEvery value the thesis prints for figs. 4.3-4.5 (reference data) next to \
+         the best-matching computed point; relative differences are (computed - printed) / \
+         |printed|. Details and every located point are in the sections below.\n\n\
+         | figure | printed quantity | printed | computed at | computed | rel. diff. | computed a1 or a2 \
+         at the printed parameter (maxima) |\n\
+         |---|---|---|---|---|---|---|"
+    );
+    for row in &summary {
+        let _ = writeln!(report, "{row}");
+    }
+    let _ = writeln!(
+        report,
+        "\nCurves found (a closed curve is an isola):\n\n\
+         | figure | run | seeds | curves | isolas |\n|---|---|---|---|---|"
+    );
+    for row in &counts {
+        let _ = writeln!(report, "{row}");
+    }
+    let _ = writeln!(report);
     report.push_str(&sections);
     let _ = writeln!(
         report,
