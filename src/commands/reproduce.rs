@@ -791,6 +791,46 @@ fn curves_panel(
     Ok(panel)
 }
 
+/// When an axis of `panel` spans a tiny range far from zero (its tick labels would need
+/// more digits than fit), shifts it by a round offset `c` and names the axis `name - (c)`.
+fn recenter(panel: &mut plot::Panel) {
+    for axis in 0..2 {
+        let coordinate = |p: &(f64, f64)| if axis == 0 { p.0 } else { p.1 };
+        let (lo, hi) = panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .map(coordinate)
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+        let span = hi - lo;
+        let center = 0.5 * (lo + hi);
+        if !(span > 0.0 && span.is_finite()) || span >= 1e-3 * center.abs() {
+            continue;
+        }
+        let unit = 10f64.powf(span.log10().floor());
+        let offset = (center / unit).round() * unit;
+        let shift = |v: &mut f64| *v -= offset;
+        for s in &mut panel.series {
+            for p in &mut s.points {
+                shift(if axis == 0 { &mut p.0 } else { &mut p.1 });
+            }
+        }
+        for m in &mut panel.markers {
+            shift(if axis == 0 { &mut m.x } else { &mut m.y });
+        }
+        let label = if axis == 0 {
+            &mut panel.x_label
+        } else {
+            &mut panel.y_label
+        };
+        let decimals = (-unit.log10()).clamp(0.0, 15.0) as usize;
+        *label = format!("{label} - ({offset:.decimals$})");
+    }
+}
+
 /// The closed curves of a run grouped by the order of magnitude of `y` on them (so that an
 /// enlarged panel shows curves of similar size together).
 fn isola_groups(curves: &[Curve], y: &str) -> Vec<Vec<usize>> {
@@ -858,7 +898,7 @@ fn write_figure(dir: &Path, fig: &FigureSpec, results: &[RunResult]) -> Result<V
                 (*caption).to_owned()
             } else {
                 let list: Vec<String> = left_out.iter().map(|k| (k + 1).to_string()).collect();
-                format!("{caption} (isola(s) {} at right)", list.join(", "))
+                format!("{caption}; isolas {}: right", list.join(", "))
             };
             // With enlarged panels the full panel leaves the isolas' labels out.
             let mut row = vec![curves_panel(curves, &shown, spec.free, y, title, &|k| {
@@ -866,14 +906,16 @@ fn write_figure(dir: &Path, fig: &FigureSpec, results: &[RunResult]) -> Result<V
             })?];
             for group in groups {
                 let list: Vec<String> = group.iter().map(|k| (k + 1).to_string()).collect();
-                row.push(curves_panel(
+                let mut panel = curves_panel(
                     curves,
                     &group,
                     spec.free,
                     y,
                     format!("{caption}: isola(s) {} enlarged", list.join(", ")),
                     &|_| true,
-                )?);
+                )?;
+                recenter(&mut panel);
+                row.push(panel);
             }
             rows.push(row);
         }
