@@ -732,6 +732,26 @@ fn curve_name(k: usize, curve: &Curve) -> String {
     )
 }
 
+/// Removes branch files `<id>-curve<N>.json` with `N` above `count` left in `dir` by an
+/// earlier run that found more curves (so the folder holds exactly this run's curves).
+fn remove_stale_curves(dir: &Path, id: &str, count: usize) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let prefix = format!("{id}-curve");
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let number = name
+            .strip_prefix(&prefix)
+            .and_then(|rest| rest.strip_suffix(".json"))
+            .and_then(|n| n.parse::<usize>().ok());
+        if matches!(number, Some(n) if n > count) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
 /// Colour index of curve `k` in [`plot::PALETTE`] (the one `plot::branch_panel` gives the
 /// `k`-th branch of a panel).
 fn curve_color(k: usize) -> usize {
@@ -863,6 +883,7 @@ fn write_figure(dir: &Path, fig: &FigureSpec, results: &[RunResult]) -> Result<V
     // One row per plotted quantity: the full panel, then enlarged panels of the isolas.
     let mut rows: Vec<Vec<plot::Panel>> = Vec::new();
     for (spec, result) in fig.runs.iter().zip(results) {
+        remove_stale_curves(dir, spec.id, result.curves.len());
         for curve in &result.curves {
             let path = dir.join(&curve.file);
             curve
