@@ -679,29 +679,25 @@ where
     let scale = 1.0 + li.norm();
     let complex_pair = li.im.abs() > 1e-8 * scale && (li - lj.conj()).norm() < 1e-6 * scale;
     let residual = residual_norm(eval, ys.as_slice()).max(0.5 * (li + lj).norm());
-    if !complex_pair {
-        return RawSpecial {
-            kind: SpecialKind::NSE,
-            index,
-            fraction,
-            y: ys.as_slice().to_vec(),
-            eigenvalues: an.eigenvalues.clone(),
-            residual,
-            normal_form: Vec::new(),
-            frequency: None,
-        };
-    }
-    let omega = li.im.abs();
-    let l1 = first_lyapunov_coefficient(eval, ys.as_slice(), kernel.last_fx(), omega);
+    // A complex pair on the imaginary axis is a Hopf point; a real pair +-mu is a neutral
+    // saddle, not a bifurcation, and carries no frequency or normal form.
+    let (kind, frequency, normal_form) = if complex_pair {
+        let omega = li.im.abs();
+        let l1 = first_lyapunov_coefficient(eval, ys.as_slice(), kernel.last_fx(), omega);
+        let normal_form = l1.map(|l| vec![("l1".to_owned(), l)]).unwrap_or_default();
+        (SpecialKind::H, Some(omega), normal_form)
+    } else {
+        (SpecialKind::NSE, None, Vec::new())
+    };
     RawSpecial {
-        kind: SpecialKind::H,
+        kind,
         index,
         fraction,
         y: ys.as_slice().to_vec(),
-        eigenvalues: an.eigenvalues.clone(),
+        eigenvalues: an.eigenvalues,
         residual,
-        normal_form: l1.map(|l| vec![("l1".to_owned(), l)]).unwrap_or_default(),
-        frequency: Some(omega),
+        normal_form,
+        frequency,
     }
 }
 
