@@ -431,6 +431,22 @@ mod tests {
     /// standard errors (MODEL.md), so 1 % bounds what was measured.
     const LINEARISATION_ERROR: f64 = 0.01;
 
+    /// Every rms of `c` agrees with the covariance result to four standard errors plus the
+    /// measured equivalent-linearisation error.
+    fn assert_within_linearisation_bound(c: &Comparison) {
+        for r in &c.rows {
+            let tol = 4.0 * r.std_error + LINEARISATION_ERROR * r.monte_carlo;
+            assert!(
+                (r.covariance - r.monte_carlo).abs() <= tol,
+                "{}: covariance {} vs MC {} +- {}",
+                r.name,
+                r.covariance,
+                r.monte_carlo,
+                r.std_error
+            );
+        }
+    }
+
     /// Small runs are cheap enough for `cargo test`; the bound is a few standard errors plus
     /// the equivalent-linearisation error measured with large runs (see MODEL.md).
     #[test]
@@ -445,16 +461,8 @@ mod tests {
             check_dt: true,
         };
         let c = compare(&p, ModelKind::Quarter, 1.0, 20.0, Delay::Exact, &opts).unwrap();
+        assert_within_linearisation_bound(&c);
         for r in &c.rows {
-            let tol = 4.0 * r.std_error + LINEARISATION_ERROR * r.monte_carlo;
-            assert!(
-                (r.covariance - r.monte_carlo).abs() <= tol,
-                "{}: covariance {} vs MC {} +- {}",
-                r.name,
-                r.covariance,
-                r.monte_carlo,
-                r.std_error
-            );
             assert!(r.std_error > 0.0 && r.std_error < 0.2 * r.monte_carlo);
             assert!(r.dt_relative_change.unwrap().abs() < 0.01, "{r:?}");
         }
@@ -475,17 +483,7 @@ mod tests {
             check_dt: false,
         };
         let c = compare(&p, ModelKind::Half, 1.0, 20.0, Delay::Exact, &opts).unwrap();
-        for r in &c.rows {
-            let tol = 4.0 * r.std_error + LINEARISATION_ERROR * r.monte_carlo;
-            assert!(
-                (r.covariance - r.monte_carlo).abs() <= tol,
-                "{}: covariance {} vs MC {} +- {}",
-                r.name,
-                r.covariance,
-                r.monte_carlo,
-                r.std_error
-            );
-        }
+        assert_within_linearisation_bound(&c);
         let pitch = c
             .rows
             .iter()
