@@ -22,8 +22,11 @@ enum Command {
     RandomRoad(commands::random_road::Args),
     /// MR-damper random road: Monte Carlo of the nonlinear model versus the covariance.
     RandomRoadMc(commands::random_road::McArgs),
-    /// Trace a branch of equilibria in one parameter and write it as branch JSON.
+    /// Trace a branch of equilibria in one parameter, or start from a special point of a
+    /// branch file (fold/Hopf curves, branch switching, cycles), and write branch JSON.
     Continue(commands::continue_cmd::Args),
+    /// Find every branch in a parameter range, isolas included (deflated Newton seeds).
+    Explore(commands::explore::Args),
     /// Integrate the half-car equations of motion and extract the harmonic amplitudes.
     Simulate(commands::simulate::Args),
     /// Slow frequency sweep up and down with the half-car equations of motion.
@@ -43,6 +46,7 @@ fn main() {
         Command::RandomRoad(args) => commands::random_road::run(&args),
         Command::RandomRoadMc(args) => commands::random_road::run_mc(&args),
         Command::Continue(args) => commands::continue_cmd::run(&args),
+        Command::Explore(args) => commands::explore::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Plot(args) => commands::plot::run(&args),

@@ -14,10 +14,46 @@ use crate::assign::{parameters, parse_assignment, start_state};
 #[command(after_help = "Examples:\n  \
     bifurcar continue duffing --param sigma --min -1 --max 3\n  \
     bifurcar continue brusselator --param B --set A=2 --start x=2 --start y=1.5 --max 8\n  \
-    bifurcar continue cusp --param mu --direction both --out -")]
+    bifurcar continue cusp --param mu --direction both --out -\n\n\
+    From a special point of a branch file (the positional argument is then the file):\n  \
+    bifurcar continue output/cusp-mu.json --from LP1 --param mu --param2 lambda\n  \
+    bifurcar continue output/pitchfork-mu.json --from BP1 --param mu\n  \
+    bifurcar continue output/brusselator-B.json --from H1 --cycles --param B")]
 pub struct Args {
-    /// Built-in problem name (see `bifurcar problems`) or model file (.toml).
+    /// Built-in problem name (see `bifurcar problems`) or model file (.toml); with
+    /// `--from`, a branch file (JSON).
     pub problem: String,
+    /// Start from this special point of the branch file (`LP1`, `H2`, `BP1`, ...): a fold
+    /// or Hopf curve with `--param2`, the other branch at a `BP`, cycles with `--cycles`.
+    #[arg(long, value_name = "LABEL")]
+    pub from: Option<String>,
+    /// The model file (.toml) of a branch file whose problem is not built in.
+    #[arg(long, value_name = "FILE.toml")]
+    pub model: Option<String>,
+    /// Second continuation parameter (fold and Hopf curves).
+    #[arg(long)]
+    pub param2: Option<String>,
+    /// Lower bound of the second continuation parameter.
+    #[arg(long, allow_negative_numbers = true)]
+    pub min2: Option<f64>,
+    /// Upper bound of the second continuation parameter.
+    #[arg(long, allow_negative_numbers = true)]
+    pub max2: Option<f64>,
+    /// Continue the periodic orbits born at a Hopf point (`--from H1`).
+    #[arg(long)]
+    pub cycles: bool,
+    /// Collocation mesh intervals of a cycle.
+    #[arg(long)]
+    pub ntst: Option<usize>,
+    /// Collocation points per mesh interval.
+    #[arg(long)]
+    pub ncol: Option<usize>,
+    /// Stop a cycle family when the period exceeds this value.
+    #[arg(long = "max-period")]
+    pub max_period: Option<f64>,
+    /// Store the full orbit profile at every k-th cycle (always at special points).
+    #[arg(long = "profile-every", value_name = "K")]
+    pub profile_every: Option<usize>,
     /// The continuation parameter.
     #[arg(long)]
     pub param: String,
@@ -87,6 +123,18 @@ impl Args {
 
 /// Runs the continuation, writes the branch and prints a summary to stderr.
 pub fn run(args: &Args) -> Result<()> {
+    if args.from.is_some() {
+        return crate::commands::continue_from::run(args);
+    }
+    for (flag, given) in [
+        ("--param2", args.param2.is_some()),
+        ("--cycles", args.cycles),
+        ("--model", args.model.is_some()),
+    ] {
+        if given {
+            bail!("{flag} needs --from LABEL and a branch file");
+        }
+    }
     let problem = crate::registry::resolve(&args.problem)?;
     let info = problem.info();
     let free = info.parameter_index(&args.param).with_context(|| {
@@ -121,6 +169,11 @@ pub fn run(args: &Args) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| format!("output/{}-{}.json", info.name, args.param));
+    write_branch(&branch, &out)
+}
+
+/// Writes `branch` to `out` (`-` is stdout) and prints its summary to stderr.
+pub fn write_branch(branch: &Branch, out: &str) -> Result<()> {
     if out == "-" {
         let mut stdout = std::io::stdout().lock();
         match writeln!(stdout, "{}", branch.to_json()) {
@@ -128,9 +181,9 @@ pub fn run(args: &Args) -> Result<()> {
             _ => {}
         }
     } else {
-        branch.write(&PathBuf::from(&out))?;
+        branch.write(&PathBuf::from(out))?;
     }
-    eprint!("{}", summary(&branch, &out));
+    eprint!("{}", summary(branch, out));
     Ok(())
 }
 

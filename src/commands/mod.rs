@@ -1,6 +1,11 @@
 //! One module per subcommand.
 
 pub mod continue_cmd;
+pub mod continue_codim2;
+pub mod continue_cycles;
+pub mod continue_from;
+pub mod continue_switch;
+pub mod explore;
 pub mod export;
 pub mod plot;
 pub mod problems;
