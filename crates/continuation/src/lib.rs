@@ -4,6 +4,7 @@
 //! normal-form coefficients. It knows nothing about any particular system.
 
 pub mod branch;
+pub mod codim2;
 pub mod corrector;
 pub mod driver;
 pub mod error;
@@ -16,6 +17,7 @@ pub mod problem;
 pub mod settings;
 
 pub use branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination};
+pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use driver::continue_branch;
 pub use error::ContinuationError;
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};

@@ -1,0 +1,283 @@
+//! Two-parameter continuation of fold (LP) and Hopf (H) curves of equilibria, with
+//! detection and location of their codimension-two points and normal-form coefficients.
+//!
+//! Both curves are followed on *minimally augmented* systems (Govaerts, Numerical Methods
+//! for Bifurcations of Dynamical Equilibria, SIAM 2000; as in MATCONT): the state `x` and
+//! the two parameters are augmented by one (fold) or two (Hopf) scalar equations read off
+//! a bordered linear system, so the extended system has only `n + 1` or `n + 2`
+//! equations, is regular at the curve, and needs no eigenvectors as unknowns:
+//!
+//! - fold curve ([`continue_fold_curve`]), unknowns `(x, p1, p2)`: `f = 0`, `g = 0` with
+//!   `[[f_x, b], [c^T, 0]] [v; g] = [0; 1]`;
+//! - Hopf curve ([`continue_hopf_curve`]), unknowns `(x, p1, p2, kappa)`: `f = 0` and two
+//!   entries of the `2 x 2` block `G` of `[[f_x^2 + kappa I, B], [C^T, 0]] [V; G] = [0; I]`.
+//!   `f_x^2 + kappa I` has a two-dimensional kernel exactly when `f_x` has eigenvalues
+//!   `+-i sqrt(kappa)` (`kappa = omega^2 > 0`, Hopf) or `+-sqrt(-kappa)` (`kappa < 0`,
+//!   neutral saddle); the system stays regular through a Bogdanov-Takens point
+//!   (`kappa = 0`), so the curve continues from the Hopf into the neutral-saddle part.
+//!   This formulation is chosen over the standard one with the complex eigenvector as
+//!   unknown (`3 n + 2` equations) because it keeps the system small, gives `omega^2`
+//!   directly as the BT test function, and is MATCONT's (Govaerts, section 4.4).
+//!
+//! The derivatives of the bordered quantities are exact: `g_z = -w^T (f_x)_z v` with `w`
+//! from the transposed system, and `(f_x)_z v` from hyper-dual second derivatives in all
+//! `n + 2` directions (state and both parameters). The borders are replaced by the
+//! current null vectors after every accepted step.
+//!
+//! Test functions (sign changes between accepted points, located by Brent's method on
+//! corrected points of the curve):
+//!
+//! - fold curve: cusp `CP` (`<w, B(v, v)>` with unit `v`, `w`), Bogdanov-Takens `BT`
+//!   (`<w, v>`), zero-Hopf `ZH` (`prod (lambda_i + lambda_j)` over the eigenvalues other
+//!   than the zero one; a real pair `+-mu` is a neutral saddle and is dropped);
+//! - Hopf curve: `BT` (`kappa`), `ZH` (`det f_x / kappa`, the product of the eigenvalues
+//!   other than the critical pair), generalised Hopf `GH` (first Lyapunov coefficient
+//!   `l1`, where `kappa > 0`), double Hopf `HH` (`prod (lambda_i + lambda_j)` over the
+//!   eigenvalues other than the critical pair; real pairs are dropped).
+//!
+//! Coefficients: the cusp coefficient `c` at CP and `(a, b)` at BT (module
+//! [`coefficients`]).
+
+pub mod coefficients;
+mod curve;
+pub mod eval2;
+mod fold_curve;
+mod hopf_curve;
+
+pub use fold_curve::continue_fold_curve;
+pub use hopf_curve::continue_hopf_curve;
+
+use nalgebra::Complex;
+
+use crate::branch::{Branch, NamedValues, Point, SpecialPoint, Termination, BRANCH_SCHEMA};
+use crate::error::ContinuationError;
+use crate::linalg::count_unstable;
+use crate::problem::DynProblem;
+use crate::settings::{Direction, Settings};
+use curve::{Bounds, CurveSystem, Run};
+
+/// Checks the inputs shared by both curve types.
+fn check_inputs<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free1: usize,
+    free2: usize,
+    start_x: &[f64],
+    settings: &Settings,
+    bounds2: (f64, f64),
+) -> Result<(), ContinuationError> {
+    let info = problem.info();
+    if params.len() != info.parameters.len() {
+        return Err(ContinuationError::Dimension {
+            what: "parameter vector".into(),
+            expected: info.parameters.len(),
+            found: params.len(),
+        });
+    }
+    if start_x.len() != info.dim() {
+        return Err(ContinuationError::Dimension {
+            what: "start state".into(),
+            expected: info.dim(),
+            found: start_x.len(),
+        });
+    }
+    for (what, index) in [("first", free1), ("second", free2)] {
+        if index >= params.len() {
+            return Err(ContinuationError::InvalidInput(format!(
+                "{what} continuation parameter index {index} is out of range (the problem has {} parameters)",
+                params.len()
+            )));
+        }
+    }
+    if free1 == free2 {
+        return Err(ContinuationError::InvalidInput(format!(
+            "the two continuation parameters must differ (both are '{}')",
+            info.parameters[free1].name
+        )));
+    }
+    if let Some((i, v)) = params.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(ContinuationError::InvalidInput(format!(
+            "parameter {} = {v} is not finite",
+            info.parameters[i].name
+        )));
+    }
+    if let Some((i, v)) = start_x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(ContinuationError::InvalidInput(format!(
+            "start value of {} = {v} is not finite",
+            info.variables[i]
+        )));
+    }
+    settings
+        .validate()
+        .map_err(ContinuationError::InvalidInput)?;
+    let (lo, hi) = bounds2;
+    if lo.is_nan() || hi.is_nan() || lo >= hi {
+        return Err(ContinuationError::InvalidInput(format!(
+            "bounds [{lo}, {hi}] of the second parameter {} are empty",
+            info.parameters[free2].name
+        )));
+    }
+    problem
+        .validate(params)
+        .map_err(ContinuationError::InvalidInput)
+}
+
+/// The common part of both curve runs: onto the curve, both directions as asked,
+/// assembled into a codim-2 branch.
+#[allow(clippy::too_many_arguments)]
+fn run_curve<P: DynProblem + ?Sized, S: CurveSystem>(
+    problem: &P,
+    params: &[f64],
+    free: [usize; 2],
+    sys: &mut S,
+    z_guess: &[f64],
+    settings: &Settings,
+    bounds2: (f64, f64),
+    curve_name: &str,
+) -> Result<Branch, ContinuationError> {
+    let n = problem.info().dim();
+    let z0 = curve::start_point(sys, z_guess, settings).map_err(|residual| {
+        ContinuationError::StartNotConverged {
+            iterations: settings.max_newton_iterations.max(20),
+            residual,
+        }
+    })?;
+    if !sys.update_borders(&z0) {
+        return Err(ContinuationError::SingularStart);
+    }
+    // Forward: the first parameter increases at the start (the second one where the
+    // curve is tangent to p1 = const).
+    let mut orient = vec![0.0; z0.len()];
+    orient[n] = 1.0;
+    let mut t0 =
+        curve::initial_tangent(sys, &z0, &orient).ok_or(ContinuationError::SingularStart)?;
+    if t0[n].abs() < 1e-8 {
+        orient[n] = 0.0;
+        orient[n + 1] = 1.0;
+        t0 = curve::initial_tangent(sys, &z0, &orient).ok_or(ContinuationError::SingularStart)?;
+    }
+    let bounds = Bounds {
+        lo: [settings.param_min, bounds2.0],
+        hi: [settings.param_max, bounds2.1],
+    };
+    let backward_t: Vec<f64> = t0.iter().map(|v| -v).collect();
+    let run = match settings.direction {
+        Direction::Forward => curve::trace(sys, &z0, &t0, settings, bounds),
+        Direction::Backward => {
+            let mut run = curve::trace(sys, &z0, &backward_t, settings, bounds);
+            run.reason = format!("backward: {}", run.reason);
+            run
+        }
+        Direction::Both => {
+            let backward = curve::trace(sys, &z0, &backward_t, settings, bounds);
+            sys.update_borders(&z0);
+            let forward = curve::trace(sys, &z0, &t0, settings, bounds);
+            curve::join(backward, forward)
+        }
+    };
+    let mut json = settings.to_json();
+    let finite = |v: f64| {
+        if v.is_finite() {
+            serde_json::json!(v)
+        } else {
+            serde_json::Value::Null
+        }
+    };
+    json["curve"] = serde_json::json!(curve_name);
+    json["param2_min"] = finite(bounds2.0);
+    json["param2_max"] = finite(bounds2.1);
+    Ok(assemble(problem, params, free, run, json))
+}
+
+fn pairs(ev: &[Complex<f64>]) -> Vec<[f64; 2]> {
+    ev.iter().map(|z| [z.re, z.im]).collect()
+}
+
+fn assemble<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: [usize; 2],
+    run: Run,
+    settings: serde_json::Value,
+) -> Branch {
+    let info = problem.info();
+    let n = info.dim();
+    let names = [
+        info.parameters[free[0]].name.clone(),
+        info.parameters[free[1]].name.clone(),
+    ];
+    let mut derived_buf = vec![0.0; info.derived.len()];
+    let mut p = params.to_vec();
+    let mut derived = |z: &[f64]| {
+        p[free[0]] = z[n];
+        p[free[1]] = z[n + 1];
+        problem.derived(&z[..n], &p, &mut derived_buf);
+        NamedValues::from_names(&info.derived, &derived_buf)
+    };
+    let both = |z: &[f64]| NamedValues::from_names(&names, &z[n..n + 2]);
+    let points = run
+        .points
+        .iter()
+        .enumerate()
+        .map(|(index, (z, ev))| {
+            let unstable = count_unstable(ev);
+            Point {
+                index,
+                parameter: z[n],
+                x: z[..n].to_vec(),
+                derived: derived(z),
+                stable: !ev.is_empty() && unstable == 0,
+                unstable,
+                eigenvalues: pairs(ev),
+                parameters: Some(both(z)),
+            }
+        })
+        .collect();
+    let mut counters = std::collections::HashMap::new();
+    let special_points = run
+        .specials
+        .iter()
+        .map(|s| {
+            let count = counters.entry(s.kind).or_insert(0);
+            *count += 1;
+            SpecialPoint {
+                kind: s.kind,
+                label: format!("{}{}", s.kind.code(), count),
+                index: s.index,
+                parameter: s.z[n],
+                x: s.z[..n].to_vec(),
+                derived: derived(&s.z),
+                residual: s.residual,
+                normal_form: NamedValues(s.normal_form.clone()),
+                frequency: s.frequency,
+                eigenvalues: pairs(&s.eigenvalues),
+                parameters: Some(both(&s.z)),
+            }
+        })
+        .collect();
+    Branch {
+        schema: BRANCH_SCHEMA.into(),
+        problem: info.name.clone(),
+        variables: info.variables.clone(),
+        derived: info.derived.clone(),
+        parameters: NamedValues(
+            info.parameters
+                .iter()
+                .zip(params)
+                .map(|(p, v)| (p.name.clone(), *v))
+                .collect(),
+        ),
+        continuation_parameter: names[0].clone(),
+        continuation_parameters: Some(names.to_vec()),
+        settings,
+        points,
+        special_points,
+        termination: Termination {
+            reason: run.reason,
+            steps: run.steps,
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests;
