@@ -205,13 +205,16 @@ pub fn summary(branch: &Branch, out: &str) -> String {
             .zip(&sp.x)
             .map(|(v, x)| format!("{v}={x:.6}"))
             .collect();
-        let mut line = format!(
-            "  {:<5} {}={:<.10} {}",
-            sp.label,
-            branch.continuation_parameter,
-            sp.parameter,
-            x.join(" ")
-        );
+        let parameters = match &sp.parameters {
+            Some(both) => both
+                .0
+                .iter()
+                .map(|(name, value)| format!("{name}={value:<.10}"))
+                .collect::<Vec<_>>()
+                .join(" "),
+            None => format!("{}={:<.10}", branch.continuation_parameter, sp.parameter),
+        };
+        let mut line = format!("  {:<5} {parameters} {}", sp.label, x.join(" "));
         for (name, value) in &sp.normal_form.0 {
             line.push_str(&format!(" [normal form {name} = {value:.6e}]"));
         }

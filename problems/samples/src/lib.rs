@@ -221,6 +221,128 @@ impl Problem for Brusselator {
     }
 }
 
+/// Bogdanov-Takens normal form `x' = y`, `y' = beta1 + beta2 x + x^2 + s x y`
+/// (Kuznetsov, Elements, section 8.4): fold curve `beta1 = beta2^2/4`, Hopf curve
+/// `beta1 = 0, beta2 < 0`, both ending at the BT point `beta = 0` with normal-form
+/// coefficients `a = 1`, `b = s`.
+pub struct BogdanovTakens {
+    info: ProblemInfo,
+}
+
+impl Default for BogdanovTakens {
+    fn default() -> Self {
+        BogdanovTakens {
+            info: info(
+                "bogdanov-takens",
+                "Bogdanov-Takens normal form x' = y, y' = beta1 + beta2 x + x^2 + s x y: \
+                 folds on beta1 = beta2^2/4, Hopf on beta1 = 0 (beta2 < 0, omega^2 = -beta2), \
+                 BT point at beta1 = beta2 = 0 with a = 1, b = s",
+                &["x", "y"],
+                vec![
+                    Parameter::new("beta1", 0.25, "unfolding parameter"),
+                    Parameter::new("beta2", 1.0, "unfolding parameter"),
+                    Parameter::new("s", -1.0, "sign of the x y term (-1 or 1)"),
+                ],
+                &[],
+                vec![-0.5, 0.0],
+            ),
+        }
+    }
+}
+
+impl Problem for BogdanovTakens {
+    fn info(&self) -> &ProblemInfo {
+        &self.info
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (u, v) = (x[0], x[1]);
+        f[0] = v;
+        f[1] = p[0] + p[1] * u + u * u + p[2] * u * v;
+    }
+}
+
+/// Bautin (generalised Hopf) normal form in real coordinates `z = x + i y`:
+/// `z' = (beta1 + i) z + beta2 z |z|^2 + s z |z|^4`. Hopf curve `beta1 = 0` with
+/// first Lyapunov coefficient `l1 = 2 beta2` (this engine's normalisation `<q, q> = 1`);
+/// generalised Hopf point at `beta1 = beta2 = 0`.
+pub struct Bautin {
+    info: ProblemInfo,
+}
+
+impl Default for Bautin {
+    fn default() -> Self {
+        Bautin {
+            info: info(
+                "bautin",
+                "Bautin normal form z' = (beta1 + i) z + beta2 z|z|^2 + s z|z|^4, z = x + i y: \
+                 Hopf at beta1 = 0 with l1 = 2 beta2, generalised Hopf at beta1 = beta2 = 0",
+                &["x", "y"],
+                vec![
+                    Parameter::new("beta1", -1.0, "linear growth rate"),
+                    Parameter::new("beta2", -1.0, "cubic coefficient"),
+                    Parameter::new("s", -1.0, "quintic coefficient"),
+                ],
+                &[],
+                vec![0.0, 0.0],
+            ),
+        }
+    }
+}
+
+impl Problem for Bautin {
+    fn info(&self) -> &ProblemInfo {
+        &self.info
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (u, v) = (x[0], x[1]);
+        let r2 = u * u + v * v;
+        let radial = p[0] + p[1] * r2 + p[2] * r2 * r2;
+        f[0] = radial * u - v;
+        f[1] = u + radial * v;
+    }
+}
+
+/// Fold-Hopf (zero-Hopf) unfolding `x' = beta1 + x^2 - (y^2 + z^2)`,
+/// `(y + i z)' = (beta2 + x + i) (y + i z)`: fold curve `beta1 = 0`, Hopf curve
+/// `beta1 = -beta2^2` (`x = -beta2`, `omega = 1`), both through the ZH point at
+/// `beta1 = beta2 = 0`.
+pub struct FoldHopf {
+    info: ProblemInfo,
+}
+
+impl Default for FoldHopf {
+    fn default() -> Self {
+        FoldHopf {
+            info: info(
+                "fold-hopf",
+                "Fold-Hopf unfolding x' = beta1 + x^2 - (y^2 + z^2), y' = (beta2 + x) y - z, \
+                 z' = y + (beta2 + x) z: folds on beta1 = 0, Hopf on beta1 = -beta2^2, \
+                 zero-Hopf point at beta1 = beta2 = 0",
+                &["x", "y", "z"],
+                vec![
+                    Parameter::new("beta1", -0.25, "unfolding parameter"),
+                    Parameter::new("beta2", 0.5, "unfolding parameter"),
+                ],
+                &[],
+                vec![-0.5, 0.0, 0.0],
+            ),
+        }
+    }
+}
+
+impl Problem for FoldHopf {
+    fn info(&self) -> &ProblemInfo {
+        &self.info
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (a, y, z) = (x[0], x[1], x[2]);
+        let mu = p[1] + a;
+        f[0] = p[0] + a * a - (y * y + z * z);
+        f[1] = mu * y - z;
+        f[2] = y + mu * z;
+    }
+}
+
 /// All sample problems, for the command line's problem registry.
 pub fn all() -> Vec<Box<dyn DynProblem>> {
     vec![
@@ -230,5 +352,8 @@ pub fn all() -> Vec<Box<dyn DynProblem>> {
         Box::new(Pitchfork::new(true)),
         Box::new(Transcritical::default()),
         Box::new(Brusselator::default()),
+        Box::new(BogdanovTakens::default()),
+        Box::new(Bautin::default()),
+        Box::new(FoldHopf::default()),
     ]
 }

@@ -440,9 +440,9 @@ pub(crate) fn join(backward: Run, forward: Run) -> Run {
     }
 }
 
-/// Newton from the guess `z_guess` onto the curve with one parameter held fixed (the
-/// second, then the first if that fails). Returns the point, or the last residual
-/// max-norm at the guess.
+/// Newton from the guess `z_guess` onto the curve in the hyperplane through the guess
+/// normal to the approximate tangent there (then, if that fails, with the second or the
+/// first parameter held fixed). Returns the point, or the residual max-norm at the guess.
 pub(crate) fn start_point<S: CurveSystem>(
     sys: &mut S,
     z_guess: &[f64],
@@ -455,10 +455,17 @@ pub(crate) fn start_point<S: CurveSystem>(
         max_newton_iterations: settings.max_newton_iterations.max(20),
         ..settings.clone()
     };
+    let mut normals = Vec::new();
+    if let Some(t) = initial_tangent(sys, z_guess, &vec![0.0; big_n]) {
+        normals.push(t);
+    }
     for fixed in [n + 1, n] {
         let mut e = vec![0.0; big_n];
         e[fixed] = 1.0;
-        if let Some((z, _)) = correct(sys, &mut work, z_guess, &e, 0.0, &newton) {
+        normals.push(e);
+    }
+    for normal in normals {
+        if let Some((z, _)) = correct(sys, &mut work, z_guess, &normal, 0.0, &newton) {
             return Ok(z);
         }
     }

@@ -49,7 +49,7 @@ pub(crate) struct HopfSystem<'a, P: ?Sized> {
 }
 
 impl<'a, P: DynProblem + ?Sized> HopfSystem<'a, P> {
-    fn new(eval: Eval2<'a, P>, z: &[f64]) -> Option<Self> {
+    pub(crate) fn new(eval: Eval2<'a, P>, z: &[f64]) -> Option<Self> {
         let n = eval.dim();
         let mut sys = HopfSystem {
             eval,

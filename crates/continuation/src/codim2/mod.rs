@@ -39,10 +39,10 @@
 //! [`coefficients`]).
 
 pub mod coefficients;
-mod curve;
+pub(crate) mod curve;
 pub mod eval2;
 mod fold_curve;
-mod hopf_curve;
+pub(crate) mod hopf_curve;
 
 pub use fold_curve::continue_fold_curve;
 pub use hopf_curve::continue_hopf_curve;

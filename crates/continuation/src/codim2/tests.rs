@@ -442,3 +442,30 @@ impl Problem for Linear {
         f[0] = p[0] - p[1] * p[1] * x[0] - x[0];
     }
 }
+
+#[test]
+fn start_correction_is_normal_to_the_curve() {
+    // The Hopf curve of the BT normal form is beta1 = 0 (x = y = 0, kappa = -beta2): it
+    // lies in beta1 = const, so holding the second parameter (beta1) fixed while
+    // correcting a perturbed start would be singular and can drift along the curve (it
+    // did: to the neutral saddle beta2 = 0.41). Correcting normal to the tangent lands
+    // next to the guess.
+    use super::curve::{start_point, CurveSystem};
+    let problem = Bt(info(
+        &["x", "y"],
+        &[("beta1", 0.0), ("beta2", 0.0), ("s", -1.0)],
+    ));
+    let (b1, x0) = (5.6e-11, -7.8e-15);
+    let eval = super::eval2::Eval2::new(&problem, &[b1, -1.0, -1.0], 1, 0);
+    let z = vec![x0, 0.0, -1.0, b1, 1.0];
+    let mut sys = super::hopf_curve::HopfSystem::new(eval, &z).unwrap();
+    assert_eq!(sys.state_dim(), 2);
+    let z0 = start_point(&mut sys, &z, &Settings::default()).unwrap();
+    let exact = [0.0, 0.0, -1.0, 0.0, 1.0];
+    let err = z0
+        .iter()
+        .zip(exact)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(err < 1e-9, "{z0:?}");
+}
