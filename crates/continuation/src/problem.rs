@@ -5,7 +5,12 @@
 //! second and third directional derivatives for normal forms). [`DynProblem`] is the
 //! object-safe view of the same problem that the engine and the command line use.
 
-use num_dual::{Dual64, DualNum, HyperDual64, HyperHyperDual64};
+use num_dual::{Dual, Dual64, DualNum, HyperDual64, HyperHyperDual64};
+
+/// First-order dual numbers nested five deep: evaluating `f` at `x + t1 u1 + ... + t5 u5`
+/// (direction `u_k` seeded at nesting level `k`) gives every mixed partial in `t`, up to
+/// the fifth derivative `D^5 f[u1, ..., u5]` (for normal forms of order five).
+pub type Dual5 = Dual<Dual<Dual<Dual<Dual64>>>>;
 
 /// A number type a right-hand side can be evaluated with: `f64` or a num-dual dual number.
 ///
@@ -115,6 +120,8 @@ pub trait DynProblem: Send + Sync {
         p: &[HyperHyperDual64],
         f: &mut [HyperHyperDual64],
     );
+    /// `f` with [`Dual5`] numbers (mixed derivatives up to order five).
+    fn rhs_dual5(&self, x: &[Dual5], p: &[Dual5], f: &mut [Dual5]);
     /// Derived output quantities.
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]);
     /// Parameter check before a run.
@@ -142,6 +149,9 @@ impl<P: Problem> DynProblem for P {
         p: &[HyperHyperDual64],
         f: &mut [HyperHyperDual64],
     ) {
+        self.rhs(x, p, f)
+    }
+    fn rhs_dual5(&self, x: &[Dual5], p: &[Dual5], f: &mut [Dual5]) {
         self.rhs(x, p, f)
     }
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]) {

@@ -9,6 +9,7 @@ use super::coefficients::bogdanov_takens_coefficients;
 use super::curve::{CurveSystem, Found};
 use super::eval2::Eval2;
 use super::fold_curve::{hopf_pair_frequency, pair_sum_product};
+use super::lyapunov::lyapunov_coefficients;
 use crate::branch::{Branch, SpecialKind};
 use crate::error::ContinuationError;
 use crate::linalg::{eigenvalues, real_null_vectors};
@@ -288,11 +289,22 @@ impl<P: DynProblem + ?Sized> CurveSystem for HopfSystem<'_, P> {
                 normal_form: Vec::new(),
                 frequency: Some(omega),
             }),
-            GH => frequency.map(|omega| Found {
-                kind: SpecialKind::GH,
-                normal_form: Vec::new(),
-                frequency: Some(omega),
-            }),
+            GH => {
+                let omega = frequency?;
+                let mut f = vec![0.0; n];
+                self.eval.jacobian(z, &mut f, &mut self.jac);
+                let fx: Vec<f64> = self.jac.columns(0, n).iter().copied().collect();
+                let params = self.eval.parameters_at(z);
+                let normal_form =
+                    lyapunov_coefficients(self.eval.problem(), &z[..n], &params, &fx, omega)
+                        .map(|(_, l2)| vec![("l2".to_owned(), l2)])
+                        .unwrap_or_default();
+                Some(Found {
+                    kind: SpecialKind::GH,
+                    normal_form,
+                    frequency: Some(omega),
+                })
+            }
             HH => {
                 frequency?;
                 hopf_pair_frequency(&without_pair(ev, z[n + 2]))?;
@@ -313,7 +325,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for HopfSystem<'_, P> {
 /// onto the curve first; forward means that `free1` increases at the start. The curve
 /// continues through Bogdanov-Takens points into neutral saddles (`kappa < 0`). Detects
 /// and locates BT (coefficients `a`, `b`), zero-Hopf (ZH), generalised Hopf (GH, `l1 = 0`)
-/// and double Hopf (HH) points.
+/// (second Lyapunov coefficient `l2`) and double Hopf (HH) points.
 #[allow(clippy::too_many_arguments)]
 pub fn continue_hopf_curve<P: DynProblem + ?Sized>(
     problem: &P,

@@ -36,13 +36,14 @@
 //!   eigenvalues other than the critical pair; real pairs are dropped).
 //!
 //! Coefficients: the cusp coefficient `c` at CP and `(a, b)` at BT (module
-//! [`coefficients`]).
+//! [`coefficients`]), the second Lyapunov coefficient `l2` at GH (module [`lyapunov`]).
 
 pub mod coefficients;
 pub(crate) mod curve;
 pub mod eval2;
 mod fold_curve;
 pub(crate) mod hopf_curve;
+pub mod lyapunov;
 
 pub use fold_curve::continue_fold_curve;
 pub use hopf_curve::continue_hopf_curve;

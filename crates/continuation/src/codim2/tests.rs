@@ -268,6 +268,11 @@ fn generalised_hopf_of_the_bautin_normal_form() {
         "{gh:?}"
     );
     assert!((gh.frequency.unwrap() - 1.0).abs() < 1e-10);
+    // l2 = 4 s / omega in the normalisation <q, q> = 1 (module lyapunov).
+    assert!(
+        (gh.normal_form.get("l2").unwrap() + 4.0).abs() < 1e-9,
+        "{gh:?}"
+    );
 }
 
 /// Fold-Hopf unfolding `x' = beta1 + x^2 - (y^2 + z^2)`,
