@@ -459,3 +459,124 @@ fn bad_second_parameter_and_wrong_start_are_named() {
     );
     std::fs::remove_dir_all(d).unwrap();
 }
+
+#[test]
+fn bautin_generalised_hopf_with_l2() {
+    // z' = (beta1 + i) z + beta2 z|z|^2 + s z|z|^4, s = -1: Hopf at beta1 = 0 with
+    // l1 = 2 beta2 (normalisation <q, q> = 1); GH at beta2 = 0 with l2 = 4 s = -4.
+    let d = dir("bautin");
+    let one = d.join("b1.json");
+    let two = d.join("hopf.json");
+    ok(&[
+        "continue",
+        "bautin",
+        "--param",
+        "beta1",
+        "--max",
+        "1",
+        "--out",
+        one.to_str().unwrap(),
+    ]);
+    let summary = ok(&[
+        "continue",
+        one.to_str().unwrap(),
+        "--from",
+        "H1",
+        "--param",
+        "beta2",
+        "--param2",
+        "beta1",
+        "--min",
+        "-1",
+        "--max",
+        "1",
+        "--out",
+        two.to_str().unwrap(),
+    ]);
+    assert!(summary.contains("GH1"), "{summary}");
+    let branch = Branch::read(&two).unwrap();
+    for pt in &branch.points {
+        assert!(param(&branch, pt, "beta1").abs() < 1e-10);
+    }
+    let kinds: Vec<_> = branch.special_points.iter().map(|s| s.kind).collect();
+    assert_eq!(kinds, [SpecialKind::GH]);
+    let gh = &branch.special_points[0];
+    assert!(
+        gh.parameters.as_ref().unwrap().get("beta2").unwrap().abs() < 1e-10,
+        "{gh:?}"
+    );
+    assert!(
+        (gh.normal_form.get("l2").unwrap() + 4.0).abs() < 1e-9,
+        "{gh:?}"
+    );
+    assert!((gh.frequency.unwrap() - 1.0).abs() < 1e-12);
+    std::fs::remove_dir_all(d).unwrap();
+}
+
+#[test]
+fn fold_hopf_zero_hopf_from_both_curves() {
+    // Equilibria y = z = 0, x^2 = -beta1, eigenvalues 2x and beta2 + x +- i. The fold
+    // curve beta1 = 0 and the Hopf curve beta1 = -beta2^2 (x = -beta2) both pass through
+    // the zero-Hopf point beta1 = beta2 = 0 with omega = 1.
+    let d = dir("fold-hopf");
+    let one = d.join("b1.json");
+    ok(&[
+        "continue",
+        "fold-hopf",
+        "--param",
+        "beta1",
+        "--set",
+        "beta1=-0.5",
+        "--start",
+        "x=-0.7071",
+        "--min",
+        "-1",
+        "--max",
+        "0.5",
+        "--out",
+        one.to_str().unwrap(),
+    ]);
+    for (label, curve) in [("LP1", "fold"), ("H1", "hopf")] {
+        let out = d.join(format!("{curve}.json"));
+        ok(&[
+            "continue",
+            one.to_str().unwrap(),
+            "--from",
+            label,
+            "--param",
+            "beta2",
+            "--param2",
+            "beta1",
+            "--min",
+            "-1",
+            "--max",
+            "1",
+            "--direction",
+            "both",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let branch = Branch::read(&out).unwrap();
+        assert_eq!(branch.settings["curve"], curve);
+        let mut err: f64 = 0.0;
+        for pt in &branch.points {
+            let (b1, b2) = (param(&branch, pt, "beta1"), param(&branch, pt, "beta2"));
+            err = err.max(if curve == "fold" {
+                b1.abs() + pt.x[0].abs()
+            } else {
+                (b1 + b2 * b2).abs() + (pt.x[0] + b2).abs()
+            });
+        }
+        assert!(err < 1e-8, "{curve} curve error {err}");
+        let kinds: Vec<_> = branch.special_points.iter().map(|s| s.kind).collect();
+        assert_eq!(kinds, [SpecialKind::ZH], "{curve}");
+        let zh = &branch.special_points[0];
+        let p = zh.parameters.as_ref().unwrap();
+        assert!(
+            p.get("beta1").unwrap().abs() < 1e-10 && p.get("beta2").unwrap().abs() < 1e-10,
+            "{zh:?}"
+        );
+        assert!((zh.frequency.unwrap() - 1.0).abs() < 1e-10);
+    }
+    std::fs::remove_dir_all(d).unwrap();
+}
