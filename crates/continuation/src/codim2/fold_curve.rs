@@ -17,6 +17,7 @@ const BT: usize = 1;
 const ZH: usize = 2;
 
 /// Solutions of the bordered system and its transpose at one point.
+#[derive(Clone)]
 struct Bordered {
     f: Vec<f64>,
     v: Vec<f64>,
@@ -35,6 +36,10 @@ pub(crate) struct FoldSystem<'a, P: ?Sized> {
     jac: DMatrix<f64>,
     dfx: DMatrix<f64>,
     bordered_m: DMatrix<f64>,
+    /// The last point solved for with the current borders, and its solution (`jac` then
+    /// holds its Jacobian): the corrector's last residual, the tangent, the tests and the
+    /// border update all come at the same point.
+    last: Option<(Vec<f64>, Bordered)>,
 }
 
 impl<'a, P: DynProblem + ?Sized> FoldSystem<'a, P> {
@@ -48,6 +53,7 @@ impl<'a, P: DynProblem + ?Sized> FoldSystem<'a, P> {
             jac: DMatrix::zeros(n, n + 2),
             dfx: DMatrix::zeros(n, n + 2),
             bordered_m: DMatrix::zeros(n + 1, n + 1),
+            last: None,
         };
         let mut f = vec![0.0; n];
         sys.eval.jacobian(z, &mut f, &mut sys.jac);
@@ -59,6 +65,12 @@ impl<'a, P: DynProblem + ?Sized> FoldSystem<'a, P> {
 
     /// Jacobian at `z` into `self.jac`, then both bordered solves.
     fn bordered(&mut self, z: &[f64]) -> Option<Bordered> {
+        if let Some((zl, sys)) = &self.last {
+            if zl.as_slice() == z {
+                return Some(sys.clone());
+            }
+        }
+        self.last = None;
         let n = self.n;
         let mut f = vec![0.0; n];
         self.eval.jacobian(z, &mut f, &mut self.jac);
@@ -77,12 +89,14 @@ impl<'a, P: DynProblem + ?Sized> FoldSystem<'a, P> {
         if vg.iter().chain(wh.iter()).any(|v| !v.is_finite()) {
             return None;
         }
-        Some(Bordered {
+        let sys = Bordered {
             f,
             v: vg.rows(0, n).iter().copied().collect(),
             w: wh.rows(0, n).iter().copied().collect(),
             g: vg[n],
-        })
+        };
+        self.last = Some((z.to_vec(), sys.clone()));
+        Some(sys)
     }
 
     fn fx(&self) -> Vec<f64> {
@@ -178,6 +192,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for FoldSystem<'_, P> {
         }
         self.c = sys.v.iter().map(|x| x / nv).collect();
         self.b = sys.w.iter().map(|x| x / nw).collect();
+        self.last = None;
         true
     }
 
