@@ -96,6 +96,9 @@ fn duffing_fold_curve_meets_at_the_analytic_cusp_and_plots() {
             .max((u * (mu * mu + nu * nu) - k * k / 4.0).abs())
             .max((mu * mu + nu * nu - 2.0 * beta * u * nu).abs());
         assert_eq!(pt.eigenvalues.len(), 2);
+        // trace f_x = -2 mu: the non-critical eigenvalue is -2 mu < 0 all along.
+        assert!(pt.stable && pt.unstable == 0, "{pt:?}");
+        assert!((pt.eigenvalues[1][0] + 2.0 * mu).abs() < 1e-8, "{pt:?}");
     }
     assert!(err < 1e-8, "fold curve residual {err}");
     // Both ends at k = 0.5, one on each side of the cusp.

@@ -113,7 +113,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The eigenvalues other than the one closest to zero.
-fn without_zero(ev: &[Complex<f64>]) -> Vec<Complex<f64>> {
+pub(crate) fn without_zero(ev: &[Complex<f64>]) -> Vec<Complex<f64>> {
     let k = (0..ev.len())
         .min_by(|&i, &j| ev[i].norm().total_cmp(&ev[j].norm()))
         .unwrap_or(0);
@@ -286,5 +286,6 @@ pub fn continue_fold_curve<P: DynProblem + ?Sized>(
         settings,
         bounds2,
         "fold",
+        |_, ev| without_zero(ev),
     )
 }

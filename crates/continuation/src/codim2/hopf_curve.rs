@@ -365,5 +365,6 @@ pub fn continue_hopf_curve<P: DynProblem + ?Sized>(
         settings,
         bounds2,
         "hopf",
+        |z, ev| without_pair(ev, z[z.len() - 1]),
     )
 }

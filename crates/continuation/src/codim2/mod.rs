@@ -35,6 +35,11 @@
 //!   `l1`, where `kappa > 0`), double Hopf `HH` (`prod (lambda_i + lambda_j)` over the
 //!   eigenvalues other than the critical pair; real pairs are dropped).
 //!
+//! A point's `stable` flag and `unstable` count refer to the eigenvalues other than the
+//! critical ones (the zero eigenvalue on a fold curve, the pair `+-i omega` or `+-mu` on
+//! a Hopf curve), which are zero only to Newton's tolerance: `stable` means the fold or
+//! Hopf point lies on the boundary of an otherwise stable equilibrium.
+//!
 //! Coefficients: the cusp coefficient `c` at CP and `(a, b)` at BT (module
 //! [`coefficients`]), the second Lyapunov coefficient `l2` at GH (module [`lyapunov`]).
 
@@ -135,6 +140,7 @@ fn run_curve<P: DynProblem + ?Sized, S: CurveSystem>(
     settings: &Settings,
     bounds2: (f64, f64),
     curve_name: &str,
+    noncritical: NonCritical,
 ) -> Result<Branch, ContinuationError> {
     let n = problem.info().dim();
     let z0 = curve::start_point(sys, z_guess, settings).map_err(|residual| {
@@ -187,8 +193,12 @@ fn run_curve<P: DynProblem + ?Sized, S: CurveSystem>(
     json["curve"] = serde_json::json!(curve_name);
     json["param2_min"] = finite(bounds2.0);
     json["param2_max"] = finite(bounds2.1);
-    Ok(assemble(problem, params, free, run, json))
+    Ok(assemble(problem, params, free, run, json, noncritical))
 }
+
+/// The eigenvalues at a curve point `z` other than the critical one(s) (the zero
+/// eigenvalue on a fold curve, the pair `+-sqrt(-kappa)` on a Hopf curve).
+type NonCritical = fn(&[f64], &[Complex<f64>]) -> Vec<Complex<f64>>;
 
 fn pairs(ev: &[Complex<f64>]) -> Vec<[f64; 2]> {
     ev.iter().map(|z| [z.re, z.im]).collect()
@@ -200,6 +210,7 @@ fn assemble<P: DynProblem + ?Sized>(
     free: [usize; 2],
     run: Run,
     settings: serde_json::Value,
+    noncritical: NonCritical,
 ) -> Branch {
     let info = problem.info();
     let n = info.dim();
@@ -221,7 +232,9 @@ fn assemble<P: DynProblem + ?Sized>(
         .iter()
         .enumerate()
         .map(|(index, (z, ev))| {
-            let unstable = count_unstable(ev);
+            // Stability of the equilibrium apart from the critical eigenvalue(s), which
+            // are zero only to Newton's tolerance.
+            let unstable = count_unstable(&noncritical(z, ev));
             Point {
                 index,
                 parameter: z[n],

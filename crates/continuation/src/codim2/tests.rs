@@ -143,6 +143,11 @@ fn bogdanov_takens_on_the_fold_and_the_hopf_curve() {
             err = err
                 .max((b1 - b2 * b2 / 4.0).abs())
                 .max((pt.x[0] + b2 / 2.0).abs());
+            // The non-critical eigenvalue s x = -s beta2 / 2.
+            if (s * b2).abs() > 1e-6 {
+                assert_eq!(pt.stable, s * b2 > 0.0, "{pt:?}");
+                assert_eq!(pt.unstable, usize::from(s * b2 < 0.0));
+            }
         }
         assert!(err < 1e-10, "fold curve error {err}");
         let bt: Vec<_> = fold
