@@ -1,7 +1,7 @@
 //! The Hopf curve: unknowns `z = (x, p1, p2, kappa)`, equations `f = 0` and two entries
 //! of `G` from `[[f_x^2 + kappa I, B], [C^T, 0]] [V; G] = [0; I_2]` (see the module docs).
 //! The two entries are the pair that makes the extended Jacobian best conditioned
-//! (largest smallest singular value), chosen again at every border update.
+//! (largest volume spanned by its unit rows), chosen again at every border update.
 
 use nalgebra::{Complex, DMatrix};
 
@@ -26,6 +26,7 @@ const HH: usize = 3;
 const ENTRIES: [(usize, usize); 4] = [(0, 0), (0, 1), (1, 0), (1, 1)];
 
 /// Solutions of the bordered system and its transpose at one point.
+#[derive(Clone)]
 struct Bordered {
     f: Vec<f64>,
     a: DMatrix<f64>,
@@ -47,6 +48,9 @@ pub(crate) struct HopfSystem<'a, P: ?Sized> {
     jac: DMatrix<f64>,
     d1: DMatrix<f64>,
     d2: DMatrix<f64>,
+    /// The last point solved for with the current borders, and its solution (`jac` then
+    /// holds its Jacobian).
+    last: Option<(Vec<f64>, Bordered)>,
 }
 
 impl<'a, P: DynProblem + ?Sized> HopfSystem<'a, P> {
@@ -61,6 +65,7 @@ impl<'a, P: DynProblem + ?Sized> HopfSystem<'a, P> {
             jac: DMatrix::zeros(n, n + 2),
             d1: DMatrix::zeros(n, n + 2),
             d2: DMatrix::zeros(n, n + 2),
+            last: None,
         };
         let mut f = vec![0.0; n];
         sys.eval.jacobian(z, &mut f, &mut sys.jac);
@@ -79,6 +84,12 @@ impl<'a, P: DynProblem + ?Sized> HopfSystem<'a, P> {
 
     /// Jacobian at `z` into `self.jac`, then both bordered solves.
     fn bordered(&mut self, z: &[f64]) -> Option<Bordered> {
+        if let Some((zl, sys)) = &self.last {
+            if zl.as_slice() == z {
+                return Some(sys.clone());
+            }
+        }
+        self.last = None;
         let n = self.n;
         let mut f = vec![0.0; n];
         self.eval.jacobian(z, &mut f, &mut self.jac);
@@ -96,13 +107,15 @@ impl<'a, P: DynProblem + ?Sized> HopfSystem<'a, P> {
         if x.iter().chain(y.iter()).any(|v| !v.is_finite()) {
             return None;
         }
-        Some(Bordered {
+        let sys = Bordered {
             f,
             a,
             v: x.rows(0, n).into_owned(),
             w: y.rows(0, n).into_owned(),
             g: x.rows(n, 2).into_owned(),
-        })
+        };
+        self.last = Some((z.to_vec(), sys.clone()));
+        Some(sys)
     }
 
     /// Gradients in `z` of the four entries of `G`, in the order of [`ENTRIES`]:
@@ -134,37 +147,48 @@ impl<'a, P: DynProblem + ?Sized> HopfSystem<'a, P> {
     }
 
     /// Chooses the two entries of `G` whose equations make the extended Jacobian best
-    /// conditioned at `z`.
+    /// conditioned at `z`: the largest Gram determinant `det(J J^T)` of its rows scaled
+    /// to unit length (the squared volume they span; zero when they are dependent).
     fn select(&mut self, z: &[f64]) -> bool {
         let n = self.n;
         let Some(sys) = self.bordered(z) else {
             return false;
         };
         let grads = self.gradients(z, &sys);
-        let mut best = (f64::NEG_INFINITY, self.selected);
+        let mut j = DMatrix::zeros(n + 2, n + 3);
+        j.view_mut((0, 0), (n, n + 2)).copy_from(&self.jac);
+        for i in 0..n {
+            let norm = j.row(i).norm();
+            if norm > 0.0 {
+                j.row_mut(i).unscale_mut(norm);
+            }
+        }
+        let mut best = (0.0, self.selected);
         for e1 in 0..4 {
             for e2 in e1 + 1..4 {
-                let mut j = DMatrix::zeros(n + 2, n + 3);
-                j.view_mut((0, 0), (n, n + 2)).copy_from(&self.jac);
-                for k in 0..n + 3 {
-                    j[(n, k)] = grads[e1][k];
-                    j[(n + 1, k)] = grads[e2][k];
+                for (r, e) in [(n, e1), (n + 1, e2)] {
+                    let norm = grads[e].iter().map(|v| v * v).sum::<f64>().sqrt();
+                    for k in 0..n + 3 {
+                        j[(r, k)] = if norm > 0.0 { grads[e][k] / norm } else { 0.0 };
+                    }
                 }
-                let Some(svd) = j.try_svd(false, false, f64::EPSILON, 1000) else {
-                    continue;
-                };
-                let smallest = svd
-                    .singular_values
-                    .iter()
-                    .copied()
-                    .fold(f64::INFINITY, f64::min);
-                if smallest > best.0 {
-                    best = (smallest, [ENTRIES[e1], ENTRIES[e2]]);
+                let volume = (&j * j.transpose()).lu().determinant();
+                if volume > best.0 {
+                    best = (volume, [ENTRIES[e1], ENTRIES[e2]]);
                 }
             }
         }
         self.selected = best.1;
         best.0.is_finite() && best.0 > 0.0
+    }
+
+    /// `f_x` at `z` (into a fresh matrix: `self.jac` belongs to the cached point).
+    fn state_jacobian(&mut self, z: &[f64]) -> DMatrix<f64> {
+        let n = self.n;
+        let mut f = vec![0.0; n];
+        let mut jac = DMatrix::zeros(n, n + 2);
+        self.eval.jacobian(z, &mut f, &mut jac);
+        jac.columns(0, n).into_owned()
     }
 
     fn frequency(z: &[f64], n: usize) -> Option<f64> {
@@ -237,6 +261,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for HopfSystem<'_, P> {
         }
         self.cc = qv;
         self.bb = qw;
+        self.last = None;
         self.select(z)
     }
 
@@ -246,9 +271,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for HopfSystem<'_, P> {
 
     fn analyze(&mut self, z: &[f64]) -> (Vec<Complex<f64>>, Vec<Option<f64>>) {
         let n = self.n;
-        let mut f = vec![0.0; n];
-        self.eval.jacobian(z, &mut f, &mut self.jac);
-        let a = self.jac.columns(0, n).into_owned();
+        let a = self.state_jacobian(z);
         let fx: Vec<f64> = a.iter().copied().collect();
         let ev = eigenvalues(&fx, n).unwrap_or_default();
         let kappa = z[n + 2];
@@ -270,9 +293,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for HopfSystem<'_, P> {
         let frequency = Self::frequency(z, n);
         match test {
             BT => {
-                let mut f = vec![0.0; n];
-                self.eval.jacobian(z, &mut f, &mut self.jac);
-                let a = self.jac.columns(0, n).into_owned();
+                let a = self.state_jacobian(z);
                 let (v, w) = real_null_vectors(&a)?;
                 let fx: Vec<f64> = a.iter().copied().collect();
                 let (mut eval, y) = self.eval.frozen(z);
@@ -291,9 +312,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for HopfSystem<'_, P> {
             }),
             GH => {
                 let omega = frequency?;
-                let mut f = vec![0.0; n];
-                self.eval.jacobian(z, &mut f, &mut self.jac);
-                let fx: Vec<f64> = self.jac.columns(0, n).iter().copied().collect();
+                let fx: Vec<f64> = self.state_jacobian(z).iter().copied().collect();
                 let params = self.eval.parameters_at(z);
                 let normal_form =
                     lyapunov_coefficients(self.eval.problem(), &z[..n], &params, &fx, omega)
