@@ -164,18 +164,17 @@ impl<'a, P: DynProblem + ?Sized> HopfSystem<'a, P> {
             }
         }
         let mut best = (0.0, self.selected);
-        for e1 in 0..4 {
-            for e2 in e1 + 1..4 {
-                for (r, e) in [(n, e1), (n + 1, e2)] {
-                    let norm = grads[e].iter().map(|v| v * v).sum::<f64>().sqrt();
-                    for k in 0..n + 3 {
-                        j[(r, k)] = if norm > 0.0 { grads[e][k] / norm } else { 0.0 };
-                    }
+        let pairs = (0..4).flat_map(|a| (a + 1..4).map(move |b| (a, b)));
+        for (e1, e2) in pairs {
+            for (r, e) in [(n, e1), (n + 1, e2)] {
+                let norm = grads[e].iter().map(|v| v * v).sum::<f64>().sqrt();
+                for (k, g) in grads[e].iter().enumerate() {
+                    j[(r, k)] = if norm > 0.0 { g / norm } else { 0.0 };
                 }
-                let volume = (&j * j.transpose()).lu().determinant();
-                if volume > best.0 {
-                    best = (volume, [ENTRIES[e1], ENTRIES[e2]]);
-                }
+            }
+            let volume = (&j * j.transpose()).lu().determinant();
+            if volume > best.0 {
+                best = (volume, [ENTRIES[e1], ENTRIES[e2]]);
             }
         }
         self.selected = best.1;
