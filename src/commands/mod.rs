@@ -12,4 +12,5 @@ pub mod problems;
 pub mod random_road;
 pub mod reproduce;
 pub mod simulate;
+pub mod simulate_flow;
 pub mod sweep;

@@ -22,11 +22,24 @@ pub const STATE_NAMES: [&str; 4] = ["z1", "dz1", "z2", "dz2"];
     cases) the forcing multiplied by eps, as the multiple-scales ordering demands; small eps \
     (e.g. 0.001) is where the slow flow is valid.\n\nExamples:\n  \
     bifurcar simulate halfcar-1to1 --set eps=0.001 --set sigma=-70 --periods 800 --out sim.json\n  \
-    bifurcar simulate halfcar-1to3-primary --set eps=0.002 --set sigma1=-12 --start z1=0.24 --periods 600"
+    bifurcar simulate halfcar-1to3-primary --set eps=0.002 --set sigma1=-12 --start z1=0.24 --periods 600\n\n\
+    With --slow-flow, any problem's own equations x' = f(x, p) are integrated instead (for \
+    the half cars: the slow flow), and the period of the final oscillation is measured:\n  \
+    bifurcar simulate brusselator --slow-flow --set B=3.2 --start x=1 --start y=3 --time 200"
 )]
 pub struct Args {
-    /// Half-car problem: halfcar-1to1, halfcar-1to3-primary or halfcar-1to3-superharmonic.
+    /// Half-car problem: halfcar-1to1, halfcar-1to3-primary or halfcar-1to3-superharmonic;
+    /// with --slow-flow any built-in problem or model file.
     pub problem: String,
+    /// Integrate the problem's own equations x' = f(x, p) (the slow flow of a half car).
+    #[arg(long = "slow-flow")]
+    pub slow_flow: bool,
+    /// Length of a --slow-flow run (time units of the problem).
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+    pub time: f64,
+    /// Final part of a --slow-flow run that is recorded (default: a quarter of --time).
+    #[arg(long = "record-time")]
+    pub record_time: Option<f64>,
     /// Set a parameter, e.g. --set sigma=-60 --set eps=0.001 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_assignment)]
     pub sets: Vec<(String, f64)>,
@@ -42,7 +55,8 @@ pub struct Args {
     /// Number of final periods written as time series (default: min(10, periods)).
     #[arg(long)]
     pub record: Option<usize>,
-    /// Samples per forcing period in the averaging and recording windows.
+    /// Samples per forcing period in the averaging and recording windows (with
+    /// --slow-flow: samples in the recording window).
     #[arg(long, default_value_t = 64)]
     pub samples: usize,
     /// Relative tolerance of the Dormand-Prince 5(4) integrator.
@@ -161,6 +175,9 @@ fn to_json(
 
 /// Runs the simulation, writes the JSON and prints the amplitudes to stderr.
 pub fn run(args: &Args) -> Result<()> {
+    if args.slow_flow {
+        return super::simulate_flow::run(args);
+    }
     let (case, problem) = halfcar_problem(&args.problem)?;
     let p = parameters(problem.info(), &args.sets)?;
     problem.validate(&p).map_err(anyhow::Error::msg)?;
