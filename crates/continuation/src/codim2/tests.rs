@@ -479,3 +479,60 @@ fn start_correction_is_normal_to_the_curve() {
         .fold(0.0, f64::max);
     assert!(err < 1e-9, "{z0:?}");
 }
+
+/// Hopf normal form with `mu = 1 - beta1^2 - beta2^2`: `z' = (mu + i) z - z |z|^2`.
+struct HopfCircle(ProblemInfo);
+impl Problem for HopfCircle {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let mu = -(p[0] * p[0] + p[1] * p[1]) + 1.0;
+        let r2 = x[0] * x[0] + x[1] * x[1];
+        f[0] = (mu - r2) * x[0] - x[1];
+        f[1] = x[0] + (mu - r2) * x[1];
+    }
+}
+
+#[test]
+fn hopf_circle_is_detected_as_a_closed_curve() {
+    // The Hopf curve mu = 0 is the unit circle in (beta1, beta2); from (1, 0) the curve is
+    // tangent to beta1 = const, so the run starts along beta2 and must come back.
+    let problem = HopfCircle(info(&["x", "y"], &[("beta1", 1.0), ("beta2", 0.0)]));
+    let branch = continue_hopf_curve(
+        &problem,
+        &[1.0, 0.0],
+        0,
+        1,
+        &[0.0, 0.0],
+        1.0,
+        &Settings {
+            direction: Direction::Forward,
+            ..settings(0.05, 0.1)
+        },
+        (-2.0, 2.0),
+    )
+    .unwrap();
+    assert!(
+        branch.termination.reason.contains("closed curve"),
+        "{}",
+        branch.termination.reason
+    );
+    let mut err: f64 = 0.0;
+    let mut turned: f64 = 0.0;
+    for pt in &branch.points {
+        let (b1, b2) = (p(&branch, pt, "beta1"), p(&branch, pt, "beta2"));
+        err = err.max((b1 * b1 + b2 * b2 - 1.0).abs());
+        turned = turned.max(b2.atan2(b1).abs());
+    }
+    assert!(err < 1e-10, "{err}");
+    // Went all the way round (the angle reaches pi), with no special points (l1 = -2).
+    assert!(turned > 3.1, "{turned}");
+    assert!(
+        branch.special_points.is_empty(),
+        "{:?}",
+        branch.special_points
+    );
+    // Forward starts along +beta2 when beta1 is stationary.
+    assert!(p(&branch, &branch.points[1], "beta2") > 0.0);
+}
