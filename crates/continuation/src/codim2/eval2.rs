@@ -54,11 +54,6 @@ impl<'a, P: DynProblem + ?Sized> Eval2<'a, P> {
         self.problem
     }
 
-    /// The two free parameter indices.
-    pub fn free(&self) -> [usize; 2] {
-        self.free
-    }
-
     /// The full parameter vector at the point `z`.
     pub fn parameters_at(&self, z: &[f64]) -> Vec<f64> {
         let mut p = self.params.clone();
