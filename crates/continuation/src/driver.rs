@@ -40,12 +40,165 @@ pub fn continue_branch<P: DynProblem + ?Sized>(
     macro_rules! dispatch {
         ($($m:literal),*) => {
             match n + 1 {
-                $($m => run::<P, Const<$m>>(problem, params, free, start, settings),)*
-                _ => run::<P, Dyn>(problem, params, free, start, settings),
+                $($m => run::<P, Const<$m>>(problem, params, free, Start::Guess(start), settings),)*
+                _ => run::<P, Dyn>(problem, params, free, Start::Guess(start), settings),
             }
         };
     }
     dispatch!(2, 3, 4, 5, 6, 7, 8, 9)
+}
+
+/// Traces the branch of equilibria through a given point `y0 = (x, lambda)` (`n + 1`
+/// entries, `lambda` the value of parameter `free`; `params[free]` is ignored), oriented
+/// by `tangent` (`n + 1` entries, any length): `Direction::Forward` follows the branch
+/// along `tangent`, `Backward` against it, `Both` both ways joined (the half against
+/// `tangent` first), whatever the sign of the parameter's change.
+///
+/// `y0` need not lie exactly on the branch: Newton first corrects it within the
+/// hyperplane through `y0` orthogonal to `tangent` (the pseudo-arclength corrector with
+/// step zero). This starts a run where the tangent of the parameter alone cannot tell the
+/// way, e.g. on the second branch at a branch point. Errors as [`continue_branch`].
+pub fn continue_branch_from<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    y0: &[f64],
+    tangent: &[f64],
+    settings: &Settings,
+) -> Result<Branch, ContinuationError> {
+    let info = problem.info();
+    let n = info.dim();
+    for (what, v) in [
+        ("the start point (x, lambda)", y0),
+        ("the start tangent", tangent),
+    ] {
+        if v.len() != n + 1 {
+            return Err(ContinuationError::Dimension {
+                what: what.into(),
+                expected: n + 1,
+                found: v.len(),
+            });
+        }
+    }
+    if free >= params.len() {
+        return Err(ContinuationError::InvalidInput(format!(
+            "continuation parameter index {free} is out of range (problem '{}' has {} parameters)",
+            info.name,
+            params.len()
+        )));
+    }
+    let norm = tangent.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(ContinuationError::InvalidInput(format!(
+            "the start tangent {tangent:?} has no direction"
+        )));
+    }
+    let tangent: Vec<f64> = tangent.iter().map(|v| v / norm).collect();
+    let mut params = params.to_vec();
+    params[free] = y0[n];
+    check_inputs(problem, &params, free, &y0[..n], settings)?;
+    let start = Start::Oriented {
+        y0,
+        tangent: &tangent,
+    };
+    macro_rules! dispatch {
+        ($($m:literal),*) => {
+            match n + 1 {
+                $($m => run::<P, Const<$m>>(problem, &params, free, start, settings),)*
+                _ => run::<P, Dyn>(problem, &params, free, start, settings),
+            }
+        };
+    }
+    dispatch!(2, 3, 4, 5, 6, 7, 8, 9)
+}
+
+/// Traces the branch that passes through a singular point `center = (x, lambda)` (e.g. a
+/// branch point, where no tangent can be computed) with unit tangent `tangent` there.
+///
+/// The two halves start at `center +- offset tangent`, corrected in the hyperplanes
+/// orthogonal to `tangent`, and are traced away from `center`: `Direction::Forward` the
+/// half along `tangent`, `Backward` the one against it, `Both` both joined through `center`
+/// (the half against `tangent` first). `center` is a point of the branch and is recorded
+/// as a special point of kind `kind` with residual `residual` (the caller located it).
+#[allow(clippy::too_many_arguments)]
+pub fn continue_branch_through<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    center: &[f64],
+    tangent: &[f64],
+    offset: f64,
+    special: (SpecialKind, f64),
+    settings: &Settings,
+) -> Result<Branch, ContinuationError> {
+    let info = problem.info();
+    let n = info.dim();
+    for (what, v) in [
+        ("the centre point (x, lambda)", center),
+        ("the tangent", tangent),
+    ] {
+        if v.len() != n + 1 {
+            return Err(ContinuationError::Dimension {
+                what: what.into(),
+                expected: n + 1,
+                found: v.len(),
+            });
+        }
+    }
+    if free >= params.len() {
+        return Err(ContinuationError::InvalidInput(format!(
+            "continuation parameter index {free} is out of range (problem '{}' has {} parameters)",
+            info.name,
+            params.len()
+        )));
+    }
+    let norm = tangent.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(ContinuationError::InvalidInput(format!(
+            "the tangent {tangent:?} has no direction"
+        )));
+    }
+    if !(offset.is_finite() && offset > 0.0) {
+        return Err(ContinuationError::InvalidInput(format!(
+            "the offset {offset} from the centre point must be positive"
+        )));
+    }
+    let tangent: Vec<f64> = tangent.iter().map(|v| v / norm).collect();
+    let mut params = params.to_vec();
+    params[free] = center[n];
+    check_inputs(problem, &params, free, &center[..n], settings)?;
+    let start = Start::Through {
+        center,
+        tangent: &tangent,
+        offset,
+        special,
+    };
+    macro_rules! dispatch {
+        ($($m:literal),*) => {
+            match n + 1 {
+                $($m => run::<P, Const<$m>>(problem, &params, free, start, settings),)*
+                _ => run::<P, Dyn>(problem, &params, free, start, settings),
+            }
+        };
+    }
+    dispatch!(2, 3, 4, 5, 6, 7, 8, 9)
+}
+
+/// How a run starts.
+#[derive(Clone, Copy)]
+enum Start<'a> {
+    /// A state guess at fixed parameter; forward is the way the parameter increases.
+    Guess(&'a [f64]),
+    /// A point near the branch and a unit tangent; forward is along the tangent.
+    Oriented { y0: &'a [f64], tangent: &'a [f64] },
+    /// A singular point of the branch, its unit tangent, the offset of the halves' starts
+    /// and the special point recorded at the centre; forward is along the tangent.
+    Through {
+        center: &'a [f64],
+        tangent: &'a [f64],
+        offset: f64,
+        special: (SpecialKind, f64),
+    },
 }
 
 fn check_inputs<P: DynProblem + ?Sized>(
@@ -178,6 +331,7 @@ impl Points {
 
 /// A located special point of one run, between points `index` and `index + 1` at
 /// fraction `fraction` of that step.
+#[derive(Clone)]
 struct RawSpecial {
     kind: SpecialKind,
     index: usize,
@@ -202,7 +356,7 @@ fn run<P: DynProblem + ?Sized, D: AugDim>(
     problem: &P,
     params: &[f64],
     free: usize,
-    start: &[f64],
+    start: Start,
     settings: &Settings,
 ) -> Result<Branch, ContinuationError>
 where
@@ -210,38 +364,99 @@ where
 {
     let n = problem.info().dim();
     let mut eval = Evaluator::new(problem, params, free);
-    let lambda0 = params[free];
-    let x0 = solve_equilibrium(&mut eval, start, lambda0, settings, START_ITERATIONS).map_err(
-        |(iterations, residual)| ContinuationError::StartNotConverged {
-            iterations,
-            residual,
-        },
-    )?;
     let mut kernel = Kernel::<D>::new(n);
-    let y0: Vec<f64> = x0.iter().copied().chain([lambda0]).collect();
-    let y0 = kernel.vector(&y0);
-    let mut e_lambda = kernel.zeros();
-    e_lambda[n] = 1.0;
-    let ones = kernel.vector(&vec![1.0 / ((n + 1) as f64).sqrt(); n + 1]);
-    let an0 = kernel
-        .analyze(&mut eval, &y0, &e_lambda, true)
-        .or_else(|| kernel.analyze(&mut eval, &y0, &ones, true))
-        .ok_or(ContinuationError::SingularStart)?;
+    if let Start::Through {
+        center,
+        tangent,
+        offset,
+        special,
+    } = start
+    {
+        let runs = through(
+            &mut eval,
+            &mut kernel,
+            center,
+            tangent,
+            offset,
+            special,
+            settings,
+        )?;
+        return Ok(assemble(&mut eval, joined(runs, settings), settings));
+    }
+    let (y0, forward) = match start {
+        Start::Guess(start) => {
+            let lambda0 = params[free];
+            let x0 = solve_equilibrium(&mut eval, start, lambda0, settings, START_ITERATIONS)
+                .map_err(
+                    |(iterations, residual)| ContinuationError::StartNotConverged {
+                        iterations,
+                        residual,
+                    },
+                )?;
+            let y0: Vec<f64> = x0.iter().copied().chain([lambda0]).collect();
+            let y0 = kernel.vector(&y0);
+            let mut e_lambda = kernel.zeros();
+            e_lambda[n] = 1.0;
+            let ones = kernel.vector(&vec![1.0 / ((n + 1) as f64).sqrt(); n + 1]);
+            let an0 = kernel
+                .analyze(&mut eval, &y0, &e_lambda, true)
+                .or_else(|| kernel.analyze(&mut eval, &y0, &ones, true))
+                .ok_or(ContinuationError::SingularStart)?;
+            let forward = oriented(&an0);
+            (y0, forward)
+        }
+        Start::Oriented { y0, tangent } => {
+            let guess = kernel.vector(y0);
+            let tangent = kernel.vector(tangent);
+            let start_settings = Settings {
+                max_newton_iterations: settings.max_newton_iterations.max(START_ITERATIONS),
+                ..settings.clone()
+            };
+            let mut y = kernel.zeros();
+            if kernel
+                .correct(&mut eval, &mut y, &guess, &tangent, 0.0, &start_settings)
+                .is_none()
+            {
+                let mut f = vec![0.0; n];
+                eval.residual(y.as_slice(), &mut f);
+                return Err(ContinuationError::StartNotConverged {
+                    iterations: start_settings.max_newton_iterations,
+                    residual: max_norm(&f),
+                });
+            }
+            let forward = kernel
+                .analyze(&mut eval, &y, &tangent, true)
+                .ok_or(ContinuationError::SingularStart)?;
+            (y, forward)
+        }
+        Start::Through { .. } => unreachable!("handled above"),
+    };
 
     let runs: Vec<Run> = match settings.direction {
-        Direction::Forward => vec![trace(&mut eval, &mut kernel, &y0, &an0, 1.0, settings)],
-        Direction::Backward => vec![trace(&mut eval, &mut kernel, &y0, &an0, -1.0, settings)],
+        Direction::Forward => vec![trace(&mut eval, &mut kernel, &y0, &forward, settings)],
+        Direction::Backward => vec![trace(
+            &mut eval,
+            &mut kernel,
+            &y0,
+            &reversed(&forward),
+            settings,
+        )],
         Direction::Both => {
-            let backward = trace(&mut eval, &mut kernel, &y0, &an0, -1.0, settings);
+            let backward = trace(&mut eval, &mut kernel, &y0, &reversed(&forward), settings);
             if backward.closed {
                 vec![backward]
             } else {
-                let forward = trace(&mut eval, &mut kernel, &y0, &an0, 1.0, settings);
+                let forward = trace(&mut eval, &mut kernel, &y0, &forward, settings);
                 vec![backward, forward]
             }
         }
     };
-    let joined = if runs.len() == 2 {
+    Ok(assemble(&mut eval, joined(runs, settings), settings))
+}
+
+/// One run, or a backward and a forward run joined.
+fn joined(runs: Vec<Run>, settings: &Settings) -> Run {
+    if runs.len() == 2 {
         let mut it = runs.into_iter();
         let (b, f) = (it.next().unwrap(), it.next().unwrap());
         join(b, f)
@@ -251,22 +466,114 @@ where
             run.reason = format!("backward: {}", run.reason);
         }
         run
-    };
-    Ok(assemble(&mut eval, joined, settings))
+    }
 }
 
-/// Orients the start analysis for direction `sign` (+1 forward, -1 backward).
-fn oriented<D: AugDim>(an: &Analysis<D>, sign: f64) -> Analysis<D>
+/// The runs of a [`Start::Through`]: each half traced from its offset start away from the
+/// centre, with the centre prepended (and recorded as the special point on the forward
+/// half, or on the only one).
+fn through<P: DynProblem + ?Sized, D: AugDim>(
+    eval: &mut Evaluator<P>,
+    kernel: &mut Kernel<D>,
+    center: &[f64],
+    tangent: &[f64],
+    offset: f64,
+    (kind, residual): (SpecialKind, f64),
+    settings: &Settings,
+) -> Result<Vec<Run>, ContinuationError>
+where
+    DefaultAllocator: Storage<D>,
+{
+    let n = center.len() - 1;
+    let c = kernel.vector(center);
+    let t = kernel.vector(tangent);
+    let start_settings = Settings {
+        max_newton_iterations: settings.max_newton_iterations.max(START_ITERATIONS),
+        ..settings.clone()
+    };
+    let mut half = |sign: f64| -> Result<Run, ContinuationError> {
+        let ts = &t * sign;
+        let mut y = kernel.zeros();
+        if kernel
+            .correct(eval, &mut y, &c, &ts, offset, &start_settings)
+            .is_none()
+        {
+            let mut f = vec![0.0; n];
+            eval.residual(y.as_slice(), &mut f);
+            return Err(ContinuationError::StartNotConverged {
+                iterations: start_settings.max_newton_iterations,
+                residual: max_norm(&f),
+            });
+        }
+        let an = kernel
+            .analyze(eval, &y, &ts, true)
+            .ok_or(ContinuationError::SingularStart)?;
+        Ok(trace(eval, kernel, &y, &an, settings))
+    };
+    let runs = match settings.direction {
+        Direction::Forward => vec![half(1.0)?],
+        Direction::Backward => vec![half(-1.0)?],
+        Direction::Both => vec![half(-1.0)?, half(1.0)?],
+    };
+    let mut f = vec![0.0; n];
+    let mut jac = vec![0.0; n * n];
+    eval.jacobian(center, &mut f, &mut jac, n, n);
+    let eigenvalues = crate::linalg::eigenvalues(&jac, n).unwrap_or_default();
+    let special = RawSpecial {
+        kind,
+        index: 0,
+        fraction: 0.0,
+        y: center.to_vec(),
+        eigenvalues: eigenvalues.clone(),
+        residual,
+        normal_form: Vec::new(),
+        frequency: None,
+    };
+    let last = runs.len() - 1;
+    Ok(runs
+        .into_iter()
+        .enumerate()
+        .map(|(i, run)| {
+            let mut points = Points::new(n + 1);
+            points.push(center, &eigenvalues);
+            points.append(run.points);
+            let mut specials: Vec<RawSpecial> =
+                (i == last).then(|| special.clone()).into_iter().collect();
+            specials.extend(run.specials.into_iter().map(|mut s| {
+                s.index += 1;
+                s
+            }));
+            Run {
+                points,
+                specials,
+                ..run
+            }
+        })
+        .collect())
+}
+
+/// The start analysis for the opposite direction.
+fn reversed<D: AugDim>(an: &Analysis<D>) -> Analysis<D>
 where
     DefaultAllocator: Storage<D>,
 {
     let mut an = an.clone();
-    let lambda_component = an.fold_test();
-    if lambda_component * sign < 0.0 || (lambda_component == 0.0 && sign < 0.0) {
-        an.tangent.neg_mut();
-        an.bp_test = -an.bp_test;
-    }
+    an.tangent.neg_mut();
+    an.bp_test = -an.bp_test;
     an
+}
+
+/// Orients the start analysis forward: the parameter increases along the tangent (a
+/// tangent with zero parameter component is kept as it is).
+fn oriented<D: AugDim>(an: &Analysis<D>) -> Analysis<D>
+where
+    DefaultAllocator: Storage<D>,
+{
+    if an.fold_test() < 0.0 {
+        reversed(an)
+    } else {
+        an.clone()
+    }
 }
 
 fn trace<P: DynProblem + ?Sized, D: AugDim>(
@@ -274,7 +581,6 @@ fn trace<P: DynProblem + ?Sized, D: AugDim>(
     kernel: &mut Kernel<D>,
     y0: &ExtVector<D>,
     an0: &Analysis<D>,
-    sign: f64,
     settings: &Settings,
 ) -> Run
 where
@@ -282,7 +588,7 @@ where
 {
     let n = y0.len() - 1;
     let mut y = y0.clone();
-    let mut an = oriented(an0, sign);
+    let mut an = an0.clone();
     let t_start = an.tangent.clone();
     let mut points = Points::new(n + 1);
     points.push(y.as_slice(), &an.eigenvalues);
@@ -807,5 +1113,85 @@ fn assemble<P: DynProblem + ?Sized>(
             reason: run.reason,
             steps: run.steps,
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
+
+    /// `x' = lambda x - x^2`: branches `x = 0` and `x = lambda`, crossing at a BP at 0.
+    struct Transcritical(ProblemInfo);
+    impl Problem for Transcritical {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            f[0] = p[0] * x[0] - x[0] * x[0];
+        }
+    }
+
+    #[test]
+    fn a_run_from_a_point_follows_the_given_tangent() {
+        let problem = Transcritical(ProblemInfo {
+            name: "transcritical".into(),
+            description: String::new(),
+            variables: vec!["x".into()],
+            parameters: vec![Parameter::new("lambda", 0.0, "")],
+            derived: vec![],
+            start: vec![0.0],
+        });
+        let settings = |direction| Settings {
+            param_min: -1.0,
+            param_max: 1.0,
+            direction,
+            ..Settings::default()
+        };
+        // Off the branch x = lambda; the correction stays on x + lambda = 1.001, so the
+        // first point is x = lambda = 0.5005. Along (-1, -1) the parameter decreases.
+        let y0 = [0.501, 0.5];
+        let t = [-1.0, -1.0];
+        let forward =
+            continue_branch_from(&problem, &[7.0], 0, &y0, &t, &settings(Direction::Forward))
+                .unwrap();
+        assert!((forward.points[0].x[0] - 0.5005).abs() < 1e-12);
+        assert!((forward.points[0].parameter - 0.5005).abs() < 1e-12);
+        assert!(forward
+            .points
+            .windows(2)
+            .all(|w| w[1].parameter < w[0].parameter));
+        assert!(forward
+            .points
+            .iter()
+            .all(|p| (p.x[0] - p.parameter).abs() < 1e-9));
+        assert_eq!(forward.points.last().unwrap().parameter, -1.0);
+        let bp: Vec<_> = forward
+            .special_points
+            .iter()
+            .filter(|s| s.kind == SpecialKind::BP)
+            .collect();
+        assert!(bp.len() == 1 && bp[0].parameter.abs() < 1e-8, "{bp:?}");
+        // The branch file records the given start's parameter value, not params[free].
+        assert_eq!(forward.parameters.get("lambda"), Some(y0[1]));
+
+        let backward =
+            continue_branch_from(&problem, &[0.0], 0, &y0, &t, &settings(Direction::Backward))
+                .unwrap();
+        assert_eq!(backward.points.last().unwrap().parameter, 1.0);
+        let both =
+            continue_branch_from(&problem, &[0.0], 0, &y0, &t, &settings(Direction::Both)).unwrap();
+        assert_eq!(both.points[0].parameter, 1.0);
+        assert_eq!(both.points.last().unwrap().parameter, -1.0);
+        let err = continue_branch_from(
+            &problem,
+            &[0.0],
+            0,
+            &y0,
+            &[0.0, 0.0],
+            &settings(Direction::Both),
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("no direction"));
     }
 }

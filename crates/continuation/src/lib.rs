@@ -14,9 +14,11 @@ pub mod linalg;
 pub mod normal_form;
 pub mod problem;
 pub mod settings;
+pub mod switching;
 
 pub use branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination};
-pub use driver::continue_branch;
+pub use driver::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 pub use settings::{Detect, Direction, Settings};
+pub use switching::switch_branch;
