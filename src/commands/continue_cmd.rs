@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Context, Result};
 use continuation::{continue_branch, Branch, Direction, Settings};
 
+use super::continue_family::{parse_family, Family};
 use crate::assign::{parameters, parse_assignment, start_state};
 
 /// Options of `bifurcar continue`.
@@ -14,7 +15,8 @@ use crate::assign::{parameters, parse_assignment, start_state};
 #[command(after_help = "Examples:\n  \
     bifurcar continue duffing --param sigma --min -1 --max 3\n  \
     bifurcar continue brusselator --param B --set A=2 --start x=2 --start y=1.5 --max 8\n  \
-    bifurcar continue cusp --param mu --direction both --out -\n\n\
+    bifurcar continue cusp --param mu --direction both --out -\n  \
+    bifurcar continue duffing --param sigma --min -1 --max 3 --family k=0.2:0.5:4 --out-dir output/k\n\n\
     From a special point of a branch file (the positional argument is then the file):\n  \
     bifurcar continue output/cusp-mu.json --from LP1 --param mu --param2 lambda\n  \
     bifurcar continue output/pitchfork-mu.json --from BP1 --param mu\n  \
@@ -87,6 +89,14 @@ pub struct Args {
     /// Output file; `-` writes the JSON to stdout. Default: output/<problem>-<param>.json.
     #[arg(long)]
     pub out: Option<String>,
+    /// A family of branches, traced in parallel: one per value of a second parameter,
+    /// `NAME=V1,V2,...` or `NAME=FROM:TO:COUNT` (COUNT equally spaced values).
+    #[arg(long, value_name = "NAME=VALUES", value_parser = parse_family)]
+    pub family: Option<Family>,
+    /// Folder of the family's branch files <problem>-<param>-<NAME>=<value>.json
+    /// (default output/).
+    #[arg(long = "out-dir", value_name = "DIR")]
+    pub out_dir: Option<String>,
 }
 
 /// `--direction` values.
@@ -124,6 +134,9 @@ impl Args {
 /// Runs the continuation, writes the branch and prints a summary to stderr.
 pub fn run(args: &Args) -> Result<()> {
     if args.from.is_some() {
+        if args.family.is_some() || args.out_dir.is_some() {
+            bail!("--family and --out-dir start from a problem, not from a branch file's --from point");
+        }
         return crate::commands::continue_from::run(args);
     }
     for (flag, given) in [
@@ -134,6 +147,15 @@ pub fn run(args: &Args) -> Result<()> {
         if given {
             bail!("{flag} needs --from LABEL and a branch file");
         }
+    }
+    match (&args.family, &args.out, &args.out_dir) {
+        (Some(_), Some(_), _) => {
+            bail!(
+                "--family writes one file per member: name their folder with --out-dir, not --out"
+            )
+        }
+        (None, _, Some(_)) => bail!("--out-dir names the folder of a --family run"),
+        _ => {}
     }
     let problem = crate::registry::resolve(&args.problem)?;
     let info = problem.info();
@@ -158,6 +180,9 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let params = parameters(info, &args.sets)?;
     let start = start_state(info, &args.starts)?;
+    if args.family.is_some() {
+        return super::continue_family::run(args, problem.as_ref(), &params, free, &start);
+    }
     let branch = continue_branch(problem.as_ref(), &params, free, &start, &args.settings())
         .with_context(|| {
             format!(
