@@ -607,22 +607,42 @@ mod tests {
         let switch = switch_data(&mut eval, &y, &t, 1e-12, true).unwrap();
         assert!(switch.refined && distance(&switch.y, &[X0[0], X0[1], 0.0]) < 1e-15);
         assert!(distance(&switch.direction, &rotated_direction()) < 1e-14);
-        let branch =
-            switch_branch(&problem, &[-1.0], 0, &y, &t, &settings(Direction::Both)).unwrap();
-        assert!(branch.points.len() > 20);
-        for p in &branch.points {
-            let x = rotated_second_branch(p.parameter);
-            assert!(
-                (p.x[0] - x[0]).abs() < 1e-9 && (p.x[1] - x[1]).abs() < 1e-9,
-                "{p:?}"
-            );
-            if p.parameter.abs() > 1e-6 {
-                assert_eq!(p.stable, p.parameter > 0.0, "{p:?}");
+        // From the located BP and from one 1e-9 off (a test-function zero's accuracy).
+        let off: Vec<f64> = y
+            .iter()
+            .zip([1e-9, -1e-9, 1e-9])
+            .map(|(a, b)| a + b)
+            .collect();
+        for estimate in [&y, &off] {
+            let branch = switch_branch(
+                &problem,
+                &[-1.0],
+                0,
+                estimate,
+                &t,
+                &settings(Direction::Both),
+            )
+            .unwrap();
+            assert!(branch.points.len() > 20);
+            for p in &branch.points {
+                let x = rotated_second_branch(p.parameter);
+                assert!(
+                    (p.x[0] - x[0]).abs() < 1e-9 && (p.x[1] - x[1]).abs() < 1e-9,
+                    "{p:?}"
+                );
+                if p.parameter.abs() > 1e-6 {
+                    assert_eq!(p.stable, p.parameter > 0.0, "{p:?}");
+                }
             }
+            assert_eq!(branch.points[0].parameter, -1.0);
+            assert_eq!(branch.points.last().unwrap().parameter, 1.0);
+            assert_eq!(bp_count(&branch), 1);
+            let bp = &branch.special_points[0];
+            assert!(
+                distance(&bp.x, &X0) < 1e-15 && bp.parameter.abs() < 1e-15,
+                "{bp:?}"
+            );
         }
-        assert_eq!(branch.points[0].parameter, -1.0);
-        assert_eq!(branch.points.last().unwrap().parameter, 1.0);
-        assert_eq!(bp_count(&branch), 1);
     }
 
     /// The new branch's unit tangent at the BP of [`Rotated`]: `d/dlambda` of
@@ -670,6 +690,29 @@ mod tests {
         assert!(
             e_raw > 1e-11 && e_raw < 1e-8,
             "unrefined direction error {e_raw:e}"
+        );
+    }
+
+    /// `x' = lambda^2 x - x^3`: all of `F_y` and `F_yy` vanish at the origin, where three
+    /// branches (`x = 0`, `x = +-lambda`) cross: not a simple branch point.
+    struct Degenerate(ProblemInfo);
+    impl Problem for Degenerate {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            f[0] = p[0] * p[0] * x[0] - x[0] * x[0] * x[0];
+        }
+    }
+
+    #[test]
+    fn a_degenerate_branch_point_is_refused() {
+        let problem = Degenerate(info("degenerate", &["x"], vec![0.0]));
+        let mut eval = Evaluator::new(&problem, &[0.0], 0);
+        let err = switch_data(&mut eval, &[0.0, 0.0], &[0.0, 1.0], 1e-12, true).unwrap_err();
+        assert!(
+            err.to_string().contains("no two distinct real roots"),
+            "{err}"
         );
     }
 
