@@ -24,7 +24,7 @@ enum Command {
     RandomRoadMc(commands::random_road::McArgs),
     /// Trace a branch of equilibria in one parameter, or start from a special point of a
     /// branch file (fold/Hopf curves, branch switching, cycles), and write branch JSON.
-    Continue(commands::continue_cmd::Args),
+    Continue(Box<commands::continue_cmd::Args>),
     /// Find every branch in a parameter range, isolas included (deflated Newton seeds).
     Explore(commands::explore::Args),
     /// Integrate the half-car equations of motion and extract the harmonic amplitudes.
