@@ -4,6 +4,7 @@
 //! normal-form coefficients. It knows nothing about any particular system.
 
 pub mod branch;
+pub mod codim2;
 pub mod corrector;
 pub mod driver;
 pub mod error;
@@ -18,6 +19,7 @@ pub mod settings;
 pub mod switching;
 
 pub use branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination};
+pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use driver::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;
 pub use family::continue_family;
