@@ -5,6 +5,7 @@
 
 pub mod branch;
 pub mod corrector;
+pub mod deflation;
 pub mod driver;
 pub mod error;
 pub mod eval;
