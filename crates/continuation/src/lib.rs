@@ -10,6 +10,7 @@ pub mod driver;
 pub mod error;
 pub mod eval;
 pub mod events;
+pub mod explore;
 pub mod fold;
 pub mod linalg;
 pub mod normal_form;
