@@ -1,15 +1,352 @@
-//! Placeholder, replaced by its owner.
+//! `bifurcar explore`: find every branch of equilibria in a parameter range (isolas
+//! included) with [`continuation::explore`], and write one branch file per curve plus an
+//! index file.
 
-use anyhow::{bail, Result};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use continuation::branch::write_atomically;
+use continuation::explore::{explore, CurveKind, ExploreOptions, Exploration};
+use continuation::ProblemInfo;
+
+use crate::assign::{parameters, parse_assignment, start_state};
+
+/// Schema of the index file.
+pub const INDEX_SCHEMA: &str = "bifurcar.explore/1";
 
 /// Options of `bifurcar explore`.
 #[derive(clap::Args)]
+#[command(after_help = "Examples:\n  \
+    bifurcar explore problems/models/isola.toml --param mu --min -1 --max 1 --box x=-1:4 --box y=-1:10\n  \
+    bifurcar explore duffing --param sigma --min -1 --max 3 --out-dir /tmp/duffing\n  \
+    bifurcar explore halfcar-1to1 --param sigma --min -70 --max -50 --samples 80 --ds-max 0.01\n\n\
+    Writes <out-dir>/<problem>-<param>-<k>.json (k = 1, 2, ...) and <out-dir>/<problem>-<param>-index.json.")]
 pub struct Args {
-    /// Built-in problem name or model file (.toml).
+    /// Built-in problem name (see `bifurcar problems`) or model file (.toml).
     pub problem: String,
+    /// The continuation parameter.
+    #[arg(long)]
+    pub param: String,
+    /// Lower end of the explored range.
+    #[arg(long, allow_negative_numbers = true)]
+    pub min: f64,
+    /// Upper end of the explored range.
+    #[arg(long, allow_negative_numbers = true)]
+    pub max: f64,
+    /// Set a parameter (the others than --param keep this value throughout).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_assignment)]
+    pub sets: Vec<(String, f64)>,
+    /// Centre of the default guess box for a state variable (default: the problem's start).
+    #[arg(long = "start", value_name = "VAR=VALUE", value_parser = parse_assignment)]
+    pub starts: Vec<(String, f64)>,
+    /// Guess box of a state variable, replacing the default centre +- scale.
+    #[arg(long = "box", value_name = "VAR=LOW:HIGH", value_parser = parse_box)]
+    pub boxes: Vec<(String, f64, f64)>,
+    /// Half-width of the default guess box: start +- scale * max(1, |start|).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
+    /// Number of parameter values (midpoints of equal cells of the range).
+    #[arg(long, default_value_t = 20)]
+    pub samples: usize,
+    /// Starting guesses of deflated Newton per parameter value.
+    #[arg(long, default_value_t = 40)]
+    pub guesses: usize,
+    /// Seed of the pseudo-random guesses (the same seed gives the same curves).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// A root within this many segment lengths of a traced curve lies on it.
+    #[arg(long = "merge-tolerance", default_value_t = 0.1)]
+    pub merge_tolerance: f64,
+    /// Worker threads (default: one per core); the result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Initial arclength step.
+    #[arg(long)]
+    pub ds: Option<f64>,
+    /// Largest arclength step.
+    #[arg(long = "ds-max")]
+    pub ds_max: Option<f64>,
+    /// Smallest arclength step.
+    #[arg(long = "ds-min")]
+    pub ds_min: Option<f64>,
+    /// Maximum number of continuation steps per direction.
+    #[arg(long = "max-steps")]
+    pub max_steps: Option<usize>,
+    /// Folder of the branch files and the index.
+    #[arg(long = "out-dir", default_value = "output")]
+    pub out_dir: PathBuf,
 }
 
-/// Runs the exploration.
-pub fn run(_args: &Args) -> Result<()> {
-    bail!("not built yet")
+/// Parses `VAR=LOW:HIGH`; used as a clap value parser.
+fn parse_box(text: &str) -> Result<(String, f64, f64), String> {
+    let (name, range) = text
+        .split_once('=')
+        .ok_or_else(|| format!("'{text}' is not of the form VAR=LOW:HIGH"))?;
+    let (lo, hi) = range
+        .split_once(':')
+        .ok_or_else(|| format!("'{text}' is not of the form VAR=LOW:HIGH"))?;
+    let number = |s: &str| -> Result<f64, String> {
+        let v: f64 = s
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{}' in '{text}' is not a number", s.trim()))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("'{}' in '{text}' is not finite", s.trim()))
+        }
+    };
+    let (lo, hi) = (number(lo)?, number(hi)?);
+    if lo >= hi {
+        return Err(format!("the box '{text}' is empty (LOW must be below HIGH)"));
+    }
+    Ok((name.trim().to_owned(), lo, hi))
+}
+
+impl Args {
+    /// The guess box: `start +- scale max(1, |start|)` per variable, then `--box`.
+    fn bounds(&self, info: &ProblemInfo) -> Result<Vec<(f64, f64)>> {
+        if !(self.scale.is_finite() && self.scale > 0.0) {
+            bail!("--scale {} must be a positive number", self.scale);
+        }
+        let start = start_state(info, &self.starts)?;
+        let mut bounds: Vec<(f64, f64)> = start
+            .iter()
+            .map(|&s| {
+                let h = self.scale * s.abs().max(1.0);
+                (s - h, s + h)
+            })
+            .collect();
+        for (name, lo, hi) in &self.boxes {
+            match info.variable_index(name) {
+                Some(i) => bounds[i] = (*lo, *hi),
+                None => bail!(
+                    "--box {name}: problem '{}' has no state variable '{name}'; its variables are: {}",
+                    info.name,
+                    info.variables.join(", ")
+                ),
+            }
+        }
+        Ok(bounds)
+    }
+
+    /// The engine options these arguments ask for.
+    fn options(&self, info: &ProblemInfo) -> Result<ExploreOptions> {
+        for (flag, v) in [("--min", self.min), ("--max", self.max)] {
+            if !v.is_finite() {
+                bail!("{flag} {v} is not a finite number");
+            }
+        }
+        if self.min >= self.max {
+            bail!(
+                "--min {} must be below --max {} (the explored range is empty)",
+                self.min,
+                self.max
+            );
+        }
+        let mut o = ExploreOptions::new(self.bounds(info)?, self.min, self.max);
+        o.samples = self.samples;
+        o.guesses = self.guesses;
+        o.seed = self.seed;
+        o.merge_tolerance = self.merge_tolerance;
+        o.threads = self.threads;
+        let s = &mut o.settings;
+        s.ds = self.ds.unwrap_or(s.ds);
+        s.ds_max = self.ds_max.unwrap_or(s.ds_max);
+        s.ds_min = self.ds_min.unwrap_or(s.ds_min);
+        s.max_steps = self.max_steps.unwrap_or(s.max_steps);
+        Ok(o)
+    }
+}
+
+/// Runs the exploration, writes the branch files and the index, and prints a summary.
+pub fn run(args: &Args) -> Result<()> {
+    let problem = crate::registry::resolve(&args.problem)?;
+    let info = problem.info();
+    let free = info.parameter_index(&args.param).with_context(|| {
+        format!(
+            "problem '{}' has no parameter '{}'; its parameters are: {}",
+            info.name,
+            args.param,
+            info.parameters
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })?;
+    let params = parameters(info, &args.sets)?;
+    let options = args.options(info)?;
+    let started = Instant::now();
+    let result = explore(problem.as_ref(), &params, free, &options)
+        .with_context(|| format!("cannot explore '{}' in {}", info.name, args.param))?;
+    let seconds = started.elapsed().as_secs_f64();
+    let stem = format!("{}-{}", info.name, args.param);
+    let files = write_curves(&args.out_dir, &stem, &result)?;
+    let index_path = args.out_dir.join(format!("{stem}-index.json"));
+    let index = index_json(info, &args.param, &params, &options, &result, &files, seconds);
+    let previous = previous_files(&index_path);
+    let text = serde_json::to_string_pretty(&index)? + "\n";
+    write_atomically(&index_path, text.as_bytes())?;
+    for stale in previous.iter().filter(|f| !files.contains(f)) {
+        // A curve file of an earlier run that this run did not rewrite.
+        let _ = std::fs::remove_file(args.out_dir.join(stale));
+    }
+    eprint!("{}", summary(&result, &files, &index_path, seconds));
+    Ok(())
+}
+
+/// Writes one branch file per curve; returns the file names (relative to `dir`).
+fn write_curves(dir: &Path, stem: &str, result: &Exploration) -> Result<Vec<String>> {
+    let mut files = Vec::new();
+    for (k, curve) in result.curves.iter().enumerate() {
+        let name = format!("{stem}-{}.json", k + 1);
+        curve.branch.write(&dir.join(&name))?;
+        files.push(name);
+    }
+    Ok(files)
+}
+
+/// The curve files listed by the index of an earlier run, if there is a readable one.
+fn previous_files(index: &Path) -> Vec<String> {
+    let Ok(text) = std::fs::read_to_string(index) else {
+        return Vec::new();
+    };
+    let Ok(json) = serde_json::from_str::<serde_json::Value>(&text) else {
+        return Vec::new();
+    };
+    if json["schema"] != INDEX_SCHEMA {
+        return Vec::new();
+    }
+    json["curves"]
+        .as_array()
+        .map(|curves| {
+            curves
+                .iter()
+                .filter_map(|c| c["file"].as_str())
+                // Only plain file names inside the folder.
+                .filter(|f| !f.contains('/') && !f.contains('\\') && f.ends_with(".json"))
+                .map(str::to_owned)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn index_json(
+    info: &ProblemInfo,
+    param: &str,
+    params: &[f64],
+    options: &ExploreOptions,
+    result: &Exploration,
+    files: &[String],
+    seconds: f64,
+) -> serde_json::Value {
+    let curves: Vec<serde_json::Value> = result
+        .curves
+        .iter()
+        .zip(files)
+        .map(|(c, file)| {
+            let b = &c.branch;
+            let (lo, hi) = b.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                (l.min(p.parameter), h.max(p.parameter))
+            });
+            let n = c.seed.len() - 1;
+            serde_json::json!({
+                "file": file,
+                "kind": c.kind,
+                "parameter_range": [lo, hi],
+                "points": b.points.len(),
+                "special_points": b.special_points.iter().map(|s| s.label.clone()).collect::<Vec<_>>(),
+                "termination": b.termination.reason,
+                "seed": {"parameter": c.seed[n], "x": &c.seed[..n]},
+            })
+        })
+        .collect();
+    let boxes: serde_json::Map<String, serde_json::Value> = info
+        .variables
+        .iter()
+        .zip(&options.bounds)
+        .map(|(v, (lo, hi))| (v.clone(), serde_json::json!([lo, hi])))
+        .collect();
+    let parameters: serde_json::Map<String, serde_json::Value> = info
+        .parameters
+        .iter()
+        .zip(params)
+        .map(|(p, v)| (p.name.clone(), serde_json::json!(v)))
+        .collect();
+    serde_json::json!({
+        "schema": INDEX_SCHEMA,
+        "problem": info.name,
+        "continuation_parameter": param,
+        "range": [options.settings.param_min, options.settings.param_max],
+        "parameters": parameters,
+        "options": {
+            "samples": options.samples,
+            "guesses": options.guesses,
+            "seed": options.seed,
+            "box": boxes,
+            "merge_tolerance": options.merge_tolerance,
+            "deflation": {"power": options.search.power, "shift": options.search.shift},
+            "settings": options.settings.to_json(),
+        },
+        "stats": result.stats,
+        "seconds": seconds,
+        "curves": curves,
+    })
+}
+
+fn summary(result: &Exploration, files: &[String], index: &Path, seconds: f64) -> String {
+    let closed = result
+        .curves
+        .iter()
+        .filter(|c| c.kind == CurveKind::Closed)
+        .count();
+    let s = &result.stats;
+    let mut text = format!(
+        "{} curve(s), {closed} closed, in {seconds:.2} s -> {}\n\
+         {} parameter values, {} deflated Newton attempts, {} roots ({} on a traced curve, \
+         {} outside the box, {} duplicate traces, {} failed starts)\n",
+        result.curves.len(),
+        index.display(),
+        s.samples,
+        s.attempts,
+        s.roots,
+        s.on_known_curve,
+        s.outside_box,
+        s.duplicates,
+        s.start_failures,
+    );
+    for (c, file) in result.curves.iter().zip(files) {
+        let labels: Vec<&str> = c
+            .branch
+            .special_points
+            .iter()
+            .map(|s| s.label.as_str())
+            .collect();
+        text.push_str(&format!(
+            "  {file}: {} points, {}, [{}]; {}\n",
+            c.branch.points.len(),
+            match c.kind {
+                CurveKind::Open => "open",
+                CurveKind::Closed => "closed",
+            },
+            labels.join(" "),
+            c.branch.termination.reason
+        ));
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn boxes_parse_and_bad_ones_are_explained() {
+        assert_eq!(parse_box("x=-1:4"), Ok(("x".into(), -1.0, 4.0)));
+        assert!(parse_box("x=1").unwrap_err().contains("LOW:HIGH"));
+        assert!(parse_box("x=2:1").unwrap_err().contains("empty"));
+        assert!(parse_box("x=a:1").unwrap_err().contains("not a number"));
+    }
 }
