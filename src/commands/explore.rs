@@ -7,8 +7,9 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use continuation::branch::write_atomically;
-use continuation::explore::{explore, CurveKind, ExploreOptions, Exploration};
-use continuation::ProblemInfo;
+use continuation::explore::{explore, CurveKind, Exploration, ExploreOptions, ExploreStats};
+use continuation::{NamedValues, ProblemInfo};
+use serde::Serialize;
 
 use crate::assign::{parameters, parse_assignment, start_state};
 
@@ -99,7 +100,9 @@ fn parse_box(text: &str) -> Result<(String, f64, f64), String> {
     };
     let (lo, hi) = (number(lo)?, number(hi)?);
     if lo >= hi {
-        return Err(format!("the box '{text}' is empty (LOW must be below HIGH)"));
+        return Err(format!(
+            "the box '{text}' is empty (LOW must be below HIGH)"
+        ));
     }
     Ok((name.trim().to_owned(), lo, hi))
 }
@@ -185,7 +188,15 @@ pub fn run(args: &Args) -> Result<()> {
     let stem = format!("{}-{}", info.name, args.param);
     let files = write_curves(&args.out_dir, &stem, &result)?;
     let index_path = args.out_dir.join(format!("{stem}-index.json"));
-    let index = index_json(info, &args.param, &params, &options, &result, &files, seconds);
+    let index = index_json(
+        info,
+        &args.param,
+        &params,
+        &options,
+        &result,
+        &files,
+        seconds,
+    );
     let previous = previous_files(&index_path);
     let text = serde_json::to_string_pretty(&index)? + "\n";
     write_atomically(&index_path, text.as_bytes())?;
@@ -233,67 +244,122 @@ fn previous_files(index: &Path) -> Vec<String> {
         .unwrap_or_default()
 }
 
-fn index_json(
-    info: &ProblemInfo,
-    param: &str,
+/// The index file: what was explored, with which options, and one entry per curve.
+#[derive(Serialize)]
+struct Index<'a> {
+    schema: &'static str,
+    problem: &'a str,
+    continuation_parameter: &'a str,
+    range: [f64; 2],
+    parameters: NamedValues,
+    options: IndexOptions,
+    stats: &'a ExploreStats,
+    seconds: f64,
+    curves: Vec<IndexCurve<'a>>,
+}
+
+/// The options of the run, as recorded in the index.
+#[derive(Serialize)]
+struct IndexOptions {
+    samples: usize,
+    guesses: usize,
+    seed: u64,
+    #[serde(rename = "box")]
+    bounds: Vec<BoxEntry>,
+    merge_tolerance: f64,
+    deflation_power: f64,
+    deflation_shift: f64,
+    settings: serde_json::Value,
+}
+
+/// The guess interval of one state variable.
+#[derive(Serialize)]
+struct BoxEntry {
+    variable: String,
+    low: f64,
+    high: f64,
+}
+
+/// One curve of the index.
+#[derive(Serialize)]
+struct IndexCurve<'a> {
+    file: &'a str,
+    kind: CurveKind,
+    /// Smallest and largest parameter of the points and special points.
+    parameter_range: [f64; 2],
+    points: usize,
+    special_points: Vec<&'a str>,
+    termination: &'a str,
+    seed_parameter: f64,
+    seed_x: &'a [f64],
+}
+
+fn index_json<'a>(
+    info: &'a ProblemInfo,
+    param: &'a str,
     params: &[f64],
     options: &ExploreOptions,
-    result: &Exploration,
-    files: &[String],
+    result: &'a Exploration,
+    files: &'a [String],
     seconds: f64,
-) -> serde_json::Value {
-    let curves: Vec<serde_json::Value> = result
+) -> Index<'a> {
+    let curves = result
         .curves
         .iter()
         .zip(files)
         .map(|(c, file)| {
             let b = &c.branch;
-            let (lo, hi) = b.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
-                (l.min(p.parameter), h.max(p.parameter))
+            let values = b
+                .points
+                .iter()
+                .map(|p| p.parameter)
+                .chain(b.special_points.iter().map(|s| s.parameter));
+            let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                (l.min(v), h.max(v))
             });
             let n = c.seed.len() - 1;
-            serde_json::json!({
-                "file": file,
-                "kind": c.kind,
-                "parameter_range": [lo, hi],
-                "points": b.points.len(),
-                "special_points": b.special_points.iter().map(|s| s.label.clone()).collect::<Vec<_>>(),
-                "termination": b.termination.reason,
-                "seed": {"parameter": c.seed[n], "x": &c.seed[..n]},
-            })
+            IndexCurve {
+                file,
+                kind: c.kind,
+                parameter_range: [lo, hi],
+                points: b.points.len(),
+                special_points: b.special_points.iter().map(|s| s.label.as_str()).collect(),
+                termination: &b.termination.reason,
+                seed_parameter: c.seed[n],
+                seed_x: &c.seed[..n],
+            }
         })
         .collect();
-    let boxes: serde_json::Map<String, serde_json::Value> = info
-        .variables
-        .iter()
-        .zip(&options.bounds)
-        .map(|(v, (lo, hi))| (v.clone(), serde_json::json!([lo, hi])))
-        .collect();
-    let parameters: serde_json::Map<String, serde_json::Value> = info
-        .parameters
-        .iter()
-        .zip(params)
-        .map(|(p, v)| (p.name.clone(), serde_json::json!(v)))
-        .collect();
-    serde_json::json!({
-        "schema": INDEX_SCHEMA,
-        "problem": info.name,
-        "continuation_parameter": param,
-        "range": [options.settings.param_min, options.settings.param_max],
-        "parameters": parameters,
-        "options": {
-            "samples": options.samples,
-            "guesses": options.guesses,
-            "seed": options.seed,
-            "box": boxes,
-            "merge_tolerance": options.merge_tolerance,
-            "deflation": {"power": options.search.power, "shift": options.search.shift},
-            "settings": options.settings.to_json(),
+    let names: Vec<String> = info.parameters.iter().map(|p| p.name.clone()).collect();
+    Index {
+        schema: INDEX_SCHEMA,
+        problem: &info.name,
+        continuation_parameter: param,
+        range: [options.settings.param_min, options.settings.param_max],
+        parameters: NamedValues::from_names(&names, params),
+        options: IndexOptions {
+            samples: options.samples,
+            guesses: options.guesses,
+            seed: options.seed,
+            bounds: info
+                .variables
+                .iter()
+                .zip(&options.bounds)
+                .map(|(v, &(low, high))| BoxEntry {
+                    variable: v.clone(),
+                    low,
+                    high,
+                })
+                .collect(),
+            merge_tolerance: options.merge_tolerance,
+            deflation_power: options.search.power,
+            deflation_shift: options.search.shift,
+            settings: options.settings.to_json(),
         },
-        "stats": result.stats,
-        "seconds": seconds,
-        "curves": curves,
-    })
+        stats: &result.stats,
+        seconds,
+        curves,
+    }
 }
 
 fn summary(result: &Exploration, files: &[String], index: &Path, seconds: f64) -> String {

@@ -45,7 +45,7 @@ pub struct ExploreOptions {
     /// Deflated Newton options.
     pub search: RootSearch,
     /// Continuation settings; `param_min` and `param_max` are the range explored (both
-    /// finite), the direction is always both ways.
+    /// finite); the direction is always both ways, whatever `direction` says.
     pub settings: Settings,
     /// A root is on a traced curve when it is within this many segment lengths of one of
     /// the curve's segments (default 0.1).
@@ -66,6 +66,7 @@ impl ExploreOptions {
             settings: Settings {
                 param_min: min,
                 param_max: max,
+                direction: Direction::Both,
                 ..Settings::default()
             },
             merge_tolerance: 0.1,
@@ -378,7 +379,9 @@ fn explore_in_pool<P: DynProblem + ?Sized>(
                 stats.start_failures += 1;
                 continue;
             };
-            let same = curves.iter().any(|c| on_curve(&c.branch, &y, options.merge_tolerance))
+            let same = curves
+                .iter()
+                .any(|c| on_curve(&c.branch, &y, options.merge_tolerance))
                 || curves[first_new..]
                     .iter()
                     .any(|c| on_curve(&branch, &c.seed, options.merge_tolerance));
@@ -440,7 +443,11 @@ mod tests {
         let kinds: Vec<CurveKind> = result.curves.iter().map(|c| c.kind).collect();
         let mut sorted = kinds.clone();
         sorted.sort_by_key(|k| *k == CurveKind::Closed);
-        assert_eq!(sorted, vec![CurveKind::Open, CurveKind::Closed], "{result:?}");
+        assert_eq!(
+            sorted,
+            vec![CurveKind::Open, CurveKind::Closed],
+            "{result:?}"
+        );
         for c in &result.curves {
             for p in &c.branch.points {
                 let (x, mu) = (p.x[0], p.parameter);
