@@ -170,7 +170,10 @@ pub fn deflated_newton<P: DynProblem + ?Sized>(
         for (yi, di) in y.iter_mut().zip(d.iter()) {
             *yi += tau * di;
         }
-        if y[..n].iter().any(|v| !v.is_finite() || v.abs() > divergence) {
+        if y[..n]
+            .iter()
+            .any(|v| !v.is_finite() || v.abs() > divergence)
+        {
             return Err(DeflatedFailure::Breakdown);
         }
     }
@@ -291,13 +294,7 @@ mod tests {
             repeats: 10,
             ..RootSearch::default()
         };
-        let (roots, _) = find_roots(
-            &mut eval,
-            0.0,
-            &[vec![0.2]],
-            &search,
-            &Settings::default(),
-        );
+        let (roots, _) = find_roots(&mut eval, 0.0, &[vec![0.2]], &search, &Settings::default());
         // Undeflated Newton from 0.2 goes to one root only; deflation reaches all four.
         let found = sorted(roots.iter().map(|r| r[0]).collect());
         assert_eq!(found.len(), 4, "{found:?}");
@@ -355,7 +352,11 @@ mod tests {
         let (mut f, mut jac) = ([0.0; 2], [0.0; 4]);
         eval.jacobian(&[x[0], x[1], 0.0], &mut f, &mut jac, 2, 2);
         let fx = DMatrix::from_column_slice(2, 2, &jac);
-        let d = fx.clone().lu().solve(&-DVector::from_column_slice(&f)).unwrap();
+        let d = fx
+            .clone()
+            .lu()
+            .solve(&-DVector::from_column_slice(&f))
+            .unwrap();
         let tau = deflation.step_factor(&x, d.as_slice()).unwrap();
         let m = deflation.value(&x);
         let h = 1e-6;
