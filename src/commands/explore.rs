@@ -59,6 +59,13 @@ pub struct Args {
     /// A root within this many segment lengths of a traced curve lies on it.
     #[arg(long = "merge-tolerance", default_value_t = 0.1)]
     pub merge_tolerance: f64,
+    /// Only deflated Newton at the sample values (no Newton with the parameter free, which
+    /// finds curves narrower than the sample spacing).
+    #[arg(long = "no-free-newton")]
+    pub no_free_newton: bool,
+    /// Continuations run together in one parallel round; the curves do not depend on it.
+    #[arg(long, default_value_t = 2)]
+    pub batch: usize,
     /// Worker threads (default: one per core); the result does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -154,6 +161,8 @@ impl Args {
         o.seed = self.seed;
         o.merge_tolerance = self.merge_tolerance;
         o.threads = self.threads;
+        o.free_parameter = !self.no_free_newton;
+        o.batch = self.batch;
         let s = &mut o.settings;
         s.ds = self.ds.unwrap_or(s.ds);
         s.ds_max = self.ds_max.unwrap_or(s.ds_max);
@@ -267,6 +276,8 @@ struct IndexOptions {
     #[serde(rename = "box")]
     bounds: Vec<BoxEntry>,
     merge_tolerance: f64,
+    free_parameter_newton: bool,
+    batch: usize,
     deflation_power: f64,
     deflation_shift: f64,
     settings: serde_json::Value,
@@ -352,6 +363,8 @@ fn index_json<'a>(
                 })
                 .collect(),
             merge_tolerance: options.merge_tolerance,
+            free_parameter_newton: options.free_parameter,
+            batch: options.batch,
             deflation_power: options.search.power,
             deflation_shift: options.search.shift,
             settings: options.settings.to_json(),
@@ -371,13 +384,15 @@ fn summary(result: &Exploration, files: &[String], index: &Path, seconds: f64) -
     let s = &result.stats;
     let mut text = format!(
         "{} curve(s), {closed} closed, in {seconds:.2} s -> {}\n\
-         {} parameter values, {} deflated Newton attempts, {} roots ({} on a traced curve, \
-         {} outside the box, {} duplicate traces, {} failed starts)\n",
+         {} parameter values, {} deflated Newton attempts, {} roots at the sample values and \
+         {} with the parameter free ({} on a traced curve, {} outside the box, {} duplicate \
+         traces, {} failed starts)\n",
         result.curves.len(),
         index.display(),
         s.samples,
         s.attempts,
         s.roots,
+        s.free_roots,
         s.on_known_curve,
         s.outside_box,
         s.duplicates,

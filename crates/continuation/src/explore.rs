@@ -3,28 +3,33 @@
 //!
 //! At `samples` parameter values (midpoints of equal cells of the range) deflated Newton
 //! ([`crate::deflation`]) runs from `guesses` reproducible pseudo-random points of a box,
-//! so that each root of a sample is found once. The roots are then taken sample by
-//! sample in increasing parameter order: a root that lies on a curve already traced is
-//! skipped, the others are continued both ways ([`continue_branch`] with
-//! [`Direction::Both`]); a closed curve stops when it returns to its start. A root lies on
-//! a curve when its distance in `(x, parameter)` to one of the curve's segments is at most
-//! `merge_tolerance` times that segment's length (plus a rounding allowance): between two
-//! accepted points the branch turns by at most `max_angle` (0.15 rad), so a point of the
-//! branch is within about `0.02` segment lengths of the chord, and the default `0.1`
-//! leaves a margin of five.
+//! so that each root of a sample is found once; from the same guesses Newton with the
+//! parameter free ([`free_parameter_newton`]) lands on curves wherever they pass, also on
+//! curves narrower in the parameter than the sample spacing. The roots are then taken
+//! sample by sample in increasing parameter order (fixed-parameter roots first): a root
+//! that lies on a curve already traced is skipped, the others are continued both ways
+//! ([`continue_branch`] with [`Direction::Both`]); a closed curve stops when it returns to
+//! its start. A root lies on a curve when its distance in `(x, parameter)` to one of the
+//! curve's segments is at most `merge_tolerance` times that segment's length (plus a
+//! rounding allowance): between two accepted points the branch turns by at most
+//! `max_angle` (0.15 rad), so a point of the branch is within about `0.02` segment
+//! lengths of the chord, and the default `0.1` leaves a margin of five.
 //!
-//! The seed solves of all samples run in parallel, and so do the continuations of the new
-//! roots of one sample; the results are merged in sample and root order, so the outcome
+//! The seed solves of all samples run in parallel, and the continuations run in parallel
+//! rounds of `batch` roots; results are merged in sample and root order, so the outcome
 //! does not depend on the number of threads.
 
+use nalgebra::{DMatrix, DVector, Dyn};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::branch::Branch;
+use crate::corrector::max_norm;
 use crate::deflation::{find_roots, RootSearch};
 use crate::driver::continue_branch;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
+use crate::linalg::AugDim;
 use crate::problem::DynProblem;
 use crate::settings::{Direction, Settings};
 
@@ -50,7 +55,13 @@ pub struct ExploreOptions {
     /// A root is on a traced curve when it is within this many segment lengths of one of
     /// the curve's segments (default 0.1).
     pub merge_tolerance: f64,
-    /// Worker threads; `None` uses rayon's global pool (one per core).
+    /// Also run Newton with the parameter free from every guess (default true), which
+    /// reaches curves narrower in the parameter than the sample spacing.
+    pub free_parameter: bool,
+    /// Continuations started together (default 2); the curves found do not depend on it.
+    pub batch: usize,
+    /// Worker threads; `None` runs in the current rayon pool (the global one, a thread
+    /// per core, unless called inside `ThreadPool::install`).
     pub threads: Option<usize>,
 }
 
@@ -70,6 +81,8 @@ impl ExploreOptions {
                 ..Settings::default()
             },
             merge_tolerance: 0.1,
+            free_parameter: true,
+            batch: 2,
             threads: None,
         }
     }
@@ -123,11 +136,14 @@ pub struct ExploreStats {
     pub attempts: usize,
     /// Distinct roots found, over all samples.
     pub roots: usize,
+    /// Distinct roots of free-parameter Newton inside the range, over all samples.
+    pub free_roots: usize,
     /// Roots outside the enlarged box, not continued.
     pub outside_box: usize,
-    /// Roots on a curve traced from an earlier sample, not continued.
+    /// Roots on a curve already traced, not continued.
     pub on_known_curve: usize,
-    /// Continuations dropped because they retraced a curve found from the same sample.
+    /// Continuations dropped because their root was on a curve traced in the same round
+    /// (wasted work of the parallel rounds).
     pub duplicates: usize,
     /// Roots from which the continuation could not start.
     pub start_failures: usize,
@@ -264,8 +280,11 @@ fn check(info_dim: usize, options: &ExploreOptions) -> Result<(), ContinuationEr
             options.merge_tolerance
         ));
     }
-    if options.threads == Some(0) {
-        return invalid("threads must be at least 1".into());
+    if options.threads == Some(0) || options.batch == 0 {
+        return invalid(format!(
+            "threads ({:?}) and batch ({}) must be at least 1",
+            options.threads, options.batch
+        ));
     }
     s.validate().map_err(ContinuationError::InvalidInput)
 }
@@ -309,6 +328,104 @@ pub fn explore<P: DynProblem + ?Sized>(
     }
 }
 
+/// Newton on `f(x, lambda) = 0` with `lambda` free, from `y = (x, lambda)`:
+/// minimal-norm steps `dy = -J^T (J J^T)^-1 f` with `J = [f_x f_lambda]`. From a guess
+/// near a curve it lands on the curve wherever it passes, also between two samples, so a
+/// curve narrower in the parameter than the sample spacing is still reached. Converged
+/// like [`crate::deflation::deflated_newton`]; `None` otherwise.
+pub fn free_parameter_newton<P: DynProblem + ?Sized>(
+    eval: &mut Evaluator<P>,
+    y: &[f64],
+    settings: &Settings,
+    max_iterations: usize,
+    divergence: f64,
+) -> Option<Vec<f64>> {
+    let n = eval.dim();
+    let m = n + 1;
+    let mut y = y.to_vec();
+    let mut f = vec![0.0; n];
+    let mut jac = vec![0.0; n * m];
+    for _ in 0..max_iterations {
+        eval.jacobian(&y, &mut f, &mut jac, n, m);
+        let j = DMatrix::from_column_slice(n, m, &jac);
+        let mut w = DVector::from_iterator(n, f.iter().map(|v| -v));
+        Dyn::solve_in_place(&j * j.transpose(), &mut w)?;
+        let dy = j.transpose() * w;
+        if dy.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        for (yi, d) in y.iter_mut().zip(dy.iter()) {
+            *yi += d;
+        }
+        if y.iter().any(|v| v.abs() > divergence) {
+            return None;
+        }
+        if dy.amax() <= settings.tolerance * (1.0 + max_norm(&y)) {
+            eval.residual(&y, &mut f);
+            return (max_norm(&f) <= settings.residual_tolerance).then_some(y);
+        }
+    }
+    None
+}
+
+/// The roots of one sample: deflated Newton at the sample's parameter value, then (when
+/// asked) Newton with the parameter free from the same guesses.
+struct SampleRoots {
+    /// Distinct roots `(x, parameter)` at the sample value.
+    fixed: Vec<Vec<f64>>,
+    /// Distinct roots `(x, parameter)` of free-parameter Newton inside the range.
+    free: Vec<Vec<f64>>,
+    /// Deflated Newton attempts.
+    attempts: usize,
+}
+
+fn sample_roots<P: DynProblem + ?Sized>(
+    eval: &mut Evaluator<P>,
+    k: usize,
+    lambda: f64,
+    options: &ExploreOptions,
+) -> SampleRoots {
+    let s = &options.settings;
+    let g = guesses(&options.bounds, options.guesses, options.seed, k);
+    let (roots, attempts) = find_roots(eval, lambda, &g, &options.search, s);
+    let fixed = roots
+        .into_iter()
+        .map(|x| x.into_iter().chain([lambda]).collect())
+        .collect();
+    let mut free: Vec<Vec<f64>> = Vec::new();
+    if options.free_parameter {
+        for x in &g {
+            let y0: Vec<f64> = x.iter().copied().chain([lambda]).collect();
+            let Some(y) = free_parameter_newton(
+                eval,
+                &y0,
+                s,
+                options.search.max_iterations,
+                options.search.divergence,
+            ) else {
+                continue;
+            };
+            let l = y[y.len() - 1];
+            if !(l > s.param_min && l < s.param_max) {
+                continue;
+            }
+            let scale = 1.0 + max_norm(&y);
+            let tol = 1e3 * s.tolerance * scale;
+            if !free
+                .iter()
+                .any(|r| r.iter().zip(&y).all(|(a, b)| (a - b).abs() <= tol))
+            {
+                free.push(y);
+            }
+        }
+    }
+    SampleRoots {
+        fixed,
+        free,
+        attempts,
+    }
+}
+
 fn explore_in_pool<P: DynProblem + ?Sized>(
     problem: &P,
     params: &[f64],
@@ -321,20 +438,17 @@ fn explore_in_pool<P: DynProblem + ?Sized>(
         samples: lambdas.len(),
         ..ExploreStats::default()
     };
-    // Seeds: deflated Newton at every sample, in parallel, collected in sample order.
-    let seeds: Vec<(Vec<Vec<f64>>, usize)> = lambdas
+    // Seeds: every sample in parallel, collected in sample order.
+    let seeds: Vec<SampleRoots> = lambdas
         .par_iter()
         .enumerate()
         .map_init(
             || Evaluator::new(problem, params, free),
-            |eval, (k, &lambda)| {
-                let g = guesses(&options.bounds, options.guesses, options.seed, k);
-                find_roots(eval, lambda, &g, &options.search, s)
-            },
+            |eval, (k, &lambda)| sample_roots(eval, k, lambda, options),
         )
         .collect();
-    let inside = |x: &[f64]| {
-        x.iter().zip(&options.bounds).all(|(v, (lo, hi))| {
+    let inside = |y: &[f64]| {
+        y.iter().zip(&options.bounds).all(|(v, (lo, hi))| {
             let w = hi - lo;
             *v >= lo - w && *v <= hi + w
         })
@@ -343,57 +457,65 @@ fn explore_in_pool<P: DynProblem + ?Sized>(
         direction: Direction::Both,
         ..s.clone()
     };
+    let batch = options.batch;
     let mut curves: Vec<ExploredCurve> = Vec::new();
-    for ((roots, attempts), &lambda) in seeds.into_iter().zip(&lambdas) {
-        stats.attempts += attempts;
-        stats.roots += roots.len();
-        let mut fresh: Vec<Vec<f64>> = Vec::new();
-        for x in roots {
-            if !inside(&x) {
-                stats.outside_box += 1;
-                continue;
-            }
-            let y: Vec<f64> = x.into_iter().chain([lambda]).collect();
-            if curves
-                .iter()
-                .any(|c| on_curve(&c.branch, &y, options.merge_tolerance))
-            {
-                stats.on_known_curve += 1;
+    for sample in seeds {
+        stats.attempts += sample.attempts;
+        stats.roots += sample.fixed.len();
+        stats.free_roots += sample.free.len();
+        let mut pending: Vec<Vec<f64>> = Vec::new();
+        for y in sample.fixed.into_iter().chain(sample.free) {
+            if inside(&y) {
+                pending.push(y);
             } else {
-                fresh.push(y);
+                stats.outside_box += 1;
             }
         }
-        // Continuations of this sample's new roots, in parallel, merged in root order.
-        let traced: Vec<Result<Branch, ContinuationError>> = fresh
-            .par_iter()
-            .map(|y| {
-                let n = y.len() - 1;
-                let mut p = params.to_vec();
-                p[free] = y[n];
-                continue_branch(problem, &p, free, &y[..n], &settings)
-            })
-            .collect();
-        let first_new = curves.len();
-        for (y, result) in fresh.into_iter().zip(traced) {
-            let Ok(branch) = result else {
-                stats.start_failures += 1;
-                continue;
-            };
-            let same = curves
-                .iter()
-                .any(|c| on_curve(&c.branch, &y, options.merge_tolerance))
-                || curves[first_new..]
+        // Rounds of `batch` continuations in parallel, merged in root order. A root is
+        // accepted exactly when it is not on a curve accepted before it, so the curves do
+        // not depend on `batch` (nor on the thread count); only the work does.
+        let mut next = 0;
+        while next < pending.len() {
+            let mut round: Vec<&Vec<f64>> = Vec::new();
+            while next < pending.len() && round.len() < batch {
+                let y = &pending[next];
+                next += 1;
+                if curves
                     .iter()
-                    .any(|c| on_curve(&branch, &c.seed, options.merge_tolerance));
-            if same {
-                stats.duplicates += 1;
-                continue;
+                    .any(|c| on_curve(&c.branch, y, options.merge_tolerance))
+                {
+                    stats.on_known_curve += 1;
+                } else {
+                    round.push(y);
+                }
             }
-            curves.push(ExploredCurve {
-                kind: curve_kind(&branch),
-                branch,
-                seed: y,
-            });
+            let traced: Vec<Result<Branch, ContinuationError>> = round
+                .par_iter()
+                .map(|y| {
+                    let n = y.len() - 1;
+                    let mut p = params.to_vec();
+                    p[free] = y[n];
+                    continue_branch(problem, &p, free, &y[..n], &settings)
+                })
+                .collect();
+            for (y, result) in round.into_iter().zip(traced) {
+                let Ok(branch) = result else {
+                    stats.start_failures += 1;
+                    continue;
+                };
+                if curves
+                    .iter()
+                    .any(|c| on_curve(&c.branch, y, options.merge_tolerance))
+                {
+                    stats.duplicates += 1;
+                    continue;
+                }
+                curves.push(ExploredCurve {
+                    kind: curve_kind(&branch),
+                    branch,
+                    seed: y.clone(),
+                });
+            }
         }
     }
     Exploration { curves, stats }
@@ -475,6 +597,32 @@ mod tests {
         for (u, v) in a.curves.iter().zip(&b.curves) {
             assert_eq!(u.branch.to_json(), v.branch.to_json());
         }
+    }
+
+    #[test]
+    fn the_curves_do_not_depend_on_the_batch_size() {
+        let problem = problem();
+        let mut one = options();
+        one.batch = 1;
+        let mut five = options();
+        five.batch = 5;
+        let a = explore(&problem, &[0.0], 0, &one).unwrap();
+        let b = explore(&problem, &[0.0], 0, &five).unwrap();
+        assert_eq!(a.curves.len(), b.curves.len());
+        for (u, v) in a.curves.iter().zip(&b.curves) {
+            assert_eq!(u.branch.to_json(), v.branch.to_json());
+        }
+        assert_eq!(a.stats.duplicates, 0, "one at a time wastes nothing");
+    }
+
+    #[test]
+    fn free_parameter_newton_lands_on_the_circle() {
+        // From (x, mu) = (0.5, 0.1) the minimal-norm iteration moves normal to the circle.
+        let problem = problem();
+        let mut eval = Evaluator::new(&problem, &[0.0], 0);
+        let y =
+            free_parameter_newton(&mut eval, &[0.5, 0.1], &Settings::default(), 60, 1e6).unwrap();
+        assert!((y[0].hypot(y[1]) - 1.0).abs() < 1e-12, "{y:?}");
     }
 
     #[test]

@@ -1,0 +1,51 @@
+//! Criterion benchmark of `continuation::explore::explore` (deflated Newton seeds at every
+//! sample, continuation of every new root, merging) with rayon on all cores against a
+//! one-thread pool. The pools are built once, outside the timed loop.
+//!
+//! Run: `cargo bench --bench explore`
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+
+use continuation::explore::{explore, ExploreOptions};
+use continuation::DynProblem;
+
+/// `halfcar-1to1` in sigma over [-60, -56]: the small-amplitude branch and the isolas
+/// near sigma = -58.4 and -57.9 (options as in the README's explore example, on a
+/// narrower range).
+fn halfcar_case() -> (Box<dyn DynProblem>, usize, ExploreOptions) {
+    let problem = halfcar::all()
+        .into_iter()
+        .find(|p| p.info().name == "halfcar-1to1")
+        .expect("halfcar-1to1 is built in");
+    let free = problem.info().parameter_index("sigma").unwrap();
+    let mut options = ExploreOptions::new(vec![(-1.0, 1.0); 4], -60.0, -56.0);
+    options.samples = 16;
+    options.guesses = 40;
+    options.settings.ds_max = 0.01;
+    (problem, free, options)
+}
+
+fn benches(c: &mut Criterion) {
+    let (problem, free, options) = halfcar_case();
+    let params = problem.info().default_parameters();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut group = c.benchmark_group("explore halfcar-1to1 sigma -60..-56");
+    group.sample_size(10);
+    for threads in [1, cores] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        group.bench_function(format!("{threads} thread(s)"), |b| {
+            b.iter(|| {
+                pool.install(|| explore(problem.as_ref(), black_box(&params), free, &options))
+                    .unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(group, benches);
+criterion_main!(group);
