@@ -105,16 +105,17 @@ fn the_isola_and_the_open_branch_are_found_once_each() {
     }
     // Once around: the (x, mu) polyline is as long as the ellipse, whose perimeter for
     // semi-axes 1 and 1/2 is pi (3 (a + b) - sqrt((3a + b)(a + 3b))) = 4.84422 by
-    // Ramanujan's formula (relative error below 1e-5 at this eccentricity).
-    let length: f64 = ellipse
-        .points
-        .windows(2)
-        .map(|w| (w[1].x[0] - w[0].x[0]).hypot(w[1].parameter - w[0].parameter))
-        .sum();
+    // Ramanujan's formula (relative error below 1e-5 at this eccentricity). The driver
+    // stops on the step that passes the start, so the last segment may overlap the first:
+    // the length is at most one perimeter plus that segment (not two perimeters).
+    let seg =
+        |w: &[continuation::Point]| (w[1].x[0] - w[0].x[0]).hypot(w[1].parameter - w[0].parameter);
+    let length: f64 = ellipse.points.windows(2).map(seg).sum();
+    let last = seg(&ellipse.points[ellipse.points.len() - 2..]);
     let perimeter = std::f64::consts::PI * (4.5 - (3.5f64 * 2.5).sqrt());
     assert!(
-        (length - perimeter).abs() < 0.01 * perimeter,
-        "{length} vs {perimeter}"
+        length > 0.99 * perimeter && length < 1.01 * perimeter + last,
+        "{length} vs {perimeter} (last segment {last})"
     );
     let mut folds: Vec<f64> = ellipse
         .special_points
@@ -280,4 +281,36 @@ fn bad_input_is_named() {
         "{}",
         stderr(&out)
     );
+}
+
+#[test]
+fn free_parameter_newton_finds_the_isola_between_two_samples() {
+    // Samples at mu = -1 and 1 (midpoints of the cells of [-2, 2]) both miss the isola
+    // (|mu| <= 1/2): deflated Newton at the sample values finds the line only, Newton
+    // with mu free lands on the ellipse as well.
+    let args = [
+        "problems/models/isola.toml",
+        "--param",
+        "mu",
+        "--min",
+        "-2",
+        "--max",
+        "2",
+        "--samples",
+        "2",
+        "--box",
+        "x=-1:4",
+        "--box",
+        "y=-1:10",
+    ];
+    let (_, with_free) = explore(&temp("free"), &args);
+    let kinds: Vec<&str> = with_free.iter().map(|(k, _)| k.as_str()).collect();
+    assert_eq!(kinds.len(), 2, "{kinds:?}");
+    assert!(kinds.contains(&"closed") && kinds.contains(&"open"));
+    let mut fixed_only = args.to_vec();
+    fixed_only.push("--no-free-newton");
+    let (index, without) = explore(&temp("fixed"), &fixed_only);
+    assert_eq!(without.len(), 1, "{index:#}");
+    assert_eq!(without[0].0, "open");
+    assert_eq!(index["stats"]["free_roots"], 0);
 }
