@@ -274,7 +274,7 @@ fn check(info_dim: usize, options: &ExploreOptions) -> Result<(), ContinuationEr
             ));
         }
     }
-    if !(options.merge_tolerance > 0.0) {
+    if options.merge_tolerance.is_nan() || options.merge_tolerance <= 0.0 {
         return invalid(format!(
             "merge tolerance {} must be positive",
             options.merge_tolerance
