@@ -211,16 +211,16 @@ pub fn on_curve(branch: &Branch, y: &[f64], tolerance: f64) -> bool {
         let p = &branch.points[k];
         p.x.iter().copied().chain([p.parameter]).collect()
     };
-    let scale = 1.0 + y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let rounding = 1e-9 * scale;
-    if branch.points.len() == 1 {
-        let a = point(0);
-        return (0..=n).map(|i| (y[i] - a[i]).powi(2)).sum::<f64>().sqrt() <= rounding;
+    let rounding = 1e-9 * (1.0 + max_norm(y));
+    match branch.points.len() {
+        0 => return false,
+        1 => {
+            let a = point(0);
+            return (0..=n).map(|i| (y[i] - a[i]).powi(2)).sum::<f64>().sqrt() <= rounding;
+        }
+        _ => {}
     }
-    let mut a = match branch.points.first() {
-        Some(_) => point(0),
-        None => return false,
-    };
+    let mut a = point(0);
     for k in 1..branch.points.len() {
         let b = point(k);
         let (mut ab2, mut ay_ab) = (0.0, 0.0);
@@ -623,6 +623,27 @@ mod tests {
         let y =
             free_parameter_newton(&mut eval, &[0.5, 0.1], &Settings::default(), 60, 1e6).unwrap();
         assert!((y[0].hypot(y[1]) - 1.0).abs() < 1e-12, "{y:?}");
+    }
+
+    #[test]
+    fn points_of_the_traced_circle_are_on_it_and_nearby_points_are_not() {
+        let problem = problem();
+        let settings = Settings {
+            ds_max: 0.1,
+            param_min: -2.0,
+            param_max: 2.0,
+            direction: Direction::Both,
+            ..Settings::default()
+        };
+        let branch = continue_branch(&problem, &[0.3], 0, &[0.95], &settings).unwrap();
+        assert_eq!(curve_kind(&branch), CurveKind::Closed);
+        for k in 0..40 {
+            // Points of the exact circle, between and at the computed points.
+            let t = 0.1 + k as f64 * std::f64::consts::TAU / 40.0;
+            assert!(on_curve(&branch, &[t.cos(), t.sin()], 0.1));
+            // 2 % off the circle is more than 0.1 segment lengths (segments <= 0.1).
+            assert!(!on_curve(&branch, &[1.02 * t.cos(), 1.02 * t.sin()], 0.1));
+        }
     }
 
     #[test]
