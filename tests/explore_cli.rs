@@ -303,14 +303,18 @@ fn free_parameter_newton_finds_the_isola_between_two_samples() {
         "--box",
         "y=-1:10",
     ];
-    let (_, with_free) = explore(&temp("free"), &args);
+    let dir = temp("free");
+    let (_, with_free) = explore(&dir, &args);
     let kinds: Vec<&str> = with_free.iter().map(|(k, _)| k.as_str()).collect();
     assert_eq!(kinds.len(), 2, "{kinds:?}");
     assert!(kinds.contains(&"closed") && kinds.contains(&"open"));
     let mut fixed_only = args.to_vec();
     fixed_only.push("--no-free-newton");
-    let (index, without) = explore(&temp("fixed"), &fixed_only);
+    // Into the same folder: the second curve file of the first run is stale and removed.
+    let (index, without) = explore(&dir, &fixed_only);
     assert_eq!(without.len(), 1, "{index:#}");
+    assert!(dir.join("isola-mu-1.json").exists());
+    assert!(!dir.join("isola-mu-2.json").exists());
     assert_eq!(without[0].0, "open");
     assert_eq!(index["stats"]["free_roots"], 0);
 }
