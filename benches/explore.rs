@@ -26,25 +26,40 @@ fn halfcar_case() -> (Box<dyn DynProblem>, usize, ExploreOptions) {
     (problem, free, options)
 }
 
+/// `duffing` in sigma over [-1, 3] with many seeds: the parallel seed phase dominates.
+fn duffing_case() -> (Box<dyn DynProblem>, usize, ExploreOptions) {
+    let problem: Box<dyn DynProblem> = Box::new(samples::Duffing::default());
+    let free = problem.info().parameter_index("sigma").unwrap();
+    let mut options = ExploreOptions::new(vec![(-1.0, 1.0); 2], -1.0, 3.0);
+    options.samples = 200;
+    options.guesses = 100;
+    (problem, free, options)
+}
+
 fn benches(c: &mut Criterion) {
-    let (problem, free, options) = halfcar_case();
-    let params = problem.info().default_parameters();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut group = c.benchmark_group("explore halfcar-1to1 sigma -60..-56");
-    group.sample_size(10);
-    for threads in [1, cores] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        group.bench_function(format!("{threads} thread(s)"), |b| {
-            b.iter(|| {
-                pool.install(|| explore(problem.as_ref(), black_box(&params), free, &options))
-                    .unwrap()
-            })
-        });
+    let cases = [
+        ("explore halfcar-1to1 sigma -60..-56", halfcar_case()),
+        ("explore duffing sigma -1..3 200x100 seeds", duffing_case()),
+    ];
+    for (name, (problem, free, options)) in cases {
+        let params = problem.info().default_parameters();
+        let mut group = c.benchmark_group(name);
+        group.sample_size(10);
+        for threads in [1, cores] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            group.bench_function(format!("{threads} thread(s)"), |b| {
+                b.iter(|| {
+                    pool.install(|| explore(problem.as_ref(), black_box(&params), free, &options))
+                        .unwrap()
+                })
+            });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 criterion_group!(group, benches);
