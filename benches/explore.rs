@@ -10,9 +10,8 @@ use std::hint::black_box;
 use continuation::explore::{explore, ExploreOptions};
 use continuation::DynProblem;
 
-/// `halfcar-1to1` in sigma over [-60, -56]: the small-amplitude branch and the isolas
-/// near sigma = -58.4 and -57.9 (options as in the README's explore example, on a
-/// narrower range).
+/// `halfcar-1to1` in sigma over [-60, -56] (16 samples, 40 guesses, ds_max 0.01): the
+/// small-amplitude branch and the four isolas between sigma = -59.4 and -57.8.
 fn halfcar_case() -> (Box<dyn DynProblem>, usize, ExploreOptions) {
     let problem = halfcar::all()
         .into_iter()
