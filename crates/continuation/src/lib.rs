@@ -4,6 +4,7 @@
 //! normal-form coefficients. It knows nothing about any particular system.
 
 pub mod branch;
+pub mod codim2;
 pub mod corrector;
 pub mod deflation;
 pub mod driver;
@@ -11,14 +12,19 @@ pub mod error;
 pub mod eval;
 pub mod events;
 pub mod explore;
+pub mod family;
 pub mod fold;
 pub mod linalg;
 pub mod normal_form;
 pub mod problem;
 pub mod settings;
+pub mod switching;
 
 pub use branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination};
-pub use driver::continue_branch;
+pub use codim2::{continue_fold_curve, continue_hopf_curve};
+pub use driver::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;
+pub use family::continue_family;
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 pub use settings::{Detect, Direction, Settings};
+pub use switching::switch_branch;
