@@ -6,10 +6,12 @@
 pub mod branch;
 pub mod codim2;
 pub mod corrector;
+pub mod deflation;
 pub mod driver;
 pub mod error;
 pub mod eval;
 pub mod events;
+pub mod explore;
 pub mod family;
 pub mod fold;
 pub mod linalg;
