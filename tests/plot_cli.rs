@@ -41,6 +41,9 @@ fn s_curve(problem: &str) -> Branch {
                 unstable: usize::from(!stable),
                 eigenvalues: vec![[1.0 - 3.0 * x * x, 0.0]],
                 parameters: None,
+                period: None,
+                multipliers: vec![],
+                profile: None,
             }
         })
         .collect();
@@ -56,6 +59,9 @@ fn s_curve(problem: &str) -> Branch {
         frequency: None,
         eigenvalues: vec![[0.0, 0.0]],
         parameters: None,
+        period: None,
+        multipliers: vec![],
+        profile: None,
     };
     Branch {
         schema: BRANCH_SCHEMA.into(),

@@ -128,6 +128,22 @@ impl fmt::Display for SpecialKind {
     }
 }
 
+/// The profile of a periodic orbit `u(t)`, `0 <= t <= T`, on its collocation mesh: the
+/// time is rescaled to `t / T` in `[0, 1]`; on each of the `NTST` mesh intervals the orbit
+/// is the polynomial of degree `NCOL` through its `NCOL + 1` equidistant nodes (the ends
+/// are mesh points, shared with the neighbouring intervals).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Profile {
+    /// Collocation points per mesh interval (`NCOL`).
+    pub ncol: usize,
+    /// Mesh points in rescaled time, `NTST + 1` values from 0 to 1.
+    pub mesh: Vec<f64>,
+    /// Rescaled time of every node, `NTST * NCOL + 1` values from 0 to 1.
+    pub t: Vec<f64>,
+    /// State at every node, in the order of the branch's variables.
+    pub x: Vec<Vec<f64>>,
+}
+
 /// One computed point of a branch.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Point {
@@ -151,6 +167,17 @@ pub struct Point {
     /// Both parameter values on a codim-2 branch.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub parameters: Option<NamedValues>,
+    /// Period of a periodic orbit (cycle branches only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
+    /// Floquet multipliers of a periodic orbit as `[re, im]` pairs, one of them the
+    /// trivial multiplier 1 (cycle branches only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub multipliers: Vec<[f64; 2]>,
+    /// The orbit itself on its collocation mesh (cycle branches, at special points and
+    /// at every k-th point).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<Profile>,
 }
 
 /// A located special point.
@@ -183,6 +210,17 @@ pub struct SpecialPoint {
     /// Both parameter values on a codim-2 branch.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub parameters: Option<NamedValues>,
+    /// Period of a periodic orbit (cycle branches only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
+    /// Floquet multipliers of a periodic orbit as `[re, im]` pairs, one of them the
+    /// trivial multiplier 1 (cycle branches only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub multipliers: Vec<[f64; 2]>,
+    /// The orbit itself on its collocation mesh (cycle branches, at special points and
+    /// at every k-th point).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<Profile>,
 }
 
 /// Why a run stopped, and after how many steps.
@@ -258,14 +296,19 @@ pub enum BranchFileError {
 }
 
 impl Branch {
-    /// Index of a quantity that can be an axis: a variable, a derived quantity, or a
-    /// parameter name (the continuation parameter, or either one on a codim-2 branch).
+    /// Index of a quantity that can be an axis: a variable, a derived quantity, `period`
+    /// on a cycle branch, or a parameter name (the continuation parameter, or either one on a codim-2 branch).
     pub fn quantity(&self, point: &Point, name: &str) -> Option<f64> {
         if let Some(i) = self.variables.iter().position(|v| v == name) {
             return point.x.get(i).copied();
         }
         if let Some(v) = point.derived.get(name) {
             return Some(v);
+        }
+        if name == "period" {
+            if let Some(v) = point.period {
+                return Some(v);
+            }
         }
         if let Some(v) = point.parameters.as_ref().and_then(|p| p.get(name)) {
             return Some(v);
@@ -365,6 +408,9 @@ mod tests {
                 unstable: 0,
                 eigenvalues: vec![[-0.1, 1.0], [-0.1, -1.0]],
                 parameters: None,
+                period: None,
+                multipliers: vec![],
+                profile: None,
             }],
             special_points: vec![SpecialPoint {
                 kind: SpecialKind::LP,
@@ -378,6 +424,9 @@ mod tests {
                 frequency: None,
                 eigenvalues: vec![],
                 parameters: None,
+                period: None,
+                multipliers: vec![],
+                profile: None,
             }],
             termination: Termination {
                 reason: "parameter bound reached".into(),

@@ -760,6 +760,9 @@ fn assemble<P: DynProblem + ?Sized>(
                 unstable,
                 eigenvalues: pairs(ev),
                 parameters: None,
+                period: None,
+                multipliers: Vec::new(),
+                profile: None,
             }
         })
         .collect();
@@ -782,6 +785,9 @@ fn assemble<P: DynProblem + ?Sized>(
                 frequency: s.frequency,
                 eigenvalues: pairs(&s.eigenvalues),
                 parameters: None,
+                period: None,
+                multipliers: Vec::new(),
+                profile: None,
             }
         })
         .collect();

@@ -5,6 +5,7 @@
 
 pub mod branch;
 pub mod corrector;
+pub mod cycles;
 pub mod driver;
 pub mod error;
 pub mod eval;
@@ -15,7 +16,8 @@ pub mod normal_form;
 pub mod problem;
 pub mod settings;
 
-pub use branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination};
+pub use branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination};
+pub use cycles::{continue_cycles, CycleSettings, HopfPoint};
 pub use driver::continue_branch;
 pub use error::ContinuationError;
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};

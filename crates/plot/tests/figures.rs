@@ -142,6 +142,9 @@ fn point(index: usize, parameter: f64, x: f64, stable: bool) -> Point {
         unstable: usize::from(!stable),
         eigenvalues: vec![],
         parameters: None,
+        period: None,
+        multipliers: vec![],
+        profile: None,
     }
 }
 
@@ -179,6 +182,9 @@ fn branch() -> Branch {
             frequency: None,
             eigenvalues: vec![],
             parameters: None,
+            period: None,
+            multipliers: vec![],
+            profile: None,
         }],
         termination: Termination {
             reason: "max steps".into(),

@@ -1,0 +1,103 @@
+//! Continuation of periodic orbits (limit cycles) of `x' = f(x, lambda)` in one parameter,
+//! starting at a Hopf point, by orthogonal collocation as in AUTO (Doedel, Keller and
+//! Kernevez 1991; Doedel's AUTO-07p notes):
+//!
+//! - [`basis`]: Gauss-Legendre points and the Lagrange basis on one mesh interval;
+//! - [`collocation`]: the collocation equations `u' = T f(u, lambda)` on `[0, 1]`, the
+//!   integral phase condition, the inner product, the interval-by-interval Jacobian;
+//! - [`condense`]: condensation of the interior unknowns and the structured solve of the
+//!   reduced system, which also yields the monodromy matrix;
+//! - [`floquet`]: multipliers, stability and the test functions of LPC, PD and NS;
+//! - [`mesh`]: mesh adaptation equidistributing the collocation error estimate;
+//! - [`start`]: the start at a Hopf point from the critical eigenvector;
+//! - [`trace`]: the pseudo-arclength loop, event location and the output branch.
+
+pub mod basis;
+pub mod collocation;
+pub mod condense;
+pub mod floquet;
+pub mod mesh;
+pub mod start;
+pub mod trace;
+
+pub use trace::continue_cycles;
+
+use serde::{Deserialize, Serialize};
+
+/// Options of a cycle continuation beyond [`crate::Settings`], with their defaults
+/// (defined once, here).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CycleSettings {
+    /// Mesh intervals `NTST` (default 20, as AUTO).
+    pub ntst: usize,
+    /// Gauss collocation points per interval `NCOL`, 1 to 7 (default 4, as AUTO).
+    pub ncol: usize,
+    /// The run stops when the period exceeds this (default: no bound).
+    pub max_period: f64,
+    /// The orbit profile is stored at every k-th point, at special points and at both
+    /// ends (default 10).
+    pub profile_every: usize,
+    /// The mesh is adapted every this many accepted steps, 0 for never (default 3, AUTO's
+    /// IAD).
+    pub adapt_every: usize,
+}
+
+impl Default for CycleSettings {
+    fn default() -> Self {
+        CycleSettings {
+            ntst: 20,
+            ncol: 4,
+            max_period: f64::INFINITY,
+            profile_every: 10,
+            adapt_every: 3,
+        }
+    }
+}
+
+impl CycleSettings {
+    /// Checks the options; the message names the option and its value.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.ntst < 2 {
+            return Err(format!("ntst = {} must be at least 2", self.ntst));
+        }
+        if !(1..=7).contains(&self.ncol) {
+            return Err(format!("ncol = {} must be between 1 and 7", self.ncol));
+        }
+        if self.max_period.is_nan() || self.max_period <= 0.0 {
+            return Err(format!("max_period = {} must be positive", self.max_period));
+        }
+        if self.profile_every == 0 {
+            return Err("profile_every must be at least 1".into());
+        }
+        Ok(())
+    }
+
+    /// The options as JSON for the branch file's settings (an infinite bound is `null`).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "ntst": self.ntst,
+            "ncol": self.ncol,
+            "max_period": if self.max_period.is_finite() {
+                serde_json::json!(self.max_period)
+            } else {
+                serde_json::Value::Null
+            },
+            "profile_every": self.profile_every,
+            "adapt_every": self.adapt_every,
+        })
+    }
+}
+
+/// The Hopf point a cycle family starts from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HopfPoint {
+    /// The equilibrium.
+    pub x: Vec<f64>,
+    /// The continuation parameter's value.
+    pub parameter: f64,
+    /// Angular frequency `omega` of the critical pair `+- i omega`.
+    pub frequency: f64,
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,210 @@
+//! Cycle continuation from Hopf points against closed-form families of periodic orbits
+//! and against time integration.
+
+use continuation::{
+    continue_branch, continue_cycles, Branch, CycleSettings, HopfPoint, Parameter, Problem,
+    ProblemInfo, Scalar, Settings, SpecialKind,
+};
+use samples::Brusselator;
+
+/// Hopf normal form in polar form `r' = r (mu + s r^2 + c r^4)`, `theta' = omega + b r^2`,
+/// written in `x + i y = r e^{i theta}`:
+/// `z' = z (mu + s |z|^2 + c |z|^4) + i z (omega + b |z|^2)`.
+///
+/// Cycles: the positive roots `r^2` of `mu + s r^2 + c r^4 = 0`, period
+/// `2 pi / (omega + b r^2)`, non-trivial Floquet multiplier
+/// `exp(T d/dr[r (mu + s r^2 + c r^4)]) = exp(T (mu + 3 s r^2 + 5 c r^4))`.
+struct NormalForm(ProblemInfo);
+
+impl NormalForm {
+    fn new(s: f64, c: f64, b: f64) -> Self {
+        NormalForm(ProblemInfo {
+            name: "hopf-normal-form".into(),
+            description: String::new(),
+            variables: vec!["x".into(), "y".into()],
+            parameters: vec![
+                Parameter::new("mu", 0.0, ""),
+                Parameter::new("omega", 1.0, ""),
+                Parameter::new("s", s, ""),
+                Parameter::new("c", c, ""),
+                Parameter::new("b", b, ""),
+            ],
+            derived: vec![],
+            start: vec![0.0, 0.0],
+        })
+    }
+}
+
+impl Problem for NormalForm {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (u, v) = (x[0], x[1]);
+        let (mu, omega, s, c, b) = (p[0], p[1], p[2], p[3], p[4]);
+        let r2 = u * u + v * v;
+        let radial = mu + s * r2 + c * r2 * r2;
+        let angular = omega + b * r2;
+        f[0] = radial * u - angular * v;
+        f[1] = radial * v + angular * u;
+    }
+}
+
+fn normal_form_cycles(problem: &NormalForm, settings: &Settings, cycle: &CycleSettings) -> Branch {
+    let params: Vec<f64> = problem.0.parameters.iter().map(|p| p.default).collect();
+    let hopf = HopfPoint {
+        x: vec![0.0, 0.0],
+        parameter: 0.0,
+        frequency: params[1],
+    };
+    continue_cycles(problem, &params, 0, &hopf, settings, cycle).unwrap()
+}
+
+/// The radius of a computed cycle from its profile: `sqrt(x^2 + y^2)` at every node.
+fn radii(branch: &Branch, index: usize) -> Vec<f64> {
+    let profile = branch.points[index].profile.as_ref().unwrap();
+    profile.x.iter().map(|u| u[0].hypot(u[1])).collect()
+}
+
+/// The non-trivial multiplier (the one farther from 1) of a 2-D cycle.
+fn nontrivial(multipliers: &[[f64; 2]]) -> [f64; 2] {
+    let d = |m: &[f64; 2]| (m[0] - 1.0).hypot(m[1]);
+    *multipliers
+        .iter()
+        .max_by(|a, b| d(a).partial_cmp(&d(b)).unwrap())
+        .unwrap()
+}
+
+#[test]
+fn supercritical_normal_form_family_matches_radius_period_and_multiplier() {
+    // s = -1, b = 0.5: r^2 = mu, T = 2 pi / (1 + mu / 2), mu_2 = exp(-2 mu T).
+    let problem = NormalForm::new(-1.0, 0.0, 0.5);
+    let settings = Settings {
+        param_max: 1.0,
+        ds: 0.05,
+        ..Settings::default()
+    };
+    let cycle = CycleSettings {
+        profile_every: 1,
+        ..CycleSettings::default()
+    };
+    let branch = normal_form_cycles(&problem, &settings, &cycle);
+    assert_eq!(branch.termination.reason, "parameter bound reached");
+    assert!(branch.points.len() > 5);
+    let last = branch.points.last().unwrap();
+    assert!((last.parameter - 1.0).abs() < 1e-9, "{}", last.parameter);
+    for (i, point) in branch.points.iter().enumerate().skip(1) {
+        let mu = point.parameter;
+        assert!(mu > 0.0, "supercritical: cycles for mu > 0, got {mu}");
+        let r = mu.sqrt();
+        for radius in radii(&branch, i) {
+            assert!((radius - r).abs() < 1e-8, "mu {mu}: radius {radius} vs {r}");
+        }
+        let period = 2.0 * std::f64::consts::PI / (1.0 + 0.5 * mu);
+        assert!((point.period.unwrap() - period).abs() < 1e-8 * period);
+        let expected = (-2.0 * mu * period).exp();
+        let mu2 = nontrivial(&point.multipliers);
+        assert!(
+            (mu2[0] - expected).abs() < 1e-7 && mu2[1].abs() < 1e-12,
+            "{mu} {mu2:?} {expected}"
+        );
+        assert!(point.derived.get("trivial_multiplier_error").unwrap() < 1e-8);
+        assert!(point.stable);
+        // max_x = r (sampled maximum of r cos), l2 norm = r.
+        assert!((point.derived.get("max_x").unwrap() - r).abs() < 1e-4 * r);
+        assert!((point.derived.get("l2_norm").unwrap() - r).abs() < 1e-8);
+    }
+    assert!(branch.special_points.is_empty());
+}
+
+#[test]
+fn fold_of_cycles_of_the_quintic_normal_form_is_located_at_mu_minus_a_quarter() {
+    // s = +1, c = -1: r' = r (mu + r^2 - r^4). Subcritical Hopf at mu = 0; the cycles
+    // r^2 = (1 -+ sqrt(1 + 4 mu)) / 2 meet in a fold at mu = -1/4, r^2 = 1/2.
+    let problem = NormalForm::new(1.0, -1.0, 0.0);
+    let settings = Settings {
+        param_min: -1.0,
+        param_max: 0.5,
+        ds: 0.02,
+        ..Settings::default()
+    };
+    let branch = normal_form_cycles(&problem, &settings, &CycleSettings::default());
+    let lpc: Vec<_> = branch
+        .special_points
+        .iter()
+        .filter(|s| s.kind == SpecialKind::LPC)
+        .collect();
+    assert_eq!(lpc.len(), 1, "{:?}", branch.special_points);
+    let fold = lpc[0];
+    assert_eq!(fold.label, "LPC1");
+    assert!((fold.parameter + 0.25).abs() < 1e-8, "{}", fold.parameter);
+    let profile = fold.profile.as_ref().unwrap();
+    for u in &profile.x {
+        assert!((u[0].hypot(u[1]) - 0.5f64.sqrt()).abs() < 1e-6);
+    }
+    // At the fold the non-trivial multiplier is 1 (a double multiplier 1):
+    // mu + 3 r^2 - 5 r^4 = -1/4 + 3/2 - 5/4 = 0.
+    let mu2 = nontrivial(&fold.multipliers);
+    assert!((mu2[0] - 1.0).abs() < 1e-3, "{mu2:?}");
+    // Small cycles (before the fold) are unstable, large ones stable; the run ends at
+    // the upper bound on the large branch.
+    assert_eq!(branch.termination.reason, "parameter bound reached");
+    let index = fold.index;
+    assert!(branch.points[1..=index].iter().all(|p| !p.stable));
+    assert!(branch.points[index + 2..].iter().all(|p| p.stable));
+    for (i, point) in branch.points.iter().enumerate().skip(1) {
+        let mu = point.parameter;
+        let root = (1.0 + 4.0 * mu).sqrt();
+        let r2 = if i <= index {
+            (1.0 - root) / 2.0
+        } else {
+            (1.0 + root) / 2.0
+        };
+        let radius = radii_at(point);
+        assert!((radius * radius - r2).abs() < 1e-7, "{i}: mu {mu}");
+        let period = point.period.unwrap();
+        let exponent = mu + 3.0 * r2 - 5.0 * r2 * r2;
+        let mu2 = nontrivial(&point.multipliers);
+        let expected = (exponent * period).exp();
+        assert!(
+            (mu2[0] - expected).abs() < 1e-6 * expected.max(1e-3),
+            "{i}: mu {mu}: {mu2:?} vs {expected}"
+        );
+    }
+}
+
+/// The radius of a cycle at its first node.
+fn radii_at(point: &continuation::Point) -> f64 {
+    point.x[0].hypot(point.x[1])
+}
+
+#[test]
+fn period_error_decreases_at_the_collocation_order_as_the_mesh_is_refined() {
+    // Fixed uniform mesh, NCOL = 2: Gauss collocation is superconvergent with order
+    // 2 NCOL = 4 in the period. The error against T = 2 pi / (1 + b r^2) at the computed
+    // parameter falls by about 2^4 = 16 per halving of the mesh.
+    let problem = NormalForm::new(-1.0, 0.0, 2.0);
+    let mut errors = Vec::new();
+    for ntst in [4, 8, 16] {
+        let settings = Settings {
+            param_max: 0.5,
+            ds: 0.1,
+            ..Settings::default()
+        };
+        let cycle = CycleSettings {
+            ntst,
+            ncol: 2,
+            adapt_every: 0,
+            ..CycleSettings::default()
+        };
+        let branch = normal_form_cycles(&problem, &settings, &cycle);
+        let last = branch.points.last().unwrap();
+        let exact = 2.0 * std::f64::consts::PI / (1.0 + 2.0 * last.parameter);
+        errors.push((last.period.unwrap() - exact).abs());
+    }
+    let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+    assert!(
+        orders.iter().all(|o| (3.5..4.5).contains(o)),
+        "errors {errors:?}, observed orders {orders:?}"
+    );
+}
