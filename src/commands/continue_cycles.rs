@@ -1,12 +1,63 @@
-//! Placeholder, replaced by its owner.
+//! `bifurcar continue BRANCH.json --from H1 --cycles --param NAME`: the family of periodic
+//! orbits born at a Hopf point, by orthogonal collocation.
 
-use anyhow::{bail, Result};
-use continuation::Branch;
+use anyhow::{bail, Context, Result};
+use continuation::{continue_cycles, Branch, CycleSettings, HopfPoint};
 
-use super::continue_cmd::Args;
+use super::continue_cmd::{Args, DirectionArg};
 use super::continue_from::FromPoint;
 
-/// Runs from the special point.
-pub fn run(_from: &FromPoint, _args: &Args) -> Result<Branch> {
-    bail!("not built yet")
+/// The cycle options of `args` over the engine defaults.
+fn cycle_settings(args: &Args) -> CycleSettings {
+    let defaults = CycleSettings::default();
+    CycleSettings {
+        ntst: args.ntst.unwrap_or(defaults.ntst),
+        ncol: args.ncol.unwrap_or(defaults.ncol),
+        max_period: args.max_period.unwrap_or(defaults.max_period),
+        profile_every: args.profile_every.unwrap_or(defaults.profile_every),
+        ..defaults
+    }
+}
+
+/// Continues the cycles from the Hopf point `from.point` in `--param`.
+pub fn run(from: &FromPoint, args: &Args) -> Result<Branch> {
+    let point = &from.point;
+    if !matches!(args.direction, DirectionArg::Forward) {
+        bail!("--direction: the cycles born at {} form one family that leaves the Hopf point one way; leave --direction at its default", point.label);
+    }
+    let source_param = &from.source.continuation_parameter;
+    if point.parameters.is_none() && args.param != *source_param {
+        bail!(
+            "{} was located in {source_param}; the cycles from it are continued in that parameter (--param {source_param}), not {}",
+            point.label,
+            args.param
+        );
+    }
+    let frequency = point.frequency.with_context(|| {
+        format!(
+            "{} has no frequency: the branch file does not record the Hopf frequency omega",
+            point.label
+        )
+    })?;
+    let hopf = HopfPoint {
+        x: point.x.clone(),
+        parameter: from.params[from.free],
+        frequency,
+    };
+    let cycle = cycle_settings(args);
+    continue_cycles(
+        from.problem.as_ref(),
+        &from.params,
+        from.free,
+        &hopf,
+        &args.settings(),
+        &cycle,
+    )
+    .with_context(|| {
+        format!(
+            "cannot start the cycles of '{}' at {}",
+            from.problem.info().name,
+            point.label
+        )
+    })
 }

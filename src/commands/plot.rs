@@ -12,7 +12,11 @@ use continuation::Branch;
     marked and labelled (LP1, H1, ...). Any variable, derived quantity or parameter can be an \
     axis.\n\nExamples:\n  \
     bifurcar plot output/duffing-sigma.json --x sigma --y a\n  \
-    bifurcar plot a.json b.json --x sigma --y a --out figure.png --title 'Frequency response'"
+    bifurcar plot a.json b.json --x sigma --y a --out figure.png --title 'Frequency response'\n\n\
+    Cycle branches: amplitude or period against the parameter, or the orbits themselves:\n  \
+    bifurcar plot output/brusselator-H1-cycles.json --x B --y period\n  \
+    bifurcar plot output/brusselator-H1-cycles.json --orbit 10 --orbit 20 --x x --y y\n  \
+    bifurcar plot output/brusselator-H1-cycles.json --orbit all --x t --y x"
 )]
 pub struct Args {
     /// Branch files (JSON, schema bifurcar.branch/1); several go into one figure.
@@ -30,6 +34,11 @@ pub struct Args {
     /// Title above the chart. Default: the problem name(s).
     #[arg(long)]
     pub title: Option<String>,
+    /// Draw the orbits of a cycle branch instead of the branch: a special point label
+    /// (`LPC1`), a point index with a stored profile, or `all`; repeatable. `--x`/`--y`
+    /// are then state variables or `t` (time over one period).
+    #[arg(long, value_name = "LABEL_OR_INDEX")]
+    pub orbit: Vec<String>,
 }
 
 /// Legend names: the file name, or the full path when two files share a name.
@@ -68,8 +77,18 @@ pub fn run(args: &Args) -> Result<()> {
         .map(|p| Branch::read(p).map_err(anyhow::Error::from))
         .collect::<Result<Vec<_>>>()?;
     let names = legend_names(&args.branches);
-    let pairs: Vec<(&str, &Branch)> = names.iter().map(|n| n.as_str()).zip(&branches).collect();
-    let mut panel = plot::branch_panel(&pairs, &args.x, &args.y)?;
+    let mut panel = if args.orbit.is_empty() {
+        let pairs: Vec<(&str, &Branch)> = names.iter().map(|n| n.as_str()).zip(&branches).collect();
+        plot::branch_panel(&pairs, &args.x, &args.y)?
+    } else {
+        if branches.len() != 1 {
+            anyhow::bail!(
+                "--orbit draws the cycles of one branch file; {} were given",
+                branches.len()
+            );
+        }
+        plot::orbit_panel(&names[0], &branches[0], &args.orbit, &args.x, &args.y)?
+    };
     panel.title = match &args.title {
         Some(t) => t.clone(),
         None => {

@@ -5,7 +5,8 @@ use continuation::{Branch, SpecialPoint};
 use crate::{Marker, Panel, PlotError, Series};
 
 /// The names that can be an axis for `branch`: the continuation parameter(s), the state
-/// variables, the derived quantities, then the other (fixed) parameters.
+/// variables, the derived quantities, `period` on a cycle branch, then the other (fixed)
+/// parameters.
 pub fn available_quantities(branch: &Branch) -> Vec<String> {
     let mut names: Vec<String> = Vec::new();
     let mut push = |n: &str| {
@@ -23,6 +24,9 @@ pub fn available_quantities(branch: &Branch) -> Vec<String> {
     for n in &branch.derived {
         push(n);
     }
+    if branch.points.iter().any(|p| p.period.is_some()) {
+        push("period");
+    }
     for (n, _) in &branch.parameters.0 {
         push(n);
     }
@@ -36,6 +40,11 @@ fn special_quantity(branch: &Branch, sp: &SpecialPoint, name: &str) -> Option<f6
     }
     if let Some(v) = sp.derived.get(name) {
         return Some(v);
+    }
+    if name == "period" {
+        if let Some(v) = sp.period {
+            return Some(v);
+        }
     }
     if let Some(v) = sp.parameters.as_ref().and_then(|p| p.get(name)) {
         return Some(v);

@@ -5,7 +5,8 @@
 //!   (labelled points), drawn by [`render`] into one SVG or PNG file, several panels in a
 //!   grid;
 //! - a branch one on top: [`branch_panel`] turns branch files into a panel with stable parts
-//!   solid, unstable parts dashed and special points marked and labelled (`LP1`, `H1`, ...).
+//!   solid, unstable parts dashed and special points marked and labelled (`LP1`, `H1`, ...);
+//!   [`orbit_panel`] draws the stored profiles of periodic orbits of a cycle branch.
 //!
 //! SVG and PNG come from the same drawing code (plotters). Text is laid out and, in PNG,
 //! rasterised with a font bundled into the binary (DejaVu Sans, see
@@ -15,9 +16,11 @@
 #![warn(missing_docs)]
 
 mod branch;
+mod orbit;
 mod render;
 
 pub use branch::{available_quantities, branch_panel};
+pub use orbit::orbit_panel;
 pub use render::{render, PALETTE};
 
 /// One chart: axes with labels, lines and labelled points.
@@ -95,5 +98,13 @@ pub enum PlotError {
         name: String,
         /// The names that can be axes.
         available: Vec<String>,
+    },
+    /// An orbit selector names no cycle with a stored profile.
+    #[error("{branch}: {message}")]
+    NoOrbit {
+        /// The branch (file or problem name).
+        branch: String,
+        /// What is missing and what is available.
+        message: String,
     },
 }

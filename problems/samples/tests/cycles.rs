@@ -208,3 +208,158 @@ fn period_error_decreases_at_the_collocation_order_as_the_mesh_is_refined() {
         "errors {errors:?}, observed orders {orders:?}"
     );
 }
+
+/// The Brusselator's equilibrium branch in `B` at `A = 1` and its Hopf point.
+fn brusselator_hopf() -> (Brusselator, Vec<f64>, HopfPoint) {
+    let problem = Brusselator::default();
+    let params = vec![1.0, 1.0];
+    let settings = Settings {
+        param_max: 3.0,
+        ..Settings::default()
+    };
+    let branch = continue_branch(&problem, &params, 1, &[1.0, 1.0], &settings).unwrap();
+    let h = branch
+        .special_points
+        .iter()
+        .find(|s| s.kind == SpecialKind::H)
+        .unwrap();
+    let hopf = HopfPoint {
+        x: h.x.clone(),
+        parameter: h.parameter,
+        frequency: h.frequency.unwrap(),
+    };
+    (problem, params, hopf)
+}
+
+/// `x' = f(x)` by the classical Runge-Kutta method, `steps` steps of size `h`.
+fn rk4(f: impl Fn(&[f64], &mut [f64]), x: &mut [f64], h: f64, steps: usize) {
+    let n = x.len();
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+    );
+    for _ in 0..steps {
+        f(x, &mut k1);
+        for i in 0..n {
+            tmp[i] = x[i] + 0.5 * h * k1[i];
+        }
+        f(&tmp, &mut k2);
+        for i in 0..n {
+            tmp[i] = x[i] + 0.5 * h * k2[i];
+        }
+        f(&tmp, &mut k3);
+        for i in 0..n {
+            tmp[i] = x[i] + h * k3[i];
+        }
+        f(&tmp, &mut k4);
+        for i in 0..n {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+}
+
+#[test]
+fn brusselator_cycles_start_with_period_two_pi_over_omega_and_square_root_amplitude() {
+    let (problem, params, hopf) = brusselator_hopf();
+    // A = 1: Hopf at B = 1 + A^2 = 2 with omega = A = 1 (closed form).
+    assert!((hopf.parameter - 2.0).abs() < 1e-9 && (hopf.frequency - 1.0).abs() < 1e-9);
+    let settings = Settings {
+        param_max: 2.5,
+        ds: 0.01,
+        ..Settings::default()
+    };
+    let branch = continue_cycles(
+        &problem,
+        &params,
+        1,
+        &hopf,
+        &settings,
+        &CycleSettings::default(),
+    )
+    .unwrap();
+    assert_eq!(branch.termination.reason, "parameter bound reached");
+    // Amplitude near the Hopf point, from the normal form (Kuznetsov 3.5): the orbit is
+    // x_H + 2 Re(z q) with |z|^2 = -beta / (omega l1), beta = Re eigenvalue
+    // = trace/2 = (B - 1 - A^2)/2 = (B - 2)/2, and the Brusselator's l1 = -1/2 at A = 1
+    // (the equilibrium branch reports it; normal_form.rs is tested on its own), so
+    // |z| = sqrt(B - 2). The eigenvector of J = [[1, 1], [-2, -1]] for i has
+    // q_y = -(1 - i) q_x, |q| = 1 gives |q_x| = 1/sqrt 3: the x amplitude is
+    // (max_x - min_x)/2 = 2 sqrt(B - 2) / sqrt 3 + O(B - 2).
+    let mut near = 0;
+    for point in &branch.points[1..] {
+        let d = point.parameter - 2.0;
+        assert!(d > 0.0, "supercritical: cycles for B > 2");
+        let amplitude =
+            0.5 * (point.derived.get("max_x").unwrap() - point.derived.get("min_x").unwrap());
+        let predicted = 2.0 * d.sqrt() / 3f64.sqrt();
+        let period = point.period.unwrap();
+        if d < 0.05 {
+            near += 1;
+            assert!(
+                (amplitude / predicted - 1.0).abs() < d,
+                "B - 2 = {d}: {amplitude} vs {predicted}"
+            );
+            // T = 2 pi / omega + O(B - 2).
+            assert!(
+                (period - 2.0 * std::f64::consts::PI).abs() < 2.0 * d,
+                "{period}"
+            );
+        }
+        assert!(point.stable, "l1 < 0: the cycles are stable");
+        assert!(point.derived.get("trivial_multiplier_error").unwrap() < 1e-7);
+    }
+    assert!(near >= 3, "{near} points near the Hopf point");
+}
+
+#[test]
+fn a_computed_stable_brusselator_cycle_is_an_orbit_of_the_ode_with_that_period() {
+    let (problem, params, hopf) = brusselator_hopf();
+    let settings = Settings {
+        param_max: 3.0,
+        ..Settings::default()
+    };
+    let branch = continue_cycles(
+        &problem,
+        &params,
+        1,
+        &hopf,
+        &settings,
+        &CycleSettings::default(),
+    )
+    .unwrap();
+    let last = branch.points.last().unwrap();
+    assert!((last.parameter - 3.0).abs() < 1e-9 && last.stable);
+    let period = last.period.unwrap();
+    let b = last.parameter;
+    let f = |x: &[f64], out: &mut [f64]| {
+        let u2v = x[0] * x[0] * x[1];
+        out[0] = 1.0 - (b + 1.0) * x[0] + u2v;
+        out[1] = b * x[0] - u2v;
+    };
+    // Integrate 10 periods with RK4 from u(0), node to node of the stored profile with
+    // steps of at most T / 4000: the solution passes through every node of the computed
+    // orbit and returns to the start after each period.
+    let profile = last.profile.as_ref().unwrap();
+    let mut x = last.x.clone();
+    let mut worst: f64 = 0.0;
+    for _ in 0..10 {
+        for k in 1..profile.t.len() {
+            let dt = (profile.t[k] - profile.t[k - 1]) * period;
+            let steps = (dt / (period / 4000.0)).ceil() as usize;
+            rk4(f, &mut x, dt / steps as f64, steps);
+            let node = &profile.x[k];
+            worst = worst.max((x[0] - node[0]).hypot(x[1] - node[1]));
+        }
+    }
+    // Interior nodes carry the collocation error O(h^(m+1)) (measured 6.5e-5 here with
+    // NTST 20); mesh points are superconvergent, hence the tighter end check.
+    assert!(
+        worst < 1e-4,
+        "largest distance from a profile node: {worst}"
+    );
+    let error = (x[0] - last.x[0]).hypot(x[1] - last.x[1]);
+    assert!(error < 1e-6, "after 10 periods: {error}");
+}

@@ -64,7 +64,7 @@ impl Discretisation {
     }
 
     /// Number of unknowns `(N m + 1) n + 2`.
-    pub fn len(&self) -> usize {
+    pub fn unknowns(&self) -> usize {
         self.nodes() * self.n + 2
     }
 
@@ -116,7 +116,7 @@ impl Discretisation {
     /// reference profile `v` (a full unknown vector; only its nodes are used).
     pub fn phase_coefficients(&self, v: &[f64]) -> Vec<f64> {
         let (n, m, q) = (self.n, self.ncol(), self.ncol() + 1);
-        let mut c = vec![0.0; self.len()];
+        let mut c = vec![0.0; self.unknowns()];
         for j in 0..self.ntst() {
             for i in 0..q {
                 // h_j w_i v'(node) with v' = sum_l l_l'(s_i) v_l / h_j: h_j cancels.

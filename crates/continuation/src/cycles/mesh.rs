@@ -106,7 +106,7 @@ mod tests {
 
     /// The profile of `u(t) = (g(t), 0)` at the nodes of `disc`.
     fn profile(disc: &Discretisation, g: impl Fn(f64) -> f64) -> Vec<f64> {
-        let mut y = vec![0.0; disc.len()];
+        let mut y = vec![0.0; disc.unknowns()];
         for k in 0..disc.nodes() {
             y[2 * k] = g(disc.node_time(k));
         }

@@ -50,8 +50,8 @@ pub fn hopf_start<P: DynProblem + ?Sized>(
             "i omega = {omega}i is not an eigenvalue of f_x at the point (relative defect {defect:.1e})"
         ));
     }
-    let mut y = vec![0.0; disc.len()];
-    let mut tangent = vec![0.0; disc.len()];
+    let mut y = vec![0.0; disc.unknowns()];
+    let mut tangent = vec![0.0; disc.unknowns()];
     for k in 0..disc.nodes() {
         let phase = 2.0 * std::f64::consts::PI * disc.node_time(k);
         let e = Complex::new(phase.cos(), phase.sin());

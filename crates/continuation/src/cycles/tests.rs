@@ -64,16 +64,16 @@ fn condensed_solve_equals_dense_lu_of_the_whole_collocation_system() {
             *tau = s + 0.2 * s * (1.0 - s) * (s - 0.3);
         }
         let mut eval = Evaluator::new(&problem, &[0.7], 0);
-        let mut y: Vec<f64> = (0..disc.len()).map(|k| 0.5 * noise(k)).collect();
+        let mut y: Vec<f64> = (0..disc.unknowns()).map(|k| 0.5 * noise(k)).collect();
         let (pi, li) = (disc.period_index(), disc.param_index());
         y[pi] = 3.0;
         y[li] = 0.8;
         let phase = Border {
-            coefficients: (0..disc.len()).map(|k| noise(k + 1000)).collect(),
+            coefficients: (0..disc.unknowns()).map(|k| noise(k + 1000)).collect(),
             rhs: 0.3,
         };
         let arclength = Border {
-            coefficients: (0..disc.len()).map(|k| noise(k + 5000)).collect(),
+            coefficients: (0..disc.unknowns()).map(|k| noise(k + 5000)).collect(),
             rhs: -0.2,
         };
         let system = disc.assemble(&mut eval, &y, [&phase, &arclength], true);
@@ -89,11 +89,11 @@ fn condensed_solve_equals_dense_lu_of_the_whole_collocation_system() {
         }
         // The dense matrix is the Jacobian: its columns match finite differences of the
         // residual (collocation and periodicity rows), a check of the assembly itself.
-        let rows = disc.len() - 2;
+        let rows = disc.unknowns() - 2;
         let mut r0 = vec![0.0; rows];
         let mut r1 = vec![0.0; rows];
         disc.residual(&mut eval, &y, &mut r0);
-        for (i, col) in [0, 4, disc.len() / 2, pi, li].into_iter().enumerate() {
+        for (i, col) in [0, 4, disc.unknowns() / 2, pi, li].into_iter().enumerate() {
             let h = 1e-6;
             let mut z = y.clone();
             z[col] += h;
@@ -126,11 +126,11 @@ fn monodromy_of_a_linear_system_is_the_matrix_exponential() {
     let mut errors = Vec::new();
     for ntst in [4, 8] {
         let disc = Discretisation::uniform(2, ntst, 2);
-        let mut y = vec![0.0; disc.len()];
+        let mut y = vec![0.0; disc.unknowns()];
         y[disc.period_index()] = period;
         y[disc.param_index()] = a;
         let border = Border {
-            coefficients: vec![1.0; disc.len()],
+            coefficients: vec![1.0; disc.unknowns()],
             rhs: 0.0,
         };
         let m = disc
@@ -148,11 +148,11 @@ fn monodromy_of_a_linear_system_is_the_matrix_exponential() {
         "{errors:?}"
     );
     let disc = Discretisation::uniform(2, 20, 4);
-    let mut y = vec![0.0; disc.len()];
+    let mut y = vec![0.0; disc.unknowns()];
     y[disc.period_index()] = period;
     y[disc.param_index()] = a;
     let border = Border {
-        coefficients: vec![1.0; disc.len()],
+        coefficients: vec![1.0; disc.unknowns()],
         rhs: 0.0,
     };
     let m = disc

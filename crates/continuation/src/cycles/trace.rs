@@ -161,7 +161,7 @@ impl<P: DynProblem + ?Sized> Tracer<'_, P> {
             coefficients: self.disc.phase_coefficients(&y),
             rhs: 0.0,
         };
-        let mut residual = vec![0.0; self.disc.len() - 2];
+        let mut residual = vec![0.0; self.disc.unknowns() - 2];
         for iteration in 1..=self.settings.max_newton_iterations {
             phase.rhs = -dot(&phase.coefficients, &y);
             let arclength = self.arclength_border(prev, tangent, ds, &y);
