@@ -1,0 +1,143 @@
+//! Cycle continuation: whole runs from a Hopf point (time per step = median / steps) on a
+//! 2-D and a 4-D system, and the condensed collocation solve against a dense LU of the
+//! whole collocation system (the baseline it replaces), NTST 20, NCOL 4.
+//!
+//! Run: `cargo bench -p continuation --bench cycles`
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+
+use continuation::cycles::collocation::{Border, Discretisation};
+use continuation::eval::Evaluator;
+use continuation::{
+    continue_cycles, CycleSettings, HopfPoint, Parameter, Problem, ProblemInfo, Scalar, Settings,
+};
+
+/// Brusselator `x' = A - (B + 1) x + x^2 y`, `y' = B x - x^2 y`; Hopf at `B = 1 + A^2`.
+struct Brusselator(ProblemInfo);
+impl Problem for Brusselator {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let u2v = x[0] * x[0] * x[1];
+        f[0] = p[0] - (p[1] + 1.0) * x[0] + u2v;
+        f[1] = p[1] * x[0] - u2v;
+    }
+}
+
+/// Two Brusselators coupled by diffusion `d` in `x`: the in-phase mode has the single
+/// cell's Hopf point at `B = 1 + A^2`, the anti-phase mode is damped by `2 d`.
+struct Pair(ProblemInfo);
+impl Problem for Pair {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (a, b, d) = (p[0], p[1], p[2]);
+        for cell in 0..2 {
+            let (u, v) = (x[2 * cell], x[2 * cell + 1]);
+            let other = x[2 * (1 - cell)];
+            let u2v = u * u * v;
+            f[2 * cell] = a - (b + 1.0) * u + u2v + (other - u) * d;
+            f[2 * cell + 1] = b * u - u2v;
+        }
+    }
+}
+
+fn info(variables: &[&str], parameters: &[(&str, f64)]) -> ProblemInfo {
+    ProblemInfo {
+        name: "bench".into(),
+        description: String::new(),
+        variables: variables.iter().map(|v| v.to_string()).collect(),
+        parameters: parameters.iter().map(|(p, v)| Parameter::new(p, *v, "")).collect(),
+        derived: vec![],
+        start: vec![0.0; variables.len()],
+    }
+}
+
+const STEPS: usize = 200;
+
+fn runs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("cycle continuation, 200 steps");
+    group.sample_size(20);
+    let settings = Settings {
+        max_steps: STEPS,
+        ds_max: 0.1,
+        ..Settings::default()
+    };
+    let cycle = CycleSettings::default();
+    let two = Brusselator(info(&["x", "y"], &[("A", 1.0), ("B", 2.0)]));
+    let hopf = HopfPoint {
+        x: vec![1.0, 2.0],
+        parameter: 2.0,
+        frequency: 1.0,
+    };
+    group.bench_function("brusselator 2-D", |b| {
+        b.iter(|| {
+            let branch = continue_cycles(&two, &[1.0, 2.0], 1, &hopf, &settings, &cycle).unwrap();
+            assert_eq!(branch.points.len(), STEPS + 1);
+            branch
+        })
+    });
+    let four = Pair(info(
+        &["x1", "y1", "x2", "y2"],
+        &[("A", 1.0), ("B", 2.0), ("d", 0.1)],
+    ));
+    let hopf = HopfPoint {
+        x: vec![1.0, 2.0, 1.0, 2.0],
+        parameter: 2.0,
+        frequency: 1.0,
+    };
+    group.bench_function("coupled brusselators 4-D", |b| {
+        b.iter(|| {
+            let branch =
+                continue_cycles(&four, &[1.0, 2.0, 0.1], 1, &hopf, &settings, &cycle).unwrap();
+            assert_eq!(branch.points.len(), STEPS + 1);
+            branch
+        })
+    });
+    group.finish();
+}
+
+fn solves(c: &mut Criterion) {
+    let mut group = c.benchmark_group("collocation solve, NCOL 4");
+    let two = Brusselator(info(&["x", "y"], &[("A", 1.0), ("B", 2.5)]));
+    for ntst in [20, 50] {
+        let disc = Discretisation::uniform(2, ntst, 4);
+        let mut eval = Evaluator::new(&two, &[1.0, 2.5], 1);
+        // A circle around the equilibrium as the orbit guess.
+        let mut y = vec![0.0; disc.unknowns()];
+        for k in 0..disc.nodes() {
+            let phase = 2.0 * std::f64::consts::PI * disc.node_time(k);
+            y[2 * k] = 1.0 + 0.5 * phase.cos();
+            y[2 * k + 1] = 2.5 + 0.5 * phase.sin();
+        }
+        y[disc.period_index()] = 6.5;
+        y[disc.param_index()] = 2.5;
+        let phase = Border {
+            coefficients: disc.phase_coefficients(&y),
+            rhs: 0.0,
+        };
+        let arclength = Border {
+            coefficients: vec![1.0 / disc.unknowns() as f64; disc.unknowns()],
+            rhs: 0.0,
+        };
+        let system = disc.assemble(&mut eval, &y, [&phase, &arclength], true);
+        group.bench_with_input(BenchmarkId::new("assemble", ntst), &ntst, |b, _| {
+            b.iter(|| disc.assemble(&mut eval, &y, [&phase, &arclength], true))
+        });
+        group.bench_with_input(BenchmarkId::new("condensed", ntst), &ntst, |b, _| {
+            b.iter(|| system.clone().solve().unwrap())
+        });
+        group.bench_with_input(BenchmarkId::new("dense LU baseline", ntst), &ntst, |b, _| {
+            b.iter(|| {
+                let (a, rhs) = system.to_dense();
+                a.lu().solve(&rhs).unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, runs, solves);
+criterion_main!(benches);
