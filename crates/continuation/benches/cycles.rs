@@ -49,7 +49,10 @@ fn info(variables: &[&str], parameters: &[(&str, f64)]) -> ProblemInfo {
         name: "bench".into(),
         description: String::new(),
         variables: variables.iter().map(|v| v.to_string()).collect(),
-        parameters: parameters.iter().map(|(p, v)| Parameter::new(p, *v, "")).collect(),
+        parameters: parameters
+            .iter()
+            .map(|(p, v)| Parameter::new(p, *v, ""))
+            .collect(),
         derived: vec![],
         start: vec![0.0; variables.len()],
     }
@@ -129,12 +132,16 @@ fn solves(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("condensed", ntst), &ntst, |b, _| {
             b.iter(|| system.clone().solve().unwrap())
         });
-        group.bench_with_input(BenchmarkId::new("dense LU baseline", ntst), &ntst, |b, _| {
-            b.iter(|| {
-                let (a, rhs) = system.to_dense();
-                a.lu().solve(&rhs).unwrap()
-            })
-        });
+        group.bench_with_input(
+            BenchmarkId::new("dense LU baseline", ntst),
+            &ntst,
+            |b, _| {
+                b.iter(|| {
+                    let (a, rhs) = system.to_dense();
+                    a.lu().solve(&rhs).unwrap()
+                })
+            },
+        );
     }
     group.finish();
 }

@@ -17,7 +17,9 @@ pub mod problem;
 pub mod settings;
 
 pub use branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination};
-pub use cycles::{continue_cycles, CycleSettings, HopfPoint};
+pub use cycles::{
+    continue_cycles, continue_period_doubled, CycleSettings, HopfPoint, PeriodDoublingPoint,
+};
 pub use driver::continue_branch;
 pub use error::ContinuationError;
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};

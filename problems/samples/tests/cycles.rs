@@ -363,3 +363,180 @@ fn a_computed_stable_brusselator_cycle_is_an_orbit_of_the_ode_with_that_period()
     let error = (x[0] - last.x[0]).hypot(x[1] - last.x[1]);
     assert!(error < 1e-6, "after 10 periods: {error}");
 }
+
+/// A cycle with a twisted normal bundle: the Hopf normal form in `(p, q)` drives
+/// `z = (z1, z2)` by
+/// `z' = [(a + mu) I + kappa [[p, q], [q, -p]] + nu J] z - |z|^2 z`, `J = [[0, -1], [1, 0]]`:
+///
+/// on the cycle `p + i q = sqrt(mu) e^{i theta}`, `theta = omega t`, and with
+/// `nu = omega / 2`, the rotating coordinates `xi = R(-theta/2) z` obey
+/// `xi' = diag(l1, l2) xi - |xi|^2 xi` with `l1,2 = a + mu +- kappa sqrt(mu)` (the
+/// matrix `[[cos, sin], [sin, -cos]](theta)` is `R(theta/2) diag(1, -1) R(-theta/2)` and
+/// `R(theta/2)' = nu J R(theta/2)` cancels the `nu J` term). After one period `R` has
+/// turned by `pi`: the multipliers of `z = 0` are `-exp(l1,2 T)`, so a period doubling
+/// happens where `l1 = 0`, and the doubled cycle is `xi = (sqrt(l1), 0)`, i.e.
+/// `|z|^2 = l1`, period `2 T`. With `kappa = 0` the multipliers are
+/// `exp((a + mu +- i nu) T)`: a Neimark-Sacker point at `mu = -a`.
+struct Twisted(ProblemInfo);
+
+impl Twisted {
+    fn new(a: f64, kappa: f64, nu: f64) -> Self {
+        Twisted(ProblemInfo {
+            name: "twisted".into(),
+            description: String::new(),
+            variables: ["p", "q", "z1", "z2"]
+                .iter()
+                .map(|v| v.to_string())
+                .collect(),
+            parameters: vec![
+                Parameter::new("mu", 0.0, ""),
+                Parameter::new("omega", 1.0, ""),
+                Parameter::new("a", a, ""),
+                Parameter::new("kappa", kappa, ""),
+                Parameter::new("nu", nu, ""),
+            ],
+            derived: vec![],
+            start: vec![0.0; 4],
+        })
+    }
+
+    fn params(&self) -> Vec<f64> {
+        self.0.parameters.iter().map(|p| p.default).collect()
+    }
+}
+
+impl Problem for Twisted {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (u, v, z1, z2) = (x[0], x[1], x[2], x[3]);
+        let (mu, omega, a, kappa, nu) = (p[0], p[1], p[2], p[3], p[4]);
+        let r2 = u * u + v * v;
+        f[0] = mu * u - omega * v - u * r2;
+        f[1] = omega * u + mu * v - v * r2;
+        let z2n = z1 * z1 + z2 * z2;
+        let d = a + mu;
+        f[2] = d * z1 + kappa * (u * z1 + v * z2) - nu * z2 - z2n * z1;
+        f[3] = d * z2 + kappa * (v * z1 - u * z2) + nu * z1 - z2n * z2;
+    }
+}
+
+fn twisted_cycles(problem: &Twisted, mu_max: f64) -> Branch {
+    let settings = Settings {
+        param_max: mu_max,
+        ds: 0.02,
+        ..Settings::default()
+    };
+    let hopf = HopfPoint {
+        x: vec![0.0; 4],
+        parameter: 0.0,
+        frequency: 1.0,
+    };
+    continue_cycles(
+        problem,
+        &problem.params(),
+        0,
+        &hopf,
+        &settings,
+        &CycleSettings::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn period_doubling_is_located_and_the_doubled_branch_is_the_analytic_one() {
+    // a = -0.2, kappa = 1: l1 = -0.2 + mu + sqrt(mu) = 0 at sqrt(mu) = (sqrt(1.8) - 1)/2.
+    let problem = Twisted::new(-0.2, 1.0, 0.5);
+    let branch = twisted_cycles(&problem, 0.1);
+    let kinds: Vec<SpecialKind> = branch.special_points.iter().map(|s| s.kind).collect();
+    assert_eq!(kinds, [SpecialKind::PD], "{:?}", branch.special_points);
+    let pd = &branch.special_points[0];
+    let mu_pd = ((1.8f64.sqrt() - 1.0) / 2.0).powi(2);
+    assert!(
+        (pd.parameter - mu_pd).abs() < 1e-8,
+        "{} vs {mu_pd}",
+        pd.parameter
+    );
+    let period = 2.0 * std::f64::consts::PI;
+    assert!((pd.period.unwrap() - period).abs() < 1e-8);
+    // Multipliers at PD: 1, exp(-2 mu T) (radial), -1, -exp(l2 T) with l2 = -2 sqrt(mu).
+    let mut expected = [
+        1.0,
+        (-2.0 * mu_pd * period).exp(),
+        -1.0,
+        -(-2.0 * mu_pd.sqrt() * period).exp(),
+    ];
+    expected.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let mut found: Vec<f64> = pd.multipliers.iter().map(|m| m[0]).collect();
+    found.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    for (f, e) in found.iter().zip(expected) {
+        assert!((f - e).abs() < 1e-6, "{found:?} vs {expected:?}");
+    }
+    // Stable before, unstable (one multiplier below -1) after.
+    assert!(branch.points[1..=pd.index].iter().all(|p| p.stable));
+    assert!(branch.points[pd.index + 1..]
+        .iter()
+        .all(|p| p.unstable == 1));
+
+    // Switch to the doubled branch: period 2 T, r^2 = mu, |z|^2 = l1 = a + mu + sqrt(mu).
+    let start = continuation::PeriodDoublingPoint {
+        profile: pd.profile.clone().unwrap(),
+        period: pd.period.unwrap(),
+        parameter: pd.parameter,
+    };
+    let settings = Settings {
+        param_max: 0.1,
+        ds: 0.02,
+        ..Settings::default()
+    };
+    let doubled = continuation::continue_period_doubled(
+        &problem,
+        &problem.params(),
+        0,
+        &start,
+        &settings,
+        &CycleSettings {
+            profile_every: 1,
+            ..CycleSettings::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(doubled.termination.reason, "parameter bound reached");
+    assert_eq!(doubled.settings["cycles"]["ntst"], 40);
+    assert!(doubled.points.len() > 3);
+    for point in &doubled.points[1..] {
+        let mu = point.parameter;
+        assert!(
+            mu > mu_pd,
+            "the doubled cycles exist beyond the PD point: {mu}"
+        );
+        assert!((point.period.unwrap() - 2.0 * period).abs() < 1e-7);
+        let l1 = -0.2 + mu + mu.sqrt();
+        for x in &point.profile.as_ref().unwrap().x {
+            assert!((x[0] * x[0] + x[1] * x[1] - mu).abs() < 1e-7);
+            assert!((x[2] * x[2] + x[3] * x[3] - l1).abs() < 1e-7, "mu {mu}");
+        }
+        // xi = (sqrt l1, 0) is stable: exponents -2 l1 and l2 - l1 < 0.
+        assert!(point.stable, "{:?}", point.multipliers);
+    }
+}
+
+#[test]
+fn neimark_sacker_point_is_located_where_a_complex_pair_leaves_the_unit_circle() {
+    // kappa = 0, a = -0.1, nu = 0.3: multipliers exp((mu - 0.1 +- 0.3 i) T), NS at mu = 0.1.
+    let problem = Twisted::new(-0.1, 0.0, 0.3);
+    let branch = twisted_cycles(&problem, 0.2);
+    let kinds: Vec<SpecialKind> = branch.special_points.iter().map(|s| s.kind).collect();
+    assert_eq!(kinds, [SpecialKind::NS], "{:?}", branch.special_points);
+    let ns = &branch.special_points[0];
+    assert!((ns.parameter - 0.1).abs() < 1e-8, "{}", ns.parameter);
+    let angle = 0.3 * 2.0 * std::f64::consts::PI;
+    let pair = ns
+        .multipliers
+        .iter()
+        .find(|m| m[1] > 1e-3)
+        .expect("a complex multiplier");
+    assert!((pair[0].hypot(pair[1]) - 1.0).abs() < 1e-8);
+    assert!((pair[1].atan2(pair[0]) - angle).abs() < 1e-7, "{pair:?}");
+}

@@ -176,6 +176,35 @@ impl System {
         monodromy(&reduced.acc, self.n, 2 * self.n + 3)
     }
 
+    /// The solution of the homogeneous linearised collocation equations (right-hand
+    /// sides, `T` and `lambda` increments zero) with `u(0) = x0`, interval by interval:
+    /// the node values, `N m + 1` of `n` each. Used for the eigenfunction of a Floquet
+    /// multiplier; `None` if an interval's block is singular.
+    pub fn propagate(&self, x0: &[f64]) -> Option<Vec<f64>> {
+        let (n, m, ntst) = (self.n, self.m, self.ntst);
+        let (r1, w1) = (m * n, Self::width(n, m));
+        let mut nodes = vec![0.0; (ntst * m + 1) * n];
+        nodes[..n].copy_from_slice(x0);
+        for j in 0..ntst {
+            let block = &self.blocks[j * r1 * w1..(j + 1) * r1 * w1];
+            // Unknowns: interior nodes 1..m-1, then node m (block columns 0..(m-1)n and
+            // m n..(m+1) n); node 0 is known.
+            let a = DMatrix::from_fn(r1, r1, |r, c| {
+                let col = if c < (m - 1) * n { c } else { c + n };
+                block[r * w1 + col]
+            });
+            let left = &nodes[j * m * n..(j * m + 1) * n];
+            let b = DVector::from_fn(r1, |r, _| {
+                -(0..n)
+                    .map(|c| block[r * w1 + (m - 1) * n + c] * left[c])
+                    .sum::<f64>()
+            });
+            let z = a.lu().solve(&b)?;
+            nodes[(j * m + 1) * n..((j + 1) * m + 1) * n].copy_from_slice(z.as_slice());
+        }
+        nodes.iter().all(|v| v.is_finite()).then_some(nodes)
+    }
+
     /// Stages 1 and 2: condensation and elimination of the inner mesh values.
     fn reduce(&mut self) -> Option<Reduced> {
         let (n, m, ntst) = (self.n, self.m, self.ntst);

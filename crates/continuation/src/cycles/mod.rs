@@ -10,17 +10,19 @@
 //! - [`floquet`]: multipliers, stability and the test functions of LPC, PD and NS;
 //! - [`mesh`]: mesh adaptation equidistributing the collocation error estimate;
 //! - [`start`]: the start at a Hopf point from the critical eigenvector;
+//! - [`doubling`]: the start of the doubled-period branch at a period-doubling point;
 //! - [`trace`]: the pseudo-arclength loop, event location and the output branch.
 
 pub mod basis;
 pub mod collocation;
 pub mod condense;
+pub mod doubling;
 pub mod floquet;
 pub mod mesh;
 pub mod start;
 pub mod trace;
 
-pub use trace::continue_cycles;
+pub use trace::{continue_cycles, continue_period_doubled};
 
 use serde::{Deserialize, Serialize};
 
@@ -97,6 +99,17 @@ pub struct HopfPoint {
     pub parameter: f64,
     /// Angular frequency `omega` of the critical pair `+- i omega`.
     pub frequency: f64,
+}
+
+/// A period-doubling point of a cycle branch, from which the doubled-period family starts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PeriodDoublingPoint {
+    /// The cycle at the point, on its collocation mesh.
+    pub profile: crate::branch::Profile,
+    /// Its period.
+    pub period: f64,
+    /// The continuation parameter's value.
+    pub parameter: f64,
 }
 
 #[cfg(test)]

@@ -21,10 +21,11 @@ use crate::problem::DynProblem;
 use crate::settings::{Direction, Settings};
 
 use super::collocation::{Border, Discretisation};
+use super::doubling::period_doubled_start;
 use super::floquet::Multipliers;
 use super::mesh::{adapted_mesh, interpolate};
 use super::start::hopf_start;
-use super::{CycleSettings, HopfPoint};
+use super::{CycleSettings, HopfPoint, PeriodDoublingPoint};
 
 /// Continues the cycles born at `hopf` in the parameter `free` (the other parameters
 /// fixed at `params`). Fails only when the run cannot start; a run that starts returns
@@ -37,15 +38,7 @@ pub fn continue_cycles<P: DynProblem + ?Sized>(
     settings: &Settings,
     cycle: &CycleSettings,
 ) -> Result<Branch, ContinuationError> {
-    let info = problem.info();
-    let n = info.dim();
-    if params.len() != info.parameters.len() {
-        return Err(ContinuationError::Dimension {
-            what: "parameter vector".into(),
-            expected: info.parameters.len(),
-            found: params.len(),
-        });
-    }
+    let n = problem.info().dim();
     if hopf.x.len() != n {
         return Err(ContinuationError::Dimension {
             what: "Hopf point state".into(),
@@ -53,34 +46,8 @@ pub fn continue_cycles<P: DynProblem + ?Sized>(
             found: hopf.x.len(),
         });
     }
-    if free >= params.len() {
-        return Err(ContinuationError::InvalidInput(format!(
-            "free parameter index {free} is out of range"
-        )));
-    }
-    settings
-        .validate()
-        .and_then(|_| cycle.validate())
-        .map_err(ContinuationError::InvalidInput)?;
-    if settings.direction != Direction::Forward {
-        return Err(ContinuationError::InvalidInput(
-            "a cycle family leaves its Hopf point in one direction only; use direction forward"
-                .into(),
-        ));
-    }
-    let mut p = params.to_vec();
-    p[free] = hopf.parameter;
-    problem
-        .validate(&p)
-        .map_err(ContinuationError::InvalidInput)?;
-    let mut tracer = Tracer {
-        eval: Evaluator::new(problem, &p, free),
-        disc: Discretisation::uniform(n, cycle.ntst, cycle.ncol),
-        weights: Vec::new(),
-        settings,
-        cycle,
-    };
-    tracer.weights = tracer.disc.node_weights();
+    let disc = Discretisation::uniform(n, cycle.ntst, cycle.ncol);
+    let mut tracer = Tracer::new(problem, params, free, hopf.parameter, disc, settings, cycle)?;
     let start = hopf_start(
         &mut tracer.eval,
         &tracer.disc,
@@ -90,6 +57,67 @@ pub fn continue_cycles<P: DynProblem + ?Sized>(
     )
     .map_err(ContinuationError::InvalidInput)?;
     let run = tracer.run(start.y, start.tangent);
+    Ok(tracer.assemble(run))
+}
+
+/// Continues the period-doubled cycles born at the period-doubling point `pd` (a cycle
+/// of a branch file with its profile) in the parameter `free`. The new branch has
+/// `2 NTST` mesh intervals, the profile's mesh on each half period; `cycle.ntst` and
+/// `cycle.ncol` are taken from the profile.
+pub fn continue_period_doubled<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    pd: &PeriodDoublingPoint,
+    settings: &Settings,
+    cycle: &CycleSettings,
+) -> Result<Branch, ContinuationError> {
+    let n = problem.info().dim();
+    let profile = &pd.profile;
+    let ntst = profile.mesh.len().saturating_sub(1);
+    let nodes = ntst * profile.ncol + 1;
+    if ntst < 1
+        || profile.ncol == 0
+        || profile.x.len() != nodes
+        || profile.x.iter().any(|x| x.len() != n)
+    {
+        return Err(ContinuationError::InvalidInput(format!(
+            "the period-doubling profile is inconsistent: {} mesh points, {} collocation points, {} nodes of a {n}-dimensional state",
+            profile.mesh.len(),
+            profile.ncol,
+            profile.x.len()
+        )));
+    }
+    let disc = Discretisation {
+        n,
+        mesh: profile.mesh.clone(),
+        basis: super::basis::Basis::new(profile.ncol),
+    };
+    let doubled_settings = CycleSettings {
+        ntst: 2 * ntst,
+        ncol: profile.ncol,
+        ..cycle.clone()
+    };
+    let mut tracer = Tracer::new(
+        problem,
+        params,
+        free,
+        pd.parameter,
+        disc,
+        settings,
+        &doubled_settings,
+    )?;
+    let mut y = vec![0.0; tracer.disc.unknowns()];
+    for (k, x) in profile.x.iter().enumerate() {
+        y[k * n..(k + 1) * n].copy_from_slice(x);
+    }
+    y[tracer.disc.period_index()] = pd.period;
+    y[tracer.disc.param_index()] = pd.parameter;
+    let (doubled, y2, tangent) = period_doubled_start(&mut tracer.eval, &tracer.disc, &y)
+        .map_err(ContinuationError::InvalidInput)?;
+    tracer.weights = doubled.node_weights();
+    tracer.disc = doubled;
+    let run = tracer.run(y2, tangent);
     Ok(tracer.assemble(run))
 }
 
@@ -134,7 +162,55 @@ enum Test {
     Period(f64),
 }
 
-impl<P: DynProblem + ?Sized> Tracer<'_, P> {
+impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
+    /// Checks the input and sets up the evaluator at `parameter`.
+    fn new(
+        problem: &'a P,
+        params: &[f64],
+        free: usize,
+        parameter: f64,
+        disc: Discretisation,
+        settings: &'a Settings,
+        cycle: &'a CycleSettings,
+    ) -> Result<Self, ContinuationError> {
+        let info = problem.info();
+        if params.len() != info.parameters.len() {
+            return Err(ContinuationError::Dimension {
+                what: "parameter vector".into(),
+                expected: info.parameters.len(),
+                found: params.len(),
+            });
+        }
+        if free >= params.len() {
+            return Err(ContinuationError::InvalidInput(format!(
+                "free parameter index {free} is out of range"
+            )));
+        }
+        settings
+            .validate()
+            .and_then(|_| cycle.validate())
+            .map_err(ContinuationError::InvalidInput)?;
+        if settings.direction != Direction::Forward {
+            return Err(ContinuationError::InvalidInput(
+                "a cycle family leaves its start point in one direction only; use direction forward"
+                    .into(),
+            ));
+        }
+        let mut p = params.to_vec();
+        p[free] = parameter;
+        problem
+            .validate(&p)
+            .map_err(ContinuationError::InvalidInput)?;
+        let weights = disc.node_weights();
+        Ok(Tracer {
+            eval: Evaluator::new(problem, &p, free),
+            disc,
+            weights,
+            settings,
+            cycle,
+        })
+    }
+
     fn arclength_border(&self, prev: &[f64], tangent: &[f64], ds: f64, y: &[f64]) -> Border {
         let n = self.disc.n;
         let mut coefficients = tangent.to_vec();
