@@ -207,3 +207,114 @@ fn cycles_need_a_hopf_point_and_valid_options() {
     assert_eq!(branch.termination.reason, "period bound 7 reached");
     assert!((branch.points.last().unwrap().period.unwrap() - 7.0).abs() < 1e-9);
 }
+
+/// The twisted-bundle system of problems/samples/tests/cycles.rs as a model file: a
+/// supercritical Hopf point at mu = 0 whose cycles (period 2 pi) double their period at
+/// sqrt(mu) = (sqrt(1.8) - 1)/2; the doubled cycles have |z|^2 = mu + sqrt(mu) - 0.2.
+const TWISTED: &str = r#"
+name = "twisted"
+variables = ["p", "q", "z1", "z2"]
+
+[parameters]
+mu = -0.05
+
+[equations]
+p = "mu*p - q - p*(p^2 + q^2)"
+q = "p + mu*q - q*(p^2 + q^2)"
+z1 = "(mu - 0.2)*z1 + (p*z1 + q*z2) - 0.5*z2 - (z1^2 + z2^2)*z1"
+z2 = "(mu - 0.2)*z2 + (q*z1 - p*z2) + 0.5*z1 - (z1^2 + z2^2)*z2"
+
+[start]
+p = 0.0
+q = 0.0
+z1 = 0.0
+z2 = 0.0
+"#;
+
+#[test]
+fn period_doubling_from_the_command_line_and_the_doubled_branch() {
+    let model = temp("twisted.toml");
+    std::fs::write(&model, TWISTED).unwrap();
+    let model = model.to_str().unwrap();
+    let equilibria = temp("twisted-eq.json");
+    let out = bifurcar(&[
+        "continue",
+        model,
+        "--param",
+        "mu",
+        "--max",
+        "0.1",
+        "--out",
+        equilibria.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let cycles = temp("twisted-cycles.json");
+    let out = bifurcar(&[
+        "continue",
+        equilibria.to_str().unwrap(),
+        "--model",
+        model,
+        "--from",
+        "H1",
+        "--cycles",
+        "--param",
+        "mu",
+        "--max",
+        "0.1",
+        "--out",
+        cycles.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("PD1"), "{}", stderr(&out));
+    let branch = Branch::read(&cycles).unwrap();
+    let pd = branch
+        .special_points
+        .iter()
+        .find(|s| s.label == "PD1")
+        .unwrap();
+    let mu_pd = ((1.8f64.sqrt() - 1.0) / 2.0).powi(2);
+    assert!((pd.parameter - mu_pd).abs() < 1e-8);
+    let doubled = temp("twisted-doubled.json");
+    let out = bifurcar(&[
+        "continue",
+        cycles.to_str().unwrap(),
+        "--model",
+        model,
+        "--from",
+        "PD1",
+        "--cycles",
+        "--param",
+        "mu",
+        "--max",
+        "0.1",
+        "--out",
+        doubled.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let branch = Branch::read(&doubled).unwrap();
+    let last = branch.points.last().unwrap();
+    assert!((last.parameter - 0.1).abs() < 1e-9);
+    assert!((last.period.unwrap() - 4.0 * std::f64::consts::PI).abs() < 1e-7);
+    let l1 = last.parameter + last.parameter.sqrt() - 0.2;
+    let z1 = last.derived.get("max_z1").unwrap();
+    assert!((z1 - l1.sqrt()).abs() < 1e-4, "{z1} vs {}", l1.sqrt());
+    // An H is not a PD: --from H1 on the equilibria with --cycles works, PD1 on the
+    // equilibrium file does not exist.
+    let out = bifurcar(&[
+        "continue",
+        equilibria.to_str().unwrap(),
+        "--model",
+        model,
+        "--from",
+        "PD1",
+        "--cycles",
+        "--param",
+        "mu",
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("no special point 'PD1'"),
+        "{}",
+        stderr(&out)
+    );
+}

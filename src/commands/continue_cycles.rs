@@ -1,8 +1,12 @@
 //! `bifurcar continue BRANCH.json --from H1 --cycles --param NAME`: the family of periodic
-//! orbits born at a Hopf point, by orthogonal collocation.
+//! orbits born at a Hopf point, by orthogonal collocation; `--from PD1` on a cycle branch
+//! file: the period-doubled family born at a period-doubling point.
 
 use anyhow::{bail, Context, Result};
-use continuation::{continue_cycles, Branch, CycleSettings, HopfPoint};
+use continuation::{
+    continue_cycles, continue_period_doubled, Branch, CycleSettings, HopfPoint,
+    PeriodDoublingPoint, SpecialKind,
+};
 
 use super::continue_cmd::{Args, DirectionArg};
 use super::continue_from::FromPoint;
@@ -19,7 +23,9 @@ fn cycle_settings(args: &Args) -> CycleSettings {
     }
 }
 
-/// Continues the cycles from the Hopf point `from.point` in `--param`.
+/// Continues the cycles from the Hopf point (or the doubled cycles from the
+/// period-doubling point) `from.point` in `--param`. With `--from PD1` the new branch has
+/// twice the PD cycle's mesh intervals; `--ntst`/`--ncol` do not apply.
 pub fn run(from: &FromPoint, args: &Args) -> Result<Branch> {
     let point = &from.point;
     if !matches!(args.direction, DirectionArg::Forward) {
@@ -33,6 +39,40 @@ pub fn run(from: &FromPoint, args: &Args) -> Result<Branch> {
             args.param
         );
     }
+    let cycle = cycle_settings(args);
+    let settings = args.settings();
+    let context = || {
+        format!(
+            "cannot start the cycles of '{}' at {}",
+            from.problem.info().name,
+            point.label
+        )
+    };
+    if point.kind == SpecialKind::PD {
+        let profile = point.profile.clone().with_context(|| {
+            format!(
+                "{} has no orbit profile: it does not come from a cycle branch",
+                point.label
+            )
+        })?;
+        let period = point
+            .period
+            .with_context(|| format!("{} has no period", point.label))?;
+        let pd = PeriodDoublingPoint {
+            profile,
+            period,
+            parameter: from.params[from.free],
+        };
+        return continue_period_doubled(
+            from.problem.as_ref(),
+            &from.params,
+            from.free,
+            &pd,
+            &settings,
+            &cycle,
+        )
+        .with_context(context);
+    }
     let frequency = point.frequency.with_context(|| {
         format!(
             "{} has no frequency: the branch file does not record the Hopf frequency omega",
@@ -44,20 +84,13 @@ pub fn run(from: &FromPoint, args: &Args) -> Result<Branch> {
         parameter: from.params[from.free],
         frequency,
     };
-    let cycle = cycle_settings(args);
     continue_cycles(
         from.problem.as_ref(),
         &from.params,
         from.free,
         &hopf,
-        &args.settings(),
+        &settings,
         &cycle,
     )
-    .with_context(|| {
-        format!(
-            "cannot start the cycles of '{}' at {}",
-            from.problem.info().name,
-            point.label
-        )
-    })
+    .with_context(context)
 }

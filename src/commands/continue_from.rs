@@ -51,9 +51,9 @@ pub fn run(args: &Args) -> Result<()> {
     let path = Path::new(&args.problem);
     let from = load(path, label, &args.model, &args.param)?;
     let (branch, suffix) = match (from.point.kind, args.cycles, &args.param2) {
-        (SpecialKind::H, true, None) => (super::continue_cycles::run(&from, args)?, "cycles".to_owned()),
+        (SpecialKind::H | SpecialKind::PD, true, None) => (super::continue_cycles::run(&from, args)?, "cycles".to_owned()),
         (_, true, Some(_)) => bail!("--cycles and --param2 exclude each other"),
-        (kind, true, None) => bail!("--cycles starts at a Hopf point (H); {label} is a {kind}"),
+        (kind, true, None) => bail!("--cycles starts at a Hopf point (H) or a period doubling (PD); {label} is a {kind}"),
         (SpecialKind::LP | SpecialKind::H, false, Some(p2)) => {
             (super::continue_codim2::run(&from, args)?, format!("{}-{p2}", args.param))
         }
