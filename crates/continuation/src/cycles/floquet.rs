@@ -80,6 +80,11 @@ impl Multipliers {
             .any(|mu| mu.im.abs() > tol && (mu.norm() - 1.0).abs() < tol.max(1e-6))
     }
 
+    /// Whether a multiplier lies within `tol` of `value`.
+    pub fn has_multiplier_near(&self, value: f64, tol: f64) -> bool {
+        self.values.iter().any(|mu| (mu - value).norm() < tol)
+    }
+
     /// The multipliers as `[re, im]` pairs.
     pub fn pairs(&self) -> Vec<[f64; 2]> {
         self.values.iter().map(|z| [z.re, z.im]).collect()
@@ -115,5 +120,16 @@ mod tests {
             .unwrap()
             .has_unit_complex_pair(1e-9));
         assert!(inside.period_doubling_test() > 0.0);
+        // A huge real multiplier changing sign flips the PD test without any -1.
+        let pole = |a: f64| [1.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 0.5];
+        let (a, b) = (
+            Multipliers::from_monodromy(&pole(1e9), 3).unwrap(),
+            Multipliers::from_monodromy(&pole(-1e9), 3).unwrap(),
+        );
+        assert!(a.period_doubling_test() > 0.0 && b.period_doubling_test() < 0.0);
+        assert!(!b.has_multiplier_near(-1.0, 1e-6));
+        assert!(Multipliers::from_monodromy(&m(-1.0), 3)
+            .unwrap()
+            .has_multiplier_near(-1.0, 1e-12));
     }
 }

@@ -447,19 +447,24 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
             let (Some(fa), Some(fb)) = (self.test(test, a), self.test(test, b)) else {
                 continue;
             };
+            if kind != SpecialKind::LPC && !(trusted(a) && trusted(b)) {
+                continue;
+            }
             if fa == 0.0 || fb == 0.0 || fa.signum() == fb.signum() {
                 continue;
             }
             let Some((cycle, residual, s)) = self.locate(test, a, b, ds) else {
                 continue;
             };
-            if kind == SpecialKind::NS
-                && !cycle
-                    .multipliers
-                    .as_ref()
-                    .is_some_and(|m| m.has_unit_complex_pair(1e-6))
-            {
-                continue; // a neutral saddle cycle, not a bifurcation
+            let genuine = cycle.multipliers.as_ref().is_some_and(|m| match kind {
+                // Not a neutral saddle cycle (real mu_i mu_j = 1).
+                SpecialKind::NS => m.has_unit_complex_pair(EVENT_MULTIPLIER_TOLERANCE),
+                // Not a sign change through a pole (a huge real multiplier changing sign).
+                SpecialKind::PD => m.has_multiplier_near(-1.0, EVENT_MULTIPLIER_TOLERANCE),
+                _ => true,
+            });
+            if !genuine {
+                continue;
             }
             found.push((
                 s,
@@ -622,6 +627,22 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
+
+/// Multipliers count as accurate while the trivial one is within this of 1; beyond it
+/// (typically a cycle close to a homoclinic orbit, whose monodromy matrix is too
+/// ill-conditioned for `-Q^{-1} P`) PD and NS are not detected. The error is in every
+/// point's `trivial_multiplier_error`.
+const MULTIPLIER_TRUST: f64 = 1e-3;
+
+fn trusted(c: &Cycle) -> bool {
+    c.multipliers
+        .as_ref()
+        .is_some_and(|m| m.trivial_error() < MULTIPLIER_TRUST)
+}
+
+/// A located PD (NS) point must have a multiplier within this of -1 (a complex pair this
+/// close to the unit circle); otherwise the test function changed sign some other way.
+const EVENT_MULTIPLIER_TOLERANCE: f64 = 1e-6;
 
 /// Samples per mesh interval for the maxima and minima of the profile.
 const EXTREMA_SAMPLES: usize = 32;
