@@ -162,3 +162,68 @@ fn monodromy_of_a_linear_system_is_the_matrix_exponential() {
     let error = (DMatrix::from_column_slice(2, 2, &m) - exact).amax();
     assert!(error < 1e-12, "{error}");
 }
+
+/// `z' = (mu + i) z - |z|^2 z` in `x + i y = z`: Hopf at `mu = 0`, `omega = 1`.
+struct HopfNormalForm(ProblemInfo);
+impl Problem for HopfNormalForm {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let r2 = x[0] * x[0] + x[1] * x[1];
+        f[0] = (p[0] - r2) * x[0] - x[1];
+        f[1] = (p[0] - r2) * x[1] + x[0];
+    }
+}
+
+#[test]
+fn a_wrong_hopf_frequency_is_refused_and_max_steps_ends_the_run_with_its_reason() {
+    use crate::branch::Branch;
+    use crate::cycles::{continue_cycles, CycleSettings, HopfPoint};
+    use crate::settings::Settings;
+    let problem = HopfNormalForm(info("hopf", &["x", "y"], &["mu"]));
+    let hopf = |frequency: f64| HopfPoint {
+        x: vec![0.0, 0.0],
+        parameter: 0.0,
+        frequency,
+    };
+    let settings = Settings {
+        max_steps: 3,
+        ..Settings::default()
+    };
+    let cycle = CycleSettings::default();
+    let err = continue_cycles(&problem, &[0.0], 0, &hopf(1.5), &settings, &cycle).unwrap_err();
+    assert!(err.to_string().contains("omega = 1.5"), "{err}");
+    let err = continue_cycles(
+        &problem,
+        &[0.0],
+        0,
+        &hopf(1.0),
+        &settings,
+        &CycleSettings {
+            ncol: 0,
+            ..cycle.clone()
+        },
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("ncol = 0"), "{err}");
+    let branch = continue_cycles(&problem, &[0.0], 0, &hopf(1.0), &settings, &cycle).unwrap();
+    assert_eq!(
+        branch.termination.reason,
+        "maximum number of steps (3) reached"
+    );
+    assert_eq!(branch.points.len(), 4);
+    // The first point is the Hopf point itself: amplitude 0, period 2 pi, and the
+    // stationary monodromy exp(T f_x) = identity (f_x = rotation by omega T = 2 pi).
+    let first = &branch.points[0];
+    assert!((first.period.unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-14);
+    assert!(first.multipliers.iter().all(|m| (m[0] - 1.0).abs() < 1e-10));
+    // Cycle fields survive a JSON round trip; the profile has N m + 1 nodes.
+    let back = Branch::from_json(&branch.to_json(), "test").unwrap();
+    assert_eq!(back, branch);
+    let profile = back.points[0].profile.as_ref().unwrap();
+    assert_eq!(
+        (profile.t.len(), profile.x.len(), profile.mesh.len()),
+        (81, 81, 21)
+    );
+}

@@ -528,12 +528,14 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
                 values.push(min[v]);
             }
             values.push(l2_norm(&disc, &c.y));
-            values.push(
-                c.multipliers
-                    .as_ref()
-                    .map_or(f64::NAN, |m| m.trivial_error()),
-            );
-            (disc, NamedValues::from_names(&derived_names, &values))
+            let mut derived = NamedValues::from_names(&derived_names, &values);
+            // Omitted (JSON has no NaN) when the multipliers could not be computed.
+            if let Some(m) = &c.multipliers {
+                derived
+                    .0
+                    .push((derived_names[values.len()].clone(), m.trivial_error()));
+            }
+            (disc, derived)
         };
         let profile = |disc: &Discretisation, y: &[f64]| Profile {
             ncol: disc.ncol(),
