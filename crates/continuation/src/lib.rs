@@ -4,23 +4,29 @@
 //! normal-form coefficients. It knows nothing about any particular system.
 
 pub mod branch;
+pub mod codim2;
 pub mod corrector;
 pub mod cycles;
 pub mod driver;
 pub mod error;
 pub mod eval;
 pub mod events;
+pub mod family;
 pub mod fold;
 pub mod linalg;
 pub mod normal_form;
 pub mod problem;
 pub mod settings;
+pub mod switching;
 
 pub use branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination};
+pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use cycles::{
     continue_cycles, continue_period_doubled, CycleSettings, HopfPoint, PeriodDoublingPoint,
 };
-pub use driver::continue_branch;
+pub use driver::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;
+pub use family::continue_family;
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 pub use settings::{Detect, Direction, Settings};
+pub use switching::switch_branch;
