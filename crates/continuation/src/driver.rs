@@ -1066,6 +1066,9 @@ fn assemble<P: DynProblem + ?Sized>(
                 unstable,
                 eigenvalues: pairs(ev),
                 parameters: None,
+                period: None,
+                multipliers: Vec::new(),
+                profile: None,
             }
         })
         .collect();
@@ -1088,6 +1091,9 @@ fn assemble<P: DynProblem + ?Sized>(
                 frequency: s.frequency,
                 eigenvalues: pairs(&s.eigenvalues),
                 parameters: None,
+                period: None,
+                multipliers: Vec::new(),
+                profile: None,
             }
         })
         .collect();

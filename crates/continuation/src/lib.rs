@@ -6,6 +6,7 @@
 pub mod branch;
 pub mod codim2;
 pub mod corrector;
+pub mod cycles;
 pub mod deflation;
 pub mod driver;
 pub mod error;
@@ -20,8 +21,11 @@ pub mod problem;
 pub mod settings;
 pub mod switching;
 
-pub use branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination};
+pub use branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination};
 pub use codim2::{continue_fold_curve, continue_hopf_curve};
+pub use cycles::{
+    continue_cycles, continue_period_doubled, CycleSettings, HopfPoint, PeriodDoublingPoint,
+};
 pub use driver::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;
 pub use family::continue_family;

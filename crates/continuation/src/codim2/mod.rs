@@ -244,6 +244,9 @@ fn assemble<P: DynProblem + ?Sized>(
                 unstable,
                 eigenvalues: pairs(ev),
                 parameters: Some(both(z)),
+                period: None,
+                multipliers: Vec::new(),
+                profile: None,
             }
         })
         .collect();
@@ -266,6 +269,9 @@ fn assemble<P: DynProblem + ?Sized>(
                 frequency: s.frequency,
                 eigenvalues: pairs(&s.eigenvalues),
                 parameters: Some(both(&s.z)),
+                period: None,
+                multipliers: Vec::new(),
+                profile: None,
             }
         })
         .collect();
