@@ -98,7 +98,39 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
     // The small-amplitude branch is open.
     assert!(curves.iter().any(|c| c["closed"] == false));
 
+    // Fig. 4.4: the cycles born at the Hopf point of the large-amplitude 1:3 curve start at
+    // the Hopf period 2 pi / omega and are followed to the period bound (the family ends in
+    // a homoclinic orbit); the time-integration check agrees with the collocation period.
+    let cycles =
+        continuation::Branch::read(&dir.join("halfcar-1to3-primary-sigma1-curve2-H1-cycles.json"))
+            .expect("the cycle branch of the 1:3 Hopf point");
+    let hopf_period = cycles.points[0].period.unwrap();
+    assert!(
+        (hopf_period - std::f64::consts::TAU / 5.0222).abs() < 1e-3,
+        "{hopf_period}"
+    );
+    assert!(
+        cycles.termination.reason.starts_with("period bound"),
+        "{}",
+        cycles.termination.reason
+    );
+    for ext in ["svg", "png"] {
+        assert!(dir
+            .join(format!("halfcar-1to3-primary-sigma1-cycles.{ext}"))
+            .is_file());
+    }
+
     let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    let check = report
+        .split("(relative difference ")
+        .nth(1)
+        .and_then(|rest| rest.split(',').next())
+        .and_then(|v| v.parse::<f64>().ok())
+        .expect("REPORT.md has the time-integration check of a cycle");
+    assert!(
+        check.abs() < 1e-5,
+        "cycle period against integration: {check}"
+    );
     for needle in [
         "## Fig. 4.3",
         "## Fig. 4.4",

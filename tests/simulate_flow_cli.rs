@@ -35,7 +35,10 @@ fn run(name: &str, args: &[&str]) -> serde_json::Value {
 #[test]
 fn a_start_off_the_cycle_converges_to_the_analytic_cycle_and_period() {
     // mu = 0.25, omega = 1, s = -1, b = 0.5: r = 0.5, period = 2 pi / 1.125.
-    let v = run("cycle", &["--start", "x=0.05", "--time", "120", "--samples", "3000"]);
+    let v = run(
+        "cycle",
+        &["--start", "x=0.05", "--time", "120", "--samples", "3000"],
+    );
     let r = 0.5;
     let period = std::f64::consts::TAU / (1.0 + 0.5 * r * r);
     let measured = v["period"].as_f64().unwrap();
@@ -59,7 +62,10 @@ fn a_start_off_the_cycle_converges_to_the_analytic_cycle_and_period() {
 #[test]
 fn below_the_hopf_point_the_orbit_settles_on_the_equilibrium() {
     // mu = -0.2: |z| decays like exp(-0.2 t), below 1e-16 after t = 150.
-    let v = run("decay", &["--set", "mu=-0.2", "--start", "x=0.3", "--time", "200"]);
+    let v = run(
+        "decay",
+        &["--set", "mu=-0.2", "--start", "x=0.3", "--time", "200"],
+    );
     assert!(v["period"].is_null(), "{}", v["period"]);
     let x = &v["ranges"]["x"];
     assert!(x["max"].as_f64().unwrap().abs() < 1e-10, "{x}"); // atol 1e-12

@@ -20,6 +20,8 @@ use continuation::eval::Evaluator;
 use continuation::{continue_branch, Branch, Direction, DynProblem, Settings, SpecialKind};
 use halfcar::{Case, HalfCar};
 
+use super::reproduce_cycles;
+
 /// Options of `bifurcar reproduce`.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  \
@@ -1507,6 +1509,33 @@ pub fn run(args: &Args) -> Result<()> {
         }
         let files = write_figure(&args.out_dir, fig, &runs)?;
         report_figure(&mut sections, fig, &runs, args.seeds, &files, &mut summary);
+        for (spec, result) in fig.runs.iter().zip(&runs) {
+            let problem = HalfCar::new(spec.case);
+            let curves: Vec<&Branch> = result.curves.iter().map(|c| &c.branch).collect();
+            let bounds = (spec.min, spec.max);
+            let families =
+                reproduce_cycles::trace_families(&problem, spec.id, &curves, spec.free, bounds);
+            let stem = format!("{}-cycles", spec.id);
+            let files = reproduce_cycles::write_cycle_figure(
+                &args.out_dir,
+                &stem,
+                spec.free,
+                &curves,
+                &families,
+            )?;
+            for f in &families {
+                eprintln!(
+                    "{}: {} cycles from curve {} {} in {:.2} s ({})",
+                    spec.id,
+                    f.branch.points.len(),
+                    f.curve,
+                    f.hopf,
+                    f.seconds,
+                    f.branch.termination.reason
+                );
+            }
+            reproduce_cycles::report(&mut sections, spec.id, spec.free, &families, &files);
+        }
         results.push(runs);
     }
     let _ = writeln!(

@@ -507,11 +507,13 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         let info = self.eval.problem().info().clone();
         let n = info.dim();
         let mut derived_names: Vec<String> = Vec::new();
-        for v in &info.variables {
+        for v in info.variables.iter().chain(&info.derived) {
             derived_names.push(format!("max_{v}"));
             derived_names.push(format!("min_{v}"));
         }
         derived_names.push("l2_norm".into());
+        let problem = self.eval.problem();
+        let (base, free) = (self.eval.parameters().to_vec(), self.eval.free());
         derived_names.push("trivial_multiplier_error".into());
         let basis = self.disc.basis.clone();
         let last = run.cycles.len() - 1;
@@ -522,8 +524,13 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
                 basis: basis.clone(),
             };
             let mut values = Vec::with_capacity(derived_names.len());
-            let (max, min) = extremes(&disc, &c.y);
-            for v in 0..n {
+            let mut p = base.clone();
+            p[free] = c.y[disc.param_index()];
+            let nd = info.derived.len();
+            let (max, min) = extremes(&disc, &c.y, nd, &mut |u: &[f64], out: &mut [f64]| {
+                problem.derived(u, &p, out)
+            });
+            for v in 0..n + nd {
                 values.push(max[v]);
                 values.push(min[v]);
             }
@@ -649,19 +656,27 @@ const EVENT_MULTIPLIER_TOLERANCE: f64 = 1e-6;
 /// Samples per mesh interval for the maxima and minima of the profile.
 const EXTREMA_SAMPLES: usize = 32;
 
-/// Largest and smallest value of each component along the piecewise polynomial,
-/// sampled at `EXTREMA_SAMPLES` points per interval.
-fn extremes(disc: &Discretisation, y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+/// Largest and smallest value of each state component, then of each of the `nd` derived
+/// quantities (`derived(u, out)`), along the piecewise polynomial, sampled at
+/// `EXTREMA_SAMPLES` points per interval.
+fn extremes(
+    disc: &Discretisation,
+    y: &[f64],
+    nd: usize,
+    derived: &mut dyn FnMut(&[f64], &mut [f64]),
+) -> (Vec<f64>, Vec<f64>) {
     let n = disc.n;
-    let mut max = vec![f64::NEG_INFINITY; n];
-    let mut min = vec![f64::INFINITY; n];
-    let mut u = vec![0.0; n];
+    let mut max = vec![f64::NEG_INFINITY; n + nd];
+    let mut min = vec![f64::INFINITY; n + nd];
+    let mut u = vec![0.0; n + nd];
     for j in 0..disc.ntst() {
         for s in 0..EXTREMA_SAMPLES {
             let t = disc.mesh[j]
                 + (disc.mesh[j + 1] - disc.mesh[j]) * s as f64 / EXTREMA_SAMPLES as f64;
-            disc.state_at(y, t, &mut u);
-            for c in 0..n {
+            let (state, out) = u.split_at_mut(n);
+            disc.state_at(y, t, state);
+            derived(state, out);
+            for c in 0..n + nd {
                 max[c] = max[c].max(u[c]);
                 min[c] = min[c].min(u[c]);
             }
