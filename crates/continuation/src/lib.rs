@@ -1,7 +1,10 @@
 //! bifurcar's continuation engine: pseudo-arclength continuation of equilibria of
 //! `x' = f(x, p)` in one parameter, with stability, detection and precise location of
 //! folds (LP), branch points (BP), Hopf points (H) and neutral saddles (NSE), and
-//! normal-form coefficients. It knows nothing about any particular system.
+//! normal-form coefficients; fold and Hopf curves in two parameters with their codim-2
+//! points (`codim2`), branch switching (`switching`), parallel families (`family`), the
+//! search for every branch by deflated Newton (`deflation`, `explore`) and periodic orbits
+//! by orthogonal collocation (`cycles`). It knows nothing about any particular system.
 
 pub mod branch;
 pub mod codim2;
