@@ -23,22 +23,28 @@ pub fn parse_assignment(text: &str) -> Result<(String, f64), String> {
     Ok((name.to_owned(), value))
 }
 
+/// Index of the parameter `name`, or an error naming the problem and listing its
+/// parameters.
+pub fn parameter_index(info: &ProblemInfo, name: &str) -> Result<usize> {
+    match info.parameter_index(name) {
+        Some(i) => Ok(i),
+        None => bail!(
+            "problem '{}' has no parameter '{name}'; its parameters are: {}",
+            info.name,
+            info.parameters
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
 /// The problem's default parameters with `sets` applied.
 pub fn parameters(info: &ProblemInfo, sets: &[(String, f64)]) -> Result<Vec<f64>> {
     let mut params = info.default_parameters();
     for (name, value) in sets {
-        match info.parameter_index(name) {
-            Some(i) => params[i] = *value,
-            None => bail!(
-                "problem '{}' has no parameter '{name}'; its parameters are: {}",
-                info.name,
-                info.parameters
-                    .iter()
-                    .map(|p| p.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        }
+        params[parameter_index(info, name)?] = *value;
     }
     Ok(params)
 }

@@ -95,19 +95,8 @@ pub fn run(
 ) -> Result<()> {
     let family = args.family.as_ref().expect("run is called with --family");
     let info = problem.info();
-    let member = info.parameter_index(&family.name).with_context(|| {
-        format!(
-            "--family {}: problem '{}' has no parameter '{}'; its parameters are: {}",
-            family.name,
-            info.name,
-            family.name,
-            info.parameters
-                .iter()
-                .map(|p| p.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    })?;
+    let member = crate::assign::parameter_index(info, &family.name)
+        .with_context(|| format!("--family {}", family.name))?;
     if member == free {
         bail!(
             "--family {}: the family parameter must differ from the continuation parameter --param {}",

@@ -27,18 +27,7 @@ pub struct FromPoint {
 impl FromPoint {
     /// Index of the parameter called `name`, or an error listing the problem's parameters.
     pub fn parameter_index(&self, name: &str) -> Result<usize> {
-        let info = self.problem.info();
-        info.parameter_index(name).with_context(|| {
-            format!(
-                "problem '{}' has no parameter '{name}'; its parameters are: {}",
-                info.name,
-                info.parameters
-                    .iter()
-                    .map(|p| p.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )
-        })
+        crate::assign::parameter_index(self.problem.info(), name)
     }
 }
 

@@ -176,18 +176,7 @@ impl Args {
 pub fn run(args: &Args) -> Result<()> {
     let problem = crate::registry::resolve(&args.problem)?;
     let info = problem.info();
-    let free = info.parameter_index(&args.param).with_context(|| {
-        format!(
-            "problem '{}' has no parameter '{}'; its parameters are: {}",
-            info.name,
-            args.param,
-            info.parameters
-                .iter()
-                .map(|p| p.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    })?;
+    let free = crate::assign::parameter_index(info, &args.param)?;
     let params = parameters(info, &args.sets)?;
     let options = args.options(info)?;
     let started = Instant::now();
