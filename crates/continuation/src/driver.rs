@@ -34,109 +34,43 @@ pub fn continue_branch<P: DynProblem + ?Sized>(
     start: &[f64],
     settings: &Settings,
 ) -> Result<Branch, ContinuationError> {
-    let info = problem.info();
-    let n = info.dim();
     check_inputs(problem, params, free, start, settings)?;
-    macro_rules! dispatch {
-        ($($m:literal),*) => {
-            match n + 1 {
-                $($m => run::<P, Const<$m>>(problem, params, free, Start::Guess(start), settings),)*
-                _ => run::<P, Dyn>(problem, params, free, Start::Guess(start), settings),
-            }
-        };
-    }
-    dispatch!(2, 3, 4, 5, 6, 7, 8, 9)
+    dispatch(problem, params, free, Start::Guess(start), settings)
 }
 
-/// Traces the branch of equilibria through a given point `y0 = (x, lambda)` (`n + 1`
-/// entries, `lambda` the value of parameter `free`; `params[free]` is ignored), oriented
-/// by `tangent` (`n + 1` entries, any length): `Direction::Forward` follows the branch
-/// along `tangent`, `Backward` against it, `Both` both ways joined (the half against
-/// `tangent` first), whatever the sign of the parameter's change.
-///
-/// `y0` need not lie exactly on the branch: Newton first corrects it within the
-/// hyperplane through `y0` orthogonal to `tangent` (the pseudo-arclength corrector with
-/// step zero). This starts a run where the tangent of the parameter alone cannot tell the
-/// way, e.g. on the second branch at a branch point. Errors as [`continue_branch`].
-pub fn continue_branch_from<P: DynProblem + ?Sized>(
+/// Runs with the kernel of the extended dimension `n + 1`: stack matrices up to
+/// `n + 1 = 9`, heap above.
+fn dispatch<P: DynProblem + ?Sized>(
     problem: &P,
     params: &[f64],
     free: usize,
-    y0: &[f64],
-    tangent: &[f64],
+    start: Start,
     settings: &Settings,
 ) -> Result<Branch, ContinuationError> {
-    let info = problem.info();
-    let n = info.dim();
-    for (what, v) in [
-        ("the start point (x, lambda)", y0),
-        ("the start tangent", tangent),
-    ] {
-        if v.len() != n + 1 {
-            return Err(ContinuationError::Dimension {
-                what: what.into(),
-                expected: n + 1,
-                found: v.len(),
-            });
-        }
-    }
-    if free >= params.len() {
-        return Err(ContinuationError::InvalidInput(format!(
-            "continuation parameter index {free} is out of range (problem '{}' has {} parameters)",
-            info.name,
-            params.len()
-        )));
-    }
-    let norm = tangent.iter().map(|v| v * v).sum::<f64>().sqrt();
-    if !(norm.is_finite() && norm > 0.0) {
-        return Err(ContinuationError::InvalidInput(format!(
-            "the start tangent {tangent:?} has no direction"
-        )));
-    }
-    let tangent: Vec<f64> = tangent.iter().map(|v| v / norm).collect();
-    let mut params = params.to_vec();
-    params[free] = y0[n];
-    check_inputs(problem, &params, free, &y0[..n], settings)?;
-    let start = Start::Oriented {
-        y0,
-        tangent: &tangent,
-    };
-    macro_rules! dispatch {
+    macro_rules! by_dimension {
         ($($m:literal),*) => {
-            match n + 1 {
-                $($m => run::<P, Const<$m>>(problem, &params, free, start, settings),)*
-                _ => run::<P, Dyn>(problem, &params, free, start, settings),
+            match problem.info().dim() + 1 {
+                $($m => run::<P, Const<$m>>(problem, params, free, start, settings),)*
+                _ => run::<P, Dyn>(problem, params, free, start, settings),
             }
         };
     }
-    dispatch!(2, 3, 4, 5, 6, 7, 8, 9)
+    by_dimension!(2, 3, 4, 5, 6, 7, 8, 9)
 }
 
-/// Traces the branch that passes through a singular point `center = (x, lambda)` (e.g. a
-/// branch point, where no tangent can be computed) with unit tangent `tangent` there.
-///
-/// The two halves start at `center +- offset tangent`, corrected in the hyperplanes
-/// orthogonal to `tangent`, and are traced away from `center`: `Direction::Forward` the
-/// half along `tangent`, `Backward` the one against it, `Both` both joined through `center`
-/// (the half against `tangent` first). `center` is a point of the branch and is recorded
-/// as a special point of kind `kind` with residual `residual` (the caller located it).
-#[allow(clippy::too_many_arguments)]
-pub fn continue_branch_through<P: DynProblem + ?Sized>(
+/// Checks a start point `(x, lambda)` and a tangent (`what` names them in errors) and
+/// returns the unit tangent and the parameters with `lambda` in place of `params[free]`.
+fn point_and_tangent<P: DynProblem + ?Sized>(
     problem: &P,
     params: &[f64],
     free: usize,
-    center: &[f64],
+    (what, point): (&str, &[f64]),
     tangent: &[f64],
-    offset: f64,
-    special: (SpecialKind, f64),
     settings: &Settings,
-) -> Result<Branch, ContinuationError> {
+) -> Result<(Vec<f64>, Vec<f64>), ContinuationError> {
     let info = problem.info();
     let n = info.dim();
-    for (what, v) in [
-        ("the centre point (x, lambda)", center),
-        ("the tangent", tangent),
-    ] {
+    for (what, v) in [(what, point), ("the tangent", tangent)] {
         if v.len() != n + 1 {
             return Err(ContinuationError::Dimension {
                 what: what.into(),
@@ -158,30 +92,72 @@ pub fn continue_branch_through<P: DynProblem + ?Sized>(
             "the tangent {tangent:?} has no direction"
         )));
     }
+    let mut params = params.to_vec();
+    params[free] = point[n];
+    check_inputs(problem, &params, free, &point[..n], settings)?;
+    Ok((tangent.iter().map(|v| v / norm).collect(), params))
+}
+
+/// Traces the branch of equilibria through a given point `y0 = (x, lambda)` (`n + 1`
+/// entries, `lambda` the value of parameter `free`; `params[free]` is ignored), oriented
+/// by `tangent` (`n + 1` entries, any length): `Direction::Forward` follows the branch
+/// along `tangent`, `Backward` against it, `Both` both ways joined (the half against
+/// `tangent` first), whatever the sign of the parameter's change.
+///
+/// `y0` need not lie exactly on the branch: Newton first corrects it within the
+/// hyperplane through `y0` orthogonal to `tangent` (the pseudo-arclength corrector with
+/// step zero). This starts a run where the tangent of the parameter alone cannot tell the
+/// way, e.g. on the second branch at a branch point. Errors as [`continue_branch`].
+pub fn continue_branch_from<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    y0: &[f64],
+    tangent: &[f64],
+    settings: &Settings,
+) -> Result<Branch, ContinuationError> {
+    let point = ("the start point (x, lambda)", y0);
+    let (tangent, params) = point_and_tangent(problem, params, free, point, tangent, settings)?;
+    let start = Start::Oriented {
+        y0,
+        tangent: &tangent,
+    };
+    dispatch(problem, &params, free, start, settings)
+}
+
+/// Traces the branch that passes through a singular point `center = (x, lambda)` (e.g. a
+/// branch point, where no tangent can be computed) with unit tangent `tangent` there.
+///
+/// The two halves start at `center +- offset tangent`, corrected in the hyperplanes
+/// orthogonal to `tangent`, and are traced away from `center`: `Direction::Forward` the
+/// half along `tangent`, `Backward` the one against it, `Both` both joined through `center`
+/// (the half against `tangent` first). `center` is a point of the branch and is recorded
+/// as a special point of kind `kind` with residual `residual` (the caller located it).
+#[allow(clippy::too_many_arguments)]
+pub fn continue_branch_through<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    center: &[f64],
+    tangent: &[f64],
+    offset: f64,
+    special: (SpecialKind, f64),
+    settings: &Settings,
+) -> Result<Branch, ContinuationError> {
     if !(offset.is_finite() && offset > 0.0) {
         return Err(ContinuationError::InvalidInput(format!(
             "the offset {offset} from the centre point must be positive"
         )));
     }
-    let tangent: Vec<f64> = tangent.iter().map(|v| v / norm).collect();
-    let mut params = params.to_vec();
-    params[free] = center[n];
-    check_inputs(problem, &params, free, &center[..n], settings)?;
+    let point = ("the centre point (x, lambda)", center);
+    let (tangent, params) = point_and_tangent(problem, params, free, point, tangent, settings)?;
     let start = Start::Through {
         center,
         tangent: &tangent,
         offset,
         special,
     };
-    macro_rules! dispatch {
-        ($($m:literal),*) => {
-            match n + 1 {
-                $($m => run::<P, Const<$m>>(problem, &params, free, start, settings),)*
-                _ => run::<P, Dyn>(problem, &params, free, start, settings),
-            }
-        };
-    }
-    dispatch!(2, 3, 4, 5, 6, 7, 8, 9)
+    dispatch(problem, &params, free, start, settings)
 }
 
 /// How a run starts.
