@@ -706,7 +706,7 @@ where
 
 /// Distance from `p` to the segment `[a, b]` when its projection falls inside the
 /// segment, infinity otherwise.
-fn segment_distance(a: &[f64], b: &[f64], p: &[f64]) -> f64 {
+pub(crate) fn segment_distance(a: &[f64], b: &[f64], p: &[f64]) -> f64 {
     let ab: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
     let ap: Vec<f64> = a.iter().zip(p).map(|(x, y)| y - x).collect();
     let len2: f64 = ab.iter().map(|v| v * v).sum();

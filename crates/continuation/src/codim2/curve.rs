@@ -8,6 +8,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::branch::SpecialKind;
 use crate::corrector::max_norm;
+use crate::driver::segment_distance;
 use crate::events::brent;
 use crate::settings::Settings;
 
@@ -184,26 +185,6 @@ pub(crate) fn initial_tangent<S: CurveSystem>(
     let sign = if dot < 0.0 { -1.0 } else { 1.0 };
     // Refine against itself: one solve with the bordered Jacobian removes SVD rounding.
     tangent(sys, &mut work, z, &t).map(|t| t.iter().map(|v| sign * v).collect())
-}
-
-/// Distance from `p` to the segment `[a, b]` when its projection falls inside the
-/// segment, infinity otherwise.
-fn segment_distance(a: &[f64], b: &[f64], p: &[f64]) -> f64 {
-    let ab: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
-    let ap: Vec<f64> = a.iter().zip(p).map(|(x, y)| y - x).collect();
-    let len2: f64 = ab.iter().map(|v| v * v).sum();
-    if len2 == 0.0 {
-        return f64::INFINITY;
-    }
-    let s = ab.iter().zip(&ap).map(|(u, v)| u * v).sum::<f64>() / len2;
-    if !(0.0..=1.0).contains(&s) {
-        return f64::INFINITY;
-    }
-    ab.iter()
-        .zip(&ap)
-        .map(|(u, v)| (v - s * u).powi(2))
-        .sum::<f64>()
-        .sqrt()
 }
 
 /// Root of `value(z(s))` for `s` in `[0, ds]`, with `z(s)` the corrected point at arclength
