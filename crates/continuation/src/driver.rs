@@ -17,6 +17,7 @@ use crate::linalg::{count_unstable, real_null_vectors, smallest_singular_value, 
 use crate::normal_form::{first_lyapunov_coefficient, fold_coefficient};
 use crate::problem::DynProblem;
 use crate::settings::{Direction, Settings};
+use crate::stepsize::{Rejection, StepSize};
 
 /// Newton iterations allowed when converging onto the branch from the start guess.
 const START_ITERATIONS: usize = 50;
@@ -569,7 +570,7 @@ where
     let mut points = Points::new(n + 1);
     points.push(y.as_slice(), &an.eigenvalues);
     let mut specials = Vec::new();
-    let mut ds = settings.ds.abs().clamp(settings.ds_min, settings.ds_max);
+    let mut step = StepSize::new(settings);
     let mut y_new = kernel.zeros();
     let mut arclength = 0.0;
     let mut steps = 0;
@@ -582,37 +583,32 @@ where
         }
         // One step: retry smaller until Newton converges and the tangent turns little.
         let accepted = loop {
-            if let Some(iterations) =
-                kernel.correct(eval, &mut y_new, &y, &an.tangent, ds, settings)
-            {
-                if let Some(an_new) = kernel.analyze(eval, &y_new, &an.tangent, true) {
-                    let cos = an.tangent.dot(&an_new.tangent).clamp(-1.0, 1.0);
-                    let angle = cos.acos();
-                    if angle <= settings.max_angle || ds <= settings.ds_min {
+            let ds = step.get();
+            let trial = kernel
+                .correct(eval, &mut y_new, &y, &an.tangent, ds, settings)
+                .and_then(|iterations| {
+                    let an_new = kernel.analyze(eval, &y_new, &an.tangent, true)?;
+                    Some((iterations, an_new))
+                });
+            let rejection = match trial {
+                Some((iterations, an_new)) => {
+                    let angle = an.tangent.dot(&an_new.tangent).clamp(-1.0, 1.0).acos();
+                    if step.accepts(angle) {
                         break Ok((iterations, angle, an_new));
                     }
-                    if ds * 0.5 < settings.ds_min {
-                        break Err(format!(
-                            "step size below the minimum {} (the tangent turns by {angle:.3} rad)",
-                            settings.ds_min
-                        ));
-                    }
-                    ds *= 0.5;
-                    continue;
+                    Rejection::Turn(angle)
                 }
+                None => Rejection::Newton,
+            };
+            if let Err(reason) = step.halve(rejection) {
+                break Err(reason);
             }
-            if ds * 0.5 < settings.ds_min {
-                break Err(format!(
-                    "Newton failed to converge at the minimum step size {}",
-                    settings.ds_min
-                ));
-            }
-            ds *= 0.5;
         };
         let (iterations, angle, mut an_new) = match accepted {
             Ok(v) => v,
             Err(reason) => break (reason, false),
         };
+        let ds = step.get();
         steps += 1;
         let mut ds_taken = ds;
 
@@ -684,16 +680,7 @@ where
             );
         }
 
-        let mut factor = match iterations {
-            0..=2 => 1.5,
-            3 => 1.2,
-            4 => 1.0,
-            _ => 0.6,
-        };
-        if angle > 0.5 * settings.max_angle {
-            factor = f64::min(factor, 1.0);
-        }
-        ds = (ds * factor).clamp(settings.ds_min, settings.ds_max);
+        step.adapt(iterations, angle);
     };
     Run {
         points,

@@ -22,6 +22,7 @@ pub mod linalg;
 pub mod normal_form;
 pub mod problem;
 pub mod settings;
+mod stepsize;
 pub mod switching;
 
 pub use branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination};

@@ -11,6 +11,7 @@ use crate::corrector::max_norm;
 use crate::driver::segment_distance;
 use crate::events::brent;
 use crate::settings::Settings;
+use crate::stepsize::{Rejection, StepSize};
 
 /// A defining system of a codim-2 curve in `z = (x, p1, p2, extra...)`.
 pub(crate) trait CurveSystem {
@@ -238,7 +239,7 @@ pub(crate) fn trace<S: CurveSystem>(
     let (ev, mut tests) = sys.analyze(&z);
     let mut points = vec![(z.clone(), ev)];
     let mut specials = Vec::new();
-    let mut ds = settings.ds.abs().clamp(settings.ds_min, settings.ds_max);
+    let mut step = StepSize::new(settings);
     let mut arclength = 0.0;
     let mut steps = 0;
     let reason = loop {
@@ -246,35 +247,32 @@ pub(crate) fn trace<S: CurveSystem>(
             break format!("maximum number of steps reached ({})", settings.max_steps);
         }
         let accepted = loop {
-            if let Some((z_new, iterations)) = correct(sys, &mut work, &z, &t, ds, settings) {
-                if let Some(t_new) = tangent(sys, &mut work, &z_new, &t) {
+            let ds = step.get();
+            let trial =
+                correct(sys, &mut work, &z, &t, ds, settings).and_then(|(z_new, iterations)| {
+                    let t_new = tangent(sys, &mut work, &z_new, &t)?;
+                    Some((z_new, t_new, iterations))
+                });
+            let rejection = match trial {
+                Some((z_new, t_new, iterations)) => {
                     let dot: f64 = t.iter().zip(&t_new).map(|(a, b)| a * b).sum();
                     let angle = dot.clamp(-1.0, 1.0).acos();
-                    if angle <= settings.max_angle || ds <= settings.ds_min {
+                    if step.accepts(angle) {
                         break Ok((z_new, t_new, iterations, angle));
                     }
-                    if ds * 0.5 < settings.ds_min {
-                        break Err(format!(
-                            "step size below the minimum {} (the tangent turns by {angle:.3} rad)",
-                            settings.ds_min
-                        ));
-                    }
-                    ds *= 0.5;
-                    continue;
+                    Rejection::Turn(angle)
                 }
+                None => Rejection::Newton,
+            };
+            if let Err(reason) = step.halve(rejection) {
+                break Err(reason);
             }
-            if ds * 0.5 < settings.ds_min {
-                break Err(format!(
-                    "Newton failed to converge at the minimum step size {}",
-                    settings.ds_min
-                ));
-            }
-            ds *= 0.5;
         };
         let (mut z_new, mut t_new, iterations, angle) = match accepted {
             Ok(v) => v,
             Err(reason) => break reason,
         };
+        let ds = step.get();
         steps += 1;
         let mut ds_taken = ds;
 
@@ -374,16 +372,7 @@ pub(crate) fn trace<S: CurveSystem>(
         {
             break "closed curve: the curve returned to its start".to_owned();
         }
-        let mut factor = match iterations {
-            0..=2 => 1.5,
-            3 => 1.2,
-            4 => 1.0,
-            _ => 0.6,
-        };
-        if angle > 0.5 * settings.max_angle {
-            factor = f64::min(factor, 1.0);
-        }
-        ds = (ds * factor).clamp(settings.ds_min, settings.ds_max);
+        step.adapt(iterations, angle);
     };
     Run {
         points,
