@@ -114,6 +114,16 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
         "{}",
         cycles.termination.reason
     );
+    // The cycle the time integration converges to is stable, so the cycles up to its
+    // period keep their trivial multiplier 1; a cycle whose trivial multiplier is lost is
+    // never reported stable.
+    let error = |p: &continuation::Point| p.derived.get("trivial_multiplier_error").unwrap();
+    for p in cycles.points.iter().filter(|p| p.period.unwrap() < 3.0) {
+        assert!(error(p) < 1e-4 && p.multipliers.len() == 4, "{p:?}");
+    }
+    for p in &cycles.points {
+        assert!(error(p) < 1e-3 || !p.stable, "{p:?}");
+    }
     for ext in ["svg", "png"] {
         assert!(dir
             .join(format!("halfcar-1to3-primary-sigma1-cycles.{ext}"))

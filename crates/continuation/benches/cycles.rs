@@ -1,16 +1,21 @@
 //! Cycle continuation: whole runs from a Hopf point (time per step = median / steps) on a
 //! 2-D and a 4-D system, and the condensed collocation solve against a dense LU of the
-//! whole collocation system (the baseline it replaces), NTST 20, NCOL 4.
+//! whole collocation system (the baseline it replaces), NTST 20, NCOL 4; and the Floquet
+//! multipliers of 60 transfer matrices of size 4 by the periodic QR algorithm against the
+//! eigenvalues of their explicit product (fast but inaccurate).
 //!
 //! Run: `cargo bench -p continuation --bench cycles`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
 use continuation::cycles::collocation::{Border, Discretisation};
+use continuation::cycles::periodic_schur::product_eigenvalues;
 use continuation::eval::Evaluator;
+use continuation::linalg::eigenvalues;
 use continuation::{
     continue_cycles, CycleSettings, HopfPoint, Parameter, Problem, ProblemInfo, Scalar, Settings,
 };
+use nalgebra::DMatrix;
 
 /// Brusselator `x' = A - (B + 1) x + x^2 y`, `y' = B x - x^2 y`; Hopf at `B = 1 + A^2`.
 struct Brusselator(ProblemInfo);
@@ -146,5 +151,31 @@ fn solves(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, runs, solves);
+fn multipliers(c: &mut Criterion) {
+    let mut group = c.benchmark_group("multipliers of 60 factors 4 x 4");
+    let mut seed = 5u64;
+    let mut noise = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let factors: Vec<DMatrix<f64>> = (0..60)
+        .map(|_| DMatrix::identity(4, 4) + DMatrix::from_fn(4, 4, |_, _| 0.2 * noise()))
+        .collect();
+    group.bench_function("periodic QR", |b| {
+        b.iter(|| product_eigenvalues(std::hint::black_box(&factors)))
+    });
+    group.bench_function("explicit product", |b| {
+        b.iter(|| {
+            let m = std::hint::black_box(&factors)
+                .iter()
+                .fold(DMatrix::identity(4, 4), |p, f| f * p);
+            eigenvalues(m.as_slice(), 4)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, runs, solves, multipliers);
 criterion_main!(benches);

@@ -156,7 +156,8 @@ pub struct Point {
     /// Derived quantities by name.
     #[serde(default)]
     pub derived: NamedValues,
-    /// Whether every eigenvalue has a negative real part.
+    /// Whether every eigenvalue has a negative real part (a cycle: every non-trivial
+    /// multiplier inside the unit circle, and the trivial one within 1e-3 of 1).
     pub stable: bool,
     /// Number of eigenvalues with a positive real part.
     #[serde(default)]

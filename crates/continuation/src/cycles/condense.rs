@@ -14,12 +14,17 @@
 //! 3. Those rows, the periodicity `X_N - X_0` and the two borders form a dense system
 //!    of size `2 n + 2`; back substitution recovers every node value.
 //!
-//! For the homogeneous variational problem the rows of step 2 say `P X_0 + Q X_N = 0`
-//! for every solution, so `-Q^{-1} P` is the monodromy matrix of the discretised
-//! variational equation: its eigenvalues are the Floquet multipliers (AUTO computes them
-//! the same way). Work and storage grow linearly with `N`.
+//! For the homogeneous variational problem the `n` rows that stage 1 leaves for interval
+//! `j` read `A_j X_j + B_j X_{j+1} = 0`, so `-B_j^{-1} A_j` is the interval's transfer
+//! matrix, and the monodromy matrix of the discretised variational equation is their
+//! product. It is kept as its factors ([`Monodromy`]): the multipliers come from the
+//! periodic QR algorithm on them, never from the product (AUTO's `-Q^{-1} P` of stage 2
+//! is that product, and loses the trivial multiplier of a cycle near a saddle). Work and
+//! storage grow linearly with `N`.
 
 use nalgebra::{DMatrix, DVector};
+
+use super::floquet::Monodromy;
 
 /// The collocation Jacobian with its right-hand side, as assembled interval by interval.
 #[derive(Clone, Debug)]
@@ -43,6 +48,8 @@ struct Reduced {
     pivots: Vec<f64>,
     /// The bordering rows on `X_0 .. X_N, T, lambda, rhs` (only `X_0`, `X_N` nonzero).
     borders: [Vec<f64>; 2],
+    /// The interval transfer matrices; `None` when one is singular.
+    monodromy: Option<Monodromy>,
 }
 
 /// Rows of one interval block, for assembly.
@@ -63,8 +70,8 @@ impl Block<'_> {
 pub struct Solution {
     /// The solution in the layout of the unknowns.
     pub x: Vec<f64>,
-    /// `-Q^{-1} P`, column-major `n x n`, or `None` when `Q` is singular.
-    pub monodromy: Option<Vec<f64>>,
+    /// The monodromy matrix as its interval factors, or `None` when a factor is singular.
+    pub monodromy: Option<Monodromy>,
 }
 
 impl System {
@@ -164,16 +171,17 @@ impl System {
     /// `None` when a pivot vanishes or the final dense system is singular.
     pub fn solve(mut self) -> Option<Solution> {
         let reduced = self.reduce()?;
-        let monodromy = monodromy(&reduced.acc, self.n, 2 * self.n + 3);
         let x = self.back_substitute(&reduced)?;
-        Some(Solution { x, monodromy })
+        Some(Solution {
+            x,
+            monodromy: reduced.monodromy,
+        })
     }
 
     /// Only the monodromy matrix (stages 1 and 2), for a singular system such as the
     /// stationary solution at a Hopf point.
-    pub fn monodromy(mut self) -> Option<Vec<f64>> {
-        let reduced = self.reduce()?;
-        monodromy(&reduced.acc, self.n, 2 * self.n + 3)
+    pub fn monodromy(mut self) -> Option<Monodromy> {
+        self.reduce()?.monodromy
     }
 
     /// The solution of the homogeneous linearised collocation equations (right-hand
@@ -224,10 +232,17 @@ impl System {
         }
         // Stage 1: condensation of the interior nodes.
         let mut local = vec![0.0; w1];
+        let mut transfers = Some(Vec::with_capacity(ntst));
         for j in 0..ntst {
             let block = &mut self.blocks[j * r1 * w1..(j + 1) * r1 * w1];
             if !eliminate(block, r1, w1, k1) {
                 return None;
+            }
+            if let Some(list) = transfers.as_mut() {
+                match transfer(block, n, w1, k1) {
+                    Some(t) => list.push(t),
+                    None => transfers = None,
+                }
             }
             for (r, reduced) in rb.iter_mut().enumerate() {
                 for i in 1..m {
@@ -292,6 +307,7 @@ impl System {
             acc,
             pivots,
             borders: rb,
+            monodromy: transfers.map(Monodromy::from_factors),
         })
     }
 
@@ -430,12 +446,13 @@ fn back_solve(u: &[f64], width: usize, k: usize, known: &[f64], out: &mut [f64])
     }
 }
 
-/// `-Q^{-1} P` from the final rows `[P | Q | ...]`, column-major.
-fn monodromy(acc: &[f64], n: usize, width: usize) -> Option<Vec<f64>> {
-    let p = DMatrix::from_fn(n, n, |r, c| acc[r * width + c]);
-    let q = DMatrix::from_fn(n, n, |r, c| acc[r * width + n + c]);
-    let phi = q.lu().solve(&(-p))?;
-    phi.iter()
-        .all(|v| v.is_finite())
-        .then(|| phi.as_slice().to_vec())
+/// The transfer matrix `-B^{-1} A` of one condensed interval block, whose last `n` rows
+/// read `A X_j + B X_{j+1} + ... = r` after the interior nodes (columns `0..k1`) are
+/// eliminated.
+fn transfer(block: &[f64], n: usize, width: usize, k1: usize) -> Option<DMatrix<f64>> {
+    let a = DMatrix::from_fn(n, n, |r, c| block[(k1 + r) * width + k1 + c]);
+    let b = DMatrix::from_fn(n, n, |r, c| block[(k1 + r) * width + k1 + n + c]);
+    b.lu()
+        .solve(&(-a))
+        .filter(|t| t.iter().all(|v| v.is_finite()))
 }

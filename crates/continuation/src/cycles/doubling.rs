@@ -38,7 +38,7 @@ pub fn period_doubled_start<P: DynProblem + ?Sized>(
         .clone()
         .monodromy()
         .ok_or("the monodromy matrix at the period-doubling point is singular")?;
-    let multipliers = Multipliers::from_monodromy(&monodromy, n)
+    let multipliers = Multipliers::from_monodromy(&monodromy)
         .ok_or("no Floquet multipliers at the period-doubling point")?;
     let distance = multipliers
         .values
@@ -50,7 +50,7 @@ pub fn period_doubled_start<P: DynProblem + ?Sized>(
             "the cycle has no Floquet multiplier -1 (closest at distance {distance:.2e}): not a period-doubling point"
         ));
     }
-    let m = DMatrix::from_column_slice(n, n, &monodromy) + DMatrix::identity(n, n);
+    let m = monodromy.matrix() + DMatrix::identity(n, n);
     let (v0, _) = real_null_vectors(&m).ok_or("no eigenvector for the multiplier -1")?;
     let v = system
         .propagate(v0.as_slice())

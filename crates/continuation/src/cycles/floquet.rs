@@ -1,9 +1,38 @@
 //! Floquet multipliers of a periodic orbit from the monodromy matrix of the condensed
 //! collocation system, stability, and the test functions of the cycle bifurcations.
 
-use nalgebra::Complex;
+use nalgebra::{Complex, DMatrix};
 
+use super::periodic_schur::product_eigenvalues;
 use crate::linalg::eigenvalues;
+
+/// The monodromy matrix of a discretised cycle as the product of its interval transfer
+/// matrices, `factors[N-1] ... factors[0]`, never multiplied out for the multipliers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Monodromy {
+    factors: Vec<DMatrix<f64>>,
+}
+
+impl Monodromy {
+    /// The product of `factors`, the first applied first. All must be `n x n`, `n >= 1`.
+    pub fn from_factors(factors: Vec<DMatrix<f64>>) -> Self {
+        Monodromy { factors }
+    }
+
+    /// The dimension `n`.
+    pub fn dim(&self) -> usize {
+        self.factors.first().map_or(0, |f| f.nrows())
+    }
+
+    /// The product itself (for an eigenvector; its eigenvalues are less accurate than
+    /// [`Multipliers::from_monodromy`]'s).
+    pub fn matrix(&self) -> DMatrix<f64> {
+        let n = self.dim();
+        self.factors
+            .iter()
+            .fold(DMatrix::identity(n, n), |p, f| f * p)
+    }
+}
 
 /// The multipliers of one orbit, with the trivial one identified.
 #[derive(Clone, Debug, PartialEq)]
@@ -16,9 +45,21 @@ pub struct Multipliers {
 }
 
 impl Multipliers {
-    /// The eigenvalues of the column-major `n x n` monodromy matrix.
-    pub fn from_monodromy(monodromy: &[f64], n: usize) -> Option<Self> {
-        let values = eigenvalues(monodromy, n).ok()?;
+    /// The eigenvalues of the monodromy matrix, by the periodic QR algorithm on its
+    /// factors (the eigenvalues of the explicit product if that fails to converge),
+    /// sorted by decreasing real part; `None` if any is not finite.
+    pub fn from_monodromy(monodromy: &Monodromy) -> Option<Self> {
+        let mut values = match product_eigenvalues(&monodromy.factors) {
+            Some(values) => values,
+            None => eigenvalues(monodromy.matrix().as_slice(), monodromy.dim()).ok()?,
+        };
+        if values
+            .iter()
+            .any(|z| !(z.re.is_finite() && z.im.is_finite()))
+        {
+            return None;
+        }
+        values.sort_by(|x, y| y.re.total_cmp(&x.re).then(y.im.total_cmp(&x.im)));
         let trivial = (0..values.len()).min_by(|&a, &b| {
             let da = (values[a] - 1.0).norm();
             let db = (values[b] - 1.0).norm();
@@ -95,12 +136,19 @@ impl Multipliers {
 mod tests {
     use super::*;
 
+    /// The multipliers of one explicit column-major `n x n` matrix.
+    fn of(m: &[f64], n: usize) -> Option<Multipliers> {
+        Multipliers::from_monodromy(&Monodromy::from_factors(vec![DMatrix::from_column_slice(
+            n, n, m,
+        )]))
+    }
+
     #[test]
     fn test_functions_change_sign_where_multipliers_cross() {
         // Diagonal monodromy diag(1, -0.9, 0.5): stable, PD test positive.
         let m = |a: f64| [1.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 0.5];
-        let before = Multipliers::from_monodromy(&m(-0.9), 3).unwrap();
-        let after = Multipliers::from_monodromy(&m(-1.1), 3).unwrap();
+        let before = of(&m(-0.9), 3).unwrap();
+        let after = of(&m(-1.1), 3).unwrap();
         assert_eq!(before.values[before.trivial], Complex::new(1.0, 0.0));
         assert!(before.period_doubling_test() > 0.0 && after.period_doubling_test() < 0.0);
         assert_eq!((before.unstable(), after.unstable()), (0, 1));
@@ -109,27 +157,20 @@ mod tests {
             let (c, s) = (r * 1f64.cos(), r * 1f64.sin());
             [1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c]
         };
-        let inside = Multipliers::from_monodromy(&rot(0.95), 3).unwrap();
-        let outside = Multipliers::from_monodromy(&rot(1.05), 3).unwrap();
+        let inside = of(&rot(0.95), 3).unwrap();
+        let outside = of(&rot(1.05), 3).unwrap();
         let (a, b) = (
             inside.neimark_sacker_test().unwrap(),
             outside.neimark_sacker_test().unwrap(),
         );
         assert!(a < 0.0 && b > 0.0, "{a} {b}");
-        assert!(Multipliers::from_monodromy(&rot(1.0), 3)
-            .unwrap()
-            .has_unit_complex_pair(1e-9));
+        assert!(of(&rot(1.0), 3).unwrap().has_unit_complex_pair(1e-9));
         assert!(inside.period_doubling_test() > 0.0);
         // A huge real multiplier changing sign flips the PD test without any -1.
         let pole = |a: f64| [1.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 0.5];
-        let (a, b) = (
-            Multipliers::from_monodromy(&pole(1e9), 3).unwrap(),
-            Multipliers::from_monodromy(&pole(-1e9), 3).unwrap(),
-        );
+        let (a, b) = (of(&pole(1e9), 3).unwrap(), of(&pole(-1e9), 3).unwrap());
         assert!(a.period_doubling_test() > 0.0 && b.period_doubling_test() < 0.0);
         assert!(!b.has_multiplier_near(-1.0, 1e-6));
-        assert!(Multipliers::from_monodromy(&m(-1.0), 3)
-            .unwrap()
-            .has_multiplier_near(-1.0, 1e-12));
+        assert!(of(&m(-1.0), 3).unwrap().has_multiplier_near(-1.0, 1e-12));
     }
 }

@@ -19,6 +19,7 @@ pub mod condense;
 pub mod doubling;
 pub mod floquet;
 pub mod mesh;
+pub mod periodic_schur;
 pub mod start;
 pub mod trace;
 

@@ -137,7 +137,7 @@ fn monodromy_of_a_linear_system_is_the_matrix_exponential() {
             .assemble(&mut eval, &y, [&border, &border], false)
             .monodromy()
             .unwrap();
-        let m = DMatrix::from_column_slice(2, 2, &m);
+        let m = m.matrix();
         errors.push((m - &exact).amax());
     }
     // Gauss collocation with m = 2 is superconvergent of order 2m = 4 at mesh points:
@@ -159,7 +159,7 @@ fn monodromy_of_a_linear_system_is_the_matrix_exponential() {
         .assemble(&mut eval, &y, [&border, &border], false)
         .monodromy()
         .unwrap();
-    let error = (DMatrix::from_column_slice(2, 2, &m) - exact).amax();
+    let error = (m.matrix() - exact).amax();
     assert!(error < 1e-12, "{error}");
 }
 

@@ -19,6 +19,7 @@ use crate::eval::Evaluator;
 use crate::events::brent;
 use crate::problem::DynProblem;
 use crate::settings::{Direction, Settings};
+use crate::stepsize::{Rejection, StepSize};
 
 use super::collocation::{Border, Discretisation};
 use super::doubling::period_doubled_start;
@@ -287,7 +288,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         }
         let multipliers = solution
             .monodromy
-            .and_then(|m| Multipliers::from_monodromy(&m, self.disc.n));
+            .and_then(|m| Multipliers::from_monodromy(&m));
         Some((tangent, multipliers))
     }
 
@@ -350,7 +351,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
             self.disc
                 .assemble(&mut self.eval, &y0, [&phase, &arclength], false)
                 .monodromy()
-                .and_then(|m| Multipliers::from_monodromy(&m, self.disc.n))
+                .and_then(|m| Multipliers::from_monodromy(&m))
         };
         let mut cycles = vec![Cycle {
             y: y0,
@@ -359,31 +360,40 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
             multipliers: stationary,
         }];
         let mut specials: Vec<Special> = Vec::new();
-        let mut ds = settings.ds.abs().min(settings.ds_max);
+        let mut step = StepSize::new(settings);
         let mut steps = 0;
         let reason = loop {
             if steps >= settings.max_steps {
                 break format!("maximum number of steps ({}) reached", settings.max_steps);
             }
             let prev = cycles.last().expect("the start is a cycle").clone();
-            let Some((next, iterations)) = self.step(&prev, ds) else {
-                ds *= 0.5;
-                if ds < settings.ds_min {
-                    break format!(
-                        "Newton's method failed with the smallest step ds_min = {} at {} = {}, period {}",
-                        settings.ds_min,
-                        self.parameter_name(),
-                        prev.y[self.disc.param_index()],
-                        prev.y[self.disc.period_index()],
-                    );
+            let ds = step.get();
+            let rejection = match self.step(&prev, ds) {
+                Some((next, iterations)) => {
+                    let cos = self.disc.dot(&self.weights, &prev.tangent, &next.tangent);
+                    let angle = cos.clamp(-1.0, 1.0).acos();
+                    if step.accepts(angle) {
+                        Ok((next, iterations, angle))
+                    } else {
+                        Err(Rejection::Turn(angle))
+                    }
                 }
-                continue;
+                None => Err(Rejection::Newton),
             };
-            let cos = self.disc.dot(&self.weights, &prev.tangent, &next.tangent);
-            if cos.clamp(-1.0, 1.0).acos() > settings.max_angle && ds > 2.0 * settings.ds_min {
-                ds *= 0.5;
-                continue;
-            }
+            let (next, iterations, angle) = match rejection {
+                Ok(accepted) => accepted,
+                Err(rejection) => match step.halve(rejection) {
+                    Ok(()) => continue,
+                    Err(why) => {
+                        break format!(
+                            "{why} at {} = {}, period {}",
+                            self.parameter_name(),
+                            prev.y[self.disc.param_index()],
+                            prev.y[self.disc.period_index()],
+                        )
+                    }
+                },
+            };
             steps += 1;
             let index = cycles.len() - 1;
             // Bounds: locate the crossing and end there.
@@ -420,9 +430,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
             }
             self.detect(&prev, &next, ds, index, &mut specials);
             cycles.push(next);
-            if iterations <= 3 {
-                ds = (ds * 1.5).min(settings.ds_max);
-            }
+            step.adapt(iterations, angle);
             if self.cycle.adapt_every > 0 && steps % self.cycle.adapt_every == 0 {
                 if let Err(e) = self.adapt(cycles.last_mut().expect("just pushed")) {
                     break e;
@@ -564,7 +572,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
                     parameter: c.y[disc.param_index()],
                     x: c.y[..n].to_vec(),
                     derived,
-                    stable: c.multipliers.is_some() && unstable == 0,
+                    stable: trusted(c) && unstable == 0,
                     unstable,
                     eigenvalues: Vec::new(),
                     parameters: None,
@@ -637,10 +645,12 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// Multipliers count as accurate while the trivial one is within this of 1; beyond it
-/// (typically a cycle close to a homoclinic orbit, whose monodromy matrix is too
-/// ill-conditioned for `-Q^{-1} P`) PD and NS are not detected. The error is in every
-/// point's `trivial_multiplier_error`.
+/// Multipliers count as accurate while the trivial one is within this of 1. Beyond it
+/// the discretised variational equation itself has lost the trivial multiplier (seen on
+/// cycles close to a homoclinic orbit, at NTST 60 and 150 alike, while the periodic QR
+/// algorithm computes the discrete multipliers to rounding): PD and NS are not detected
+/// and the cycle is not reported stable. The error is in every point's
+/// `trivial_multiplier_error`.
 const MULTIPLIER_TRUST: f64 = 1e-3;
 
 fn trusted(c: &Cycle) -> bool {
