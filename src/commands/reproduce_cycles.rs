@@ -537,9 +537,12 @@ pub fn report(out: &mut String, run: &str, free: &str, families: &[CycleFamily],
             "\nCurve {} {}: the multipliers are accurate (trivial multiplier within \
              {TRUSTED_MULTIPLIERS:e} of 1) on {trusted_count} of {} cycles, up to period \
              {last_trusted:.3}; {stable_trusted} of those are stable. Beyond, the cycles are \
-             close to a homoclinic orbit and the monodromy matrix is too ill-conditioned for \
-             the condensed product (a periodic Schur decomposition would be needed), so \
-             stability is not claimed there.",
+             close to a homoclinic orbit: the non-trivial multiplier nearest 1 and the \
+             trivial one are strongly non-normal there (the transfer along the orbit grows \
+             with the saddle's unstable eigenvalue), which amplifies the discretisation \
+             error of the transfer matrices, and the discrete multipliers (computed to \
+             rounding by the periodic QR algorithm) no longer contain 1; stability is not \
+             claimed there.",
             f.curve,
             f.hopf,
             b.points.len()

@@ -34,8 +34,8 @@ pub fn product_eigenvalues(factors: &[DMatrix<f64>]) -> Option<Vec<Complex<f64>>
     let last = a.len() - 1;
     // Periodic Hessenberg-triangular form.
     for j in 0..last {
-        let q = triangularise(&mut a[j], 0, n);
-        right_multiply(&mut a[j + 1], &q, 0);
+        let (head, tail) = a.split_at_mut(j + 1);
+        triangularise(&mut head[j], &mut tail[0], 0, n);
     }
     for c in 0..n.saturating_sub(2) {
         let x = DVector::from_fn(n - c - 1, |i, _| a[last][(c + 1 + i, c)]);
@@ -237,12 +237,24 @@ impl Block2 {
     }
 }
 
-/// The product of the diagonal blocks `start..start + size` of upper triangular factors,
-/// in the order of application (the identity for no factors).
+/// The product of the diagonal blocks `start..start + size` (`size <= 3`) of upper
+/// triangular factors, in the order of application (the identity for no factors).
 fn block_product(factors: &[DMatrix<f64>], start: usize, size: usize) -> DMatrix<f64> {
-    factors.iter().fold(DMatrix::identity(size, size), |p, f| {
-        f.view((start, start), (size, size)) * p
-    })
+    let mut p = [[0.0; 3]; 3];
+    for (i, row) in p.iter_mut().enumerate().take(size) {
+        row[i] = 1.0;
+    }
+    for f in factors {
+        // p <- f p, both upper triangular: row i, column j needs i <= k <= j.
+        let mut next = [[0.0; 3]; 3];
+        for i in 0..size {
+            for j in i..size {
+                next[i][j] = (i..=j).map(|k| f[(start + i, start + k)] * p[k][j]).sum();
+            }
+        }
+        p = next;
+    }
+    DMatrix::from_fn(size, size, |i, j| p[i][j])
 }
 
 /// Applies the reflector `v` (from the right, on columns `c0..`) to the first factor and
@@ -252,31 +264,27 @@ fn chase(a: &mut [DMatrix<f64>], v: &DVector<f64>, c0: usize) {
     reflect_columns(&mut a[0], v, c0);
     let len = v.len();
     for j in 0..a.len() - 1 {
-        let q = triangularise(&mut a[j], c0, len);
-        right_multiply(&mut a[j + 1], &q, c0);
+        let (head, tail) = a.split_at_mut(j + 1);
+        triangularise(&mut head[j], &mut tail[0], c0, len);
     }
 }
 
-/// Makes the diagonal block `c0..c0 + len` of `m` upper triangular by an orthogonal `Q`
-/// applied to those rows from the left (`m <- Q^T m`), and returns `Q`. The entries below
-/// the block are assumed zero.
-fn triangularise(m: &mut DMatrix<f64>, c0: usize, len: usize) -> DMatrix<f64> {
-    let qr = m.view((c0, c0), (len, len)).clone_owned().qr();
-    let q = qr.q();
-    let rows = q.transpose() * m.rows(c0, len);
-    m.rows_mut(c0, len).copy_from(&rows);
-    for c in 0..len {
-        for r in c + 1..len {
-            m[(c0 + r, c0 + c)] = 0.0;
+/// Makes the diagonal block `c0..c0 + len` of `m` upper triangular by Householder
+/// reflectors applied to those rows from the left (`m <- Q^T m`), each applied to the
+/// same columns of `next` from the right (`next <- next Q`). The entries below the block
+/// are assumed zero.
+fn triangularise(m: &mut DMatrix<f64>, next: &mut DMatrix<f64>, c0: usize, len: usize) {
+    for k in 0..len.saturating_sub(1) {
+        let c = c0 + k;
+        let x = DVector::from_fn(len - k, |i, _| m[(c + i, c)]);
+        if let Some(v) = householder(&x) {
+            reflect_rows(m, &v, c);
+            reflect_columns(next, &v, c);
+        }
+        for r in c + 1..c0 + len {
+            m[(r, c)] = 0.0;
         }
     }
-    q
-}
-
-/// `m[:, c0..c0 + len] <- m[:, c0..c0 + len] q`.
-fn right_multiply(m: &mut DMatrix<f64>, q: &DMatrix<f64>, c0: usize) {
-    let cols = m.columns(c0, q.nrows()) * q;
-    m.columns_mut(c0, q.nrows()).copy_from(&cols);
 }
 
 /// The Householder vector `v` with `(I - 2 v v^T / v^T v) x = -+|x| e1`; `None` when `x`
