@@ -368,7 +368,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
             }
             let prev = cycles.last().expect("the start is a cycle").clone();
             let ds = step.get();
-            let rejection = match self.step(&prev, ds) {
+            let outcome = match self.step(&prev, ds) {
                 Some((next, iterations)) => {
                     let cos = self.disc.dot(&self.weights, &prev.tangent, &next.tangent);
                     let angle = cos.clamp(-1.0, 1.0).acos();
@@ -380,7 +380,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
                 }
                 None => Err(Rejection::Newton),
             };
-            let (next, iterations, angle) = match rejection {
+            let (next, iterations, angle) = match outcome {
                 Ok(accepted) => accepted,
                 Err(rejection) => match step.halve(rejection) {
                     Ok(()) => continue,
