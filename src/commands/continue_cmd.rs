@@ -189,6 +189,7 @@ pub fn run(args: &Args) -> Result<()> {
 /// Writes `branch` to `out` (`-` is stdout) and prints its summary to stderr.
 pub fn write_branch(branch: &Branch, out: &str) -> Result<()> {
     if out == "-" {
+        branch.check_finite(out)?;
         let mut stdout = std::io::stdout().lock();
         match writeln!(stdout, "{}", branch.to_json()) {
             Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => return Err(e.into()),

@@ -5,10 +5,12 @@
 //! stopped. Files are written atomically (a temporary file in the same folder, then a
 //! rename), so a reader never sees half a file.
 
+use std::collections::HashMap;
 use std::fmt;
 use std::io::Write;
 use std::path::Path;
 
+use nalgebra::Complex;
 use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -57,8 +59,9 @@ impl<'de> Deserialize<'de> for NamedValues {
             }
             fn visit_map<A: MapAccess<'de>>(self, mut access: A) -> Result<NamedValues, A::Error> {
                 let mut values = Vec::new();
-                while let Some((name, value)) = access.next_entry::<String, f64>()? {
-                    values.push((name, value));
+                // A NaN is written as null (JSON has no NaN) and read back as NaN.
+                while let Some((name, value)) = access.next_entry::<String, Option<f64>>()? {
+                    values.push((name, value.unwrap_or(f64::NAN)));
                 }
                 Ok(NamedValues(values))
             }
@@ -98,6 +101,27 @@ pub enum SpecialKind {
     UZ,
     /// End point of a branch.
     EP,
+}
+
+/// Labels special points in the order they are found, numbered per kind: `LP1`, `H1`,
+/// `LP2`, ...
+#[derive(Debug, Default)]
+pub struct Labeler {
+    counts: HashMap<SpecialKind, usize>,
+}
+
+impl Labeler {
+    /// The label of the next special point of `kind`.
+    pub fn next(&mut self, kind: SpecialKind) -> String {
+        let count = self.counts.entry(kind).or_insert(0);
+        *count += 1;
+        format!("{}{}", kind.code(), count)
+    }
+}
+
+/// Complex numbers as the `[re, im]` pairs the branch format stores.
+pub fn complex_pairs(values: &[Complex<f64>]) -> Vec<[f64; 2]> {
+    values.iter().map(|z| [z.re, z.im]).collect()
 }
 
 impl SpecialKind {
@@ -294,6 +318,14 @@ pub enum BranchFileError {
         /// The schema found.
         found: String,
     },
+    /// The branch holds a NaN or infinity where JSON needs a number.
+    #[error("{path}: not written: {place} is not a finite number (a NaN or infinity)")]
+    NonFinite {
+        /// The destination.
+        path: String,
+        /// The point and field, as `point 49: multipliers[5]`.
+        place: String,
+    },
 }
 
 impl Branch {
@@ -325,9 +357,80 @@ impl Branch {
         serde_json::to_string_pretty(self).expect("a branch always serializes")
     }
 
-    /// Writes the branch atomically: a temporary file beside `path`, then a rename.
+    /// Writes the branch atomically: a temporary file beside `path`, then a rename. Refuses
+    /// a branch with a number JSON cannot hold ([`Branch::check_finite`]).
     pub fn write(&self, path: &Path) -> Result<(), BranchFileError> {
+        self.check_finite(&path.display().to_string())?;
         write_atomically(path, self.to_json().as_bytes())
+    }
+
+    /// Checks that every number outside the named values is finite: JSON has no NaN or
+    /// infinity (serde_json would write `null`, which no reader takes for a number). Named
+    /// values (derived quantities, normal-form coefficients) may be NaN: they are written
+    /// as `null` and read back as NaN. `path` names the destination in the error.
+    pub fn check_finite(&self, path: &str) -> Result<(), BranchFileError> {
+        fn find<'a>(field: &str, values: impl IntoIterator<Item = &'a f64>) -> Option<String> {
+            values
+                .into_iter()
+                .position(|v| !v.is_finite())
+                .map(|i| format!("{field}[{i}]"))
+        }
+        fn find_pair(field: &str, pairs: &[[f64; 2]]) -> Option<String> {
+            pairs
+                .iter()
+                .position(|z| !(z[0].is_finite() && z[1].is_finite()))
+                .map(|i| format!("{field}[{i}]"))
+        }
+        let fields = |parameter: &f64,
+                      x: &[f64],
+                      eigenvalues: &[[f64; 2]],
+                      period: &Option<f64>,
+                      multipliers: &[[f64; 2]],
+                      profile: &Option<Profile>| {
+            find("parameter", std::iter::once(parameter))
+                .or_else(|| find("x", x.iter()))
+                .or_else(|| find_pair("eigenvalues", eigenvalues))
+                .or_else(|| find("period", period.iter()))
+                .or_else(|| find_pair("multipliers", multipliers))
+                .or_else(|| {
+                    profile.as_ref().and_then(|p| {
+                        find("profile.mesh", p.mesh.iter())
+                            .or_else(|| find("profile.t", p.t.iter()))
+                            .or_else(|| find("profile.x", p.x.iter().flatten()))
+                    })
+                })
+        };
+        let points = self.points.iter().filter_map(|p| {
+            fields(
+                &p.parameter,
+                &p.x,
+                &p.eigenvalues,
+                &p.period,
+                &p.multipliers,
+                &p.profile,
+            )
+            .map(|field| format!("point {}: {field}", p.index))
+        });
+        let specials = self.special_points.iter().filter_map(|s| {
+            fields(
+                &s.parameter,
+                &s.x,
+                &s.eigenvalues,
+                &s.period,
+                &s.multipliers,
+                &s.profile,
+            )
+            .or_else(|| find("residual", std::iter::once(&s.residual)))
+            .or_else(|| find("frequency", s.frequency.iter()))
+            .map(|field| format!("special point {}: {field}", s.label))
+        });
+        match points.chain(specials).next() {
+            Some(place) => Err(BranchFileError::NonFinite {
+                path: path.to_owned(),
+                place,
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Reads and checks a branch file.
@@ -480,5 +583,40 @@ mod tests {
             .collect();
         assert!(leftovers.is_empty());
         std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn a_non_finite_number_is_refused_with_its_place_and_a_nan_named_value_round_trips() {
+        let mut b = sample();
+        b.points[0].multipliers = vec![[0.5, 0.0], [f64::NAN, 0.0]];
+        let e = b.check_finite("out.json").unwrap_err().to_string();
+        assert!(
+            e.contains("out.json") && e.contains("point 0: multipliers[1]"),
+            "{e}"
+        );
+        let dir = std::env::temp_dir().join(format!("bifurcar-nan-{}", std::process::id()));
+        let path = dir.join("b.json");
+        assert!(b.write(&path).is_err() && !path.exists());
+        let mut b = sample();
+        b.special_points[0].frequency = Some(f64::INFINITY);
+        let e = b.check_finite("-").unwrap_err().to_string();
+        assert!(e.contains("special point LP1: frequency[0]"), "{e}");
+
+        let mut b = sample();
+        b.points[0].derived = NamedValues(vec![("a".into(), f64::NAN)]);
+        let back = Branch::from_json(&b.to_json(), "test").unwrap();
+        assert!(back.points[0].derived.get("a").unwrap().is_nan());
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn labels_count_per_kind_and_pairs_split_complex_numbers() {
+        let mut labels = Labeler::default();
+        let got: Vec<String> = [SpecialKind::LP, SpecialKind::H, SpecialKind::LP]
+            .into_iter()
+            .map(|k| labels.next(k))
+            .collect();
+        assert_eq!(got, ["LP1", "H1", "LP2"]);
+        assert_eq!(complex_pairs(&[Complex::new(1.0, -2.0)]), vec![[1.0, -2.0]]);
     }
 }

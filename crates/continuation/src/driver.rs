@@ -6,7 +6,8 @@
 use nalgebra::{Complex, Const, DMatrix, DefaultAllocator, Dyn};
 
 use crate::branch::{
-    Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination, BRANCH_SCHEMA,
+    complex_pairs, Branch, Labeler, NamedValues, Point, SpecialKind, SpecialPoint, Termination,
+    BRANCH_SCHEMA,
 };
 use crate::corrector::{max_norm, solve_equilibrium, Analysis, ExtVector, Kernel};
 use crate::error::ContinuationError;
@@ -999,10 +1000,6 @@ fn join(backward: Run, forward: Run) -> Run {
     }
 }
 
-fn pairs(ev: &[Complex<f64>]) -> Vec<[f64; 2]> {
-    ev.iter().map(|z| [z.re, z.im]).collect()
-}
-
 fn assemble<P: DynProblem + ?Sized>(
     eval: &mut Evaluator<P>,
     run: Run,
@@ -1027,7 +1024,7 @@ fn assemble<P: DynProblem + ?Sized>(
                 derived: derived(eval, y),
                 stable: !ev.is_empty() && unstable == 0,
                 unstable,
-                eigenvalues: pairs(ev),
+                eigenvalues: complex_pairs(ev),
                 parameters: None,
                 period: None,
                 multipliers: Vec::new(),
@@ -1035,29 +1032,25 @@ fn assemble<P: DynProblem + ?Sized>(
             }
         })
         .collect();
-    let mut counters = std::collections::HashMap::new();
+    let mut labels = Labeler::default();
     let special_points = run
         .specials
         .iter()
-        .map(|s| {
-            let count = counters.entry(s.kind).or_insert(0);
-            *count += 1;
-            SpecialPoint {
-                kind: s.kind,
-                label: format!("{}{}", s.kind.code(), count),
-                index: s.index,
-                parameter: s.y[n],
-                x: s.y[..n].to_vec(),
-                derived: derived(eval, &s.y),
-                residual: s.residual,
-                normal_form: NamedValues(s.normal_form.clone()),
-                frequency: s.frequency,
-                eigenvalues: pairs(&s.eigenvalues),
-                parameters: None,
-                period: None,
-                multipliers: Vec::new(),
-                profile: None,
-            }
+        .map(|s| SpecialPoint {
+            kind: s.kind,
+            label: labels.next(s.kind),
+            index: s.index,
+            parameter: s.y[n],
+            x: s.y[..n].to_vec(),
+            derived: derived(eval, &s.y),
+            residual: s.residual,
+            normal_form: NamedValues(s.normal_form.clone()),
+            frequency: s.frequency,
+            eigenvalues: complex_pairs(&s.eigenvalues),
+            parameters: None,
+            period: None,
+            multipliers: Vec::new(),
+            profile: None,
         })
         .collect();
     let params = eval.parameters().to_vec();

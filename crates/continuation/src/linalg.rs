@@ -122,13 +122,18 @@ fn sort_eigenvalues(ev: &mut [Complex<f64>]) {
 
 /// Eigenvalues of `[[a, b], [c, d]]` without cancellation in the real case.
 fn eigenvalues_2x2(a: f64, b: f64, c: f64, d: f64) -> [Complex<f64>; 2] {
-    let mean = 0.5 * (a + d);
     let half_diff = 0.5 * (a - d);
-    let disc = half_diff * half_diff + b * c;
+    eigenvalues_from_trace(a + d, a * d - b * c, half_diff * half_diff + b * c)
+}
+
+/// Eigenvalues of a 2 x 2 matrix from its trace, determinant and discriminant
+/// `(trace / 2)^2 - det` (each computed however is most accurate for the caller): the
+/// smaller real one as `det` over the larger, without cancellation.
+pub(crate) fn eigenvalues_from_trace(trace: f64, det: f64, disc: f64) -> [Complex<f64>; 2] {
+    let mean = 0.5 * trace;
     if disc >= 0.0 {
         let s = disc.sqrt();
         let l1 = mean + s.copysign(mean);
-        let det = a * d - b * c;
         let l2 = if l1 != 0.0 { det / l1 } else { mean - s };
         [Complex::new(l1, 0.0), Complex::new(l2, 0.0)]
     } else {

@@ -55,7 +55,9 @@ pub use hopf_curve::continue_hopf_curve;
 
 use nalgebra::Complex;
 
-use crate::branch::{Branch, NamedValues, Point, SpecialPoint, Termination, BRANCH_SCHEMA};
+use crate::branch::{
+    complex_pairs, Branch, Labeler, NamedValues, Point, SpecialPoint, Termination, BRANCH_SCHEMA,
+};
 use crate::error::ContinuationError;
 use crate::linalg::count_unstable;
 use crate::problem::DynProblem;
@@ -200,10 +202,6 @@ fn run_curve<P: DynProblem + ?Sized, S: CurveSystem>(
 /// eigenvalue on a fold curve, the pair `+-sqrt(-kappa)` on a Hopf curve).
 type NonCritical = fn(&[f64], &[Complex<f64>]) -> Vec<Complex<f64>>;
 
-fn pairs(ev: &[Complex<f64>]) -> Vec<[f64; 2]> {
-    ev.iter().map(|z| [z.re, z.im]).collect()
-}
-
 fn assemble<P: DynProblem + ?Sized>(
     problem: &P,
     params: &[f64],
@@ -242,7 +240,7 @@ fn assemble<P: DynProblem + ?Sized>(
                 derived: derived(z),
                 stable: !ev.is_empty() && unstable == 0,
                 unstable,
-                eigenvalues: pairs(ev),
+                eigenvalues: complex_pairs(ev),
                 parameters: Some(both(z)),
                 period: None,
                 multipliers: Vec::new(),
@@ -250,29 +248,25 @@ fn assemble<P: DynProblem + ?Sized>(
             }
         })
         .collect();
-    let mut counters = std::collections::HashMap::new();
+    let mut labels = Labeler::default();
     let special_points = run
         .specials
         .iter()
-        .map(|s| {
-            let count = counters.entry(s.kind).or_insert(0);
-            *count += 1;
-            SpecialPoint {
-                kind: s.kind,
-                label: format!("{}{}", s.kind.code(), count),
-                index: s.index,
-                parameter: s.z[n],
-                x: s.z[..n].to_vec(),
-                derived: derived(&s.z),
-                residual: s.residual,
-                normal_form: NamedValues(s.normal_form.clone()),
-                frequency: s.frequency,
-                eigenvalues: pairs(&s.eigenvalues),
-                parameters: Some(both(&s.z)),
-                period: None,
-                multipliers: Vec::new(),
-                profile: None,
-            }
+        .map(|s| SpecialPoint {
+            kind: s.kind,
+            label: labels.next(s.kind),
+            index: s.index,
+            parameter: s.z[n],
+            x: s.z[..n].to_vec(),
+            derived: derived(&s.z),
+            residual: s.residual,
+            normal_form: NamedValues(s.normal_form.clone()),
+            frequency: s.frequency,
+            eigenvalues: complex_pairs(&s.eigenvalues),
+            parameters: Some(both(&s.z)),
+            period: None,
+            multipliers: Vec::new(),
+            profile: None,
         })
         .collect();
     Branch {

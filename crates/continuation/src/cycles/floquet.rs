@@ -4,6 +4,7 @@
 use nalgebra::{Complex, DMatrix};
 
 use super::periodic_schur::product_eigenvalues;
+use crate::branch::complex_pairs;
 use crate::linalg::eigenvalues;
 
 /// The monodromy matrix of a discretised cycle as the product of its interval transfer
@@ -128,7 +129,7 @@ impl Multipliers {
 
     /// The multipliers as `[re, im]` pairs.
     pub fn pairs(&self) -> Vec<[f64; 2]> {
-        self.values.iter().map(|z| [z.re, z.im]).collect()
+        complex_pairs(&self.values)
     }
 }
 

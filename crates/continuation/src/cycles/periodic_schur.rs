@@ -16,6 +16,8 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
+use crate::linalg::eigenvalues_from_trace;
+
 /// Francis steps allowed per eigenvalue before the iteration is declared failed.
 const MAX_STEPS_PER_EIGENVALUE: usize = 60;
 
@@ -224,16 +226,7 @@ impl Block2 {
     }
 
     fn eigenvalues(&self) -> [Complex<f64>; 2] {
-        let mean = 0.5 * self.trace;
-        let disc = self.discriminant();
-        if disc >= 0.0 {
-            let l1 = mean + disc.sqrt().copysign(mean);
-            let l2 = if l1 != 0.0 { self.det / l1 } else { 0.0 };
-            [Complex::new(l1, 0.0), Complex::new(l2, 0.0)]
-        } else {
-            let w = (-disc).sqrt();
-            [Complex::new(mean, w), Complex::new(mean, -w)]
-        }
+        eigenvalues_from_trace(self.trace, self.det, self.discriminant())
     }
 }
 

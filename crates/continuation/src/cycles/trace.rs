@@ -11,7 +11,8 @@
 //! the earlier point, each trial being a corrected cycle.
 
 use crate::branch::{
-    Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination, BRANCH_SCHEMA,
+    Branch, Labeler, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination,
+    BRANCH_SCHEMA,
 };
 use crate::corrector::max_norm;
 use crate::error::ContinuationError;
@@ -583,17 +584,15 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
                 }
             })
             .collect();
-        let mut counters = std::collections::HashMap::new();
+        let mut labels = Labeler::default();
         let special_points = run
             .specials
             .iter()
             .map(|s| {
-                let count = counters.entry(s.kind).or_insert(0);
-                *count += 1;
                 let (disc, derived) = describe(&s.cycle);
                 SpecialPoint {
                     kind: s.kind,
-                    label: format!("{}{}", s.kind.code(), count),
+                    label: labels.next(s.kind),
                     index: s.index,
                     parameter: s.cycle.y[disc.param_index()],
                     x: s.cycle.y[..n].to_vec(),
