@@ -44,6 +44,8 @@ fn s_curve(problem: &str) -> Branch {
                 period: None,
                 multipliers: vec![],
                 profile: None,
+                trivial_multiplier_error: None,
+                multipliers_trusted: None,
             }
         })
         .collect();
@@ -62,6 +64,8 @@ fn s_curve(problem: &str) -> Branch {
         period: None,
         multipliers: vec![],
         profile: None,
+        trivial_multiplier_error: None,
+        multipliers_trusted: None,
     };
     Branch {
         schema: BRANCH_SCHEMA.into(),
@@ -77,6 +81,7 @@ fn s_curve(problem: &str) -> Branch {
         termination: Termination {
             reason: "parameter bound reached".into(),
             steps: 60,
+            ends: vec![],
         },
     }
 }

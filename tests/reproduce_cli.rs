@@ -117,7 +117,7 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
     // The cycle the time integration converges to is stable, so the cycles up to its
     // period keep their trivial multiplier 1; a cycle whose trivial multiplier is lost is
     // never reported stable.
-    let error = |p: &continuation::Point| p.derived.get("trivial_multiplier_error").unwrap();
+    let error = |p: &continuation::Point| p.trivial_multiplier_error.unwrap();
     for p in cycles.points.iter().filter(|p| p.period.unwrap() < 3.0) {
         assert!(error(p) < 1e-4 && p.multipliers.len() == 4, "{p:?}");
     }

@@ -651,15 +651,9 @@ fn run_search(spec: &RunSpec, density: SeedDensity) -> Result<RunResult> {
     })
 }
 
-/// Whether the run ended by returning to its start (the engine's "closed curve" reason,
-/// possibly prefixed by the direction of the run that closed).
+/// Whether the run ended by returning to its start.
 fn is_closed(branch: &Branch) -> bool {
-    let reason = branch.termination.reason.as_str();
-    let reason = reason
-        .strip_prefix("backward: ")
-        .or_else(|| reason.strip_prefix("forward: "))
-        .unwrap_or(reason);
-    reason.starts_with("closed curve")
+    branch.termination.is_closed()
 }
 
 /// The folder is usable: created if missing, and a folder (not a file).

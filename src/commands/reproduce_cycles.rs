@@ -12,7 +12,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use continuation::cycles::{CycleSettings, HopfPoint};
+use continuation::cycles::{CycleSettings, HopfPoint, MULTIPLIER_TRUST};
 use continuation::{continue_cycles, Branch, DynProblem, Point, Settings, SpecialKind};
 
 use super::simulate_flow::{integrate_flow, period_estimate, upward_crossings};
@@ -23,8 +23,6 @@ const NTST: usize = 60;
 /// The family is followed until its period reaches this (it ends in a homoclinic orbit,
 /// where the period grows without bound).
 const MAX_PERIOD: f64 = 30.0;
-/// Multipliers count as accurate while the trivial one is this close to 1.
-const TRUSTED_MULTIPLIERS: f64 = 1e-3;
 /// Periods integrated before the recorded window of the time-integration check.
 const CHECK_PERIODS: f64 = 40.0;
 /// Periods in the recorded window of the check.
@@ -155,13 +153,10 @@ pub fn trace_families(
     families
 }
 
-/// Whether a cycle's multipliers are accurate (the trivial one within
-/// [`TRUSTED_MULTIPLIERS`] of 1).
+/// Whether the engine judged a cycle's multipliers accurate (the trivial one within
+/// [`MULTIPLIER_TRUST`] of 1).
 fn trusted(point: &Point) -> bool {
-    point
-        .derived
-        .get("trivial_multiplier_error")
-        .is_some_and(|e| e < TRUSTED_MULTIPLIERS)
+    point.multipliers_trusted == Some(true)
 }
 
 /// Integrates the slow flow from the stored profile of the stable, accurately computed
@@ -535,7 +530,7 @@ pub fn report(out: &mut String, run: &str, free: &str, families: &[CycleFamily],
         let _ = writeln!(
             out,
             "\nCurve {} {}: the multipliers are accurate (trivial multiplier within \
-             {TRUSTED_MULTIPLIERS:e} of 1) on {trusted_count} of {} cycles, up to period \
+             {MULTIPLIER_TRUST:e} of 1) on {trusted_count} of {} cycles, up to period \
              {last_trusted:.3}; {stable_trusted} of those are stable. Beyond, the cycles are \
              close to a homoclinic orbit: the non-trivial multiplier nearest 1 and the \
              trivial one are strongly non-normal there (the transfer along the orbit grows \

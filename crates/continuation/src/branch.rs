@@ -15,6 +15,8 @@ use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+pub use crate::termination::Termination;
+
 /// The schema tag written into every branch file.
 pub const BRANCH_SCHEMA: &str = "bifurcar.branch/1";
 
@@ -169,7 +171,7 @@ pub struct Profile {
 }
 
 /// One computed point of a branch.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Point {
     /// Position in the branch, from 0.
     pub index: usize,
@@ -203,6 +205,14 @@ pub struct Point {
     /// at every k-th point).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub profile: Option<Profile>,
+    /// How far the computed trivial multiplier is from 1: the accuracy of the multipliers
+    /// (cycle branches only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trivial_multiplier_error: Option<f64>,
+    /// Whether the multipliers are accurate enough to judge stability and to detect
+    /// period doublings and torus bifurcations (cycle branches only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub multipliers_trusted: Option<bool>,
 }
 
 /// A located special point.
@@ -246,15 +256,46 @@ pub struct SpecialPoint {
     /// at every k-th point).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub profile: Option<Profile>,
+    /// How far the computed trivial multiplier is from 1: the accuracy of the multipliers
+    /// (cycle branches only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trivial_multiplier_error: Option<f64>,
+    /// Whether the multipliers are accurate enough to judge stability and to detect
+    /// period doublings and torus bifurcations (cycle branches only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub multipliers_trusted: Option<bool>,
 }
 
-/// Why a run stopped, and after how many steps.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Termination {
-    /// Human-readable reason, e.g. `parameter bound reached`.
-    pub reason: String,
-    /// Number of accepted continuation steps.
-    pub steps: usize,
+impl SpecialPoint {
+    /// A special point of `kind` labelled `label` after the point `index`, at parameter
+    /// `parameter` and state `x`, located with residual `residual`; the optional records
+    /// (derived values, normal form, eigenvalues, cycle data) are empty.
+    pub fn new(
+        kind: SpecialKind,
+        label: String,
+        index: usize,
+        (parameter, x): (f64, Vec<f64>),
+        residual: f64,
+    ) -> Self {
+        SpecialPoint {
+            kind,
+            label,
+            index,
+            parameter,
+            x,
+            derived: NamedValues::default(),
+            residual,
+            normal_form: NamedValues::default(),
+            frequency: None,
+            eigenvalues: Vec::new(),
+            parameters: None,
+            period: None,
+            multipliers: Vec::new(),
+            profile: None,
+            trivial_multiplier_error: None,
+            multipliers_trusted: None,
+        }
+    }
 }
 
 /// A branch with everything needed to plot and restart it.
@@ -515,6 +556,8 @@ mod tests {
                 period: None,
                 multipliers: vec![],
                 profile: None,
+                trivial_multiplier_error: None,
+                multipliers_trusted: None,
             }],
             special_points: vec![SpecialPoint {
                 kind: SpecialKind::LP,
@@ -531,10 +574,13 @@ mod tests {
                 period: None,
                 multipliers: vec![],
                 profile: None,
+                trivial_multiplier_error: None,
+                multipliers_trusted: None,
             }],
             termination: Termination {
                 reason: "parameter bound reached".into(),
                 steps: 1,
+                ends: vec![],
             },
         }
     }

@@ -111,7 +111,31 @@ where
     }
 }
 
-/// Newton kernels with their buffers, for extended dimension `D`.
+/// What the corrector evaluates: `G(z)` into `res` (`m` entries) and, when asked, the
+/// Jacobian `G_z` into the top `m` rows of the column-major `(m + 1) x (m + 1)` matrix
+/// `jac` (leading dimension `m + 1`). Returns `false` when `G` cannot be evaluated at `z`.
+pub trait ExtendedSystem {
+    /// Evaluates `G(z)` and optionally `G_z`.
+    fn evaluate(&mut self, z: &[f64], res: &mut [f64], jac: Option<&mut [f64]>) -> bool;
+}
+
+/// `f(x, lambda)` of an evaluator as the extended system of equilibria, `m = n`.
+struct EquilibriumEquations<'e, 'a, P: ?Sized>(&'e mut Evaluator<'a, P>);
+
+impl<P: DynProblem + ?Sized> ExtendedSystem for EquilibriumEquations<'_, '_, P> {
+    fn evaluate(&mut self, y: &[f64], res: &mut [f64], jac: Option<&mut [f64]>) -> bool {
+        let m = y.len();
+        match jac {
+            Some(jac) => self.0.jacobian(y, res, jac, m, m),
+            None => self.0.residual(y, res),
+        }
+        true
+    }
+}
+
+/// The Newton kernel of every dense extended system `G(z) = 0`, `G: R^(m+1) -> R^m`
+/// (equilibria, fold and Hopf curves), with its buffers, for `D = m + 1` unknowns:
+/// `Const<D>` keeps every matrix on the stack (no heap allocation in the Newton loop).
 pub struct Kernel<D: AugDim>
 where
     DefaultAllocator: Storage<D>,
@@ -126,9 +150,16 @@ impl<D: AugDim> Kernel<D>
 where
     DefaultAllocator: Storage<D>,
 {
-    /// Buffers for a problem of state dimension `n` (`D` must have `n + 1` rows).
+    /// Buffers for equilibria of a problem of state dimension `n` (`D` must have `n + 1`
+    /// rows).
     pub fn new(n: usize) -> Self {
-        let dim = D::from_usize(n + 1);
+        Self::with_unknowns(n + 1)
+    }
+
+    /// Buffers for an extended system with `unknowns = m + 1` unknowns.
+    pub fn with_unknowns(unknowns: usize) -> Self {
+        let dim = D::from_usize(unknowns);
+        let n = unknowns - 1;
         Kernel {
             dim,
             a: OMatrix::<f64, D, D>::zeros_generic(dim, dim),
@@ -142,14 +173,13 @@ where
         ExtVector::<D>::zeros_generic(self.dim, Const::<1>)
     }
 
-    /// An extended vector from a slice of `n + 1` entries.
+    /// An extended vector from a slice of `m + 1` entries.
     pub fn vector(&self, values: &[f64]) -> ExtVector<D> {
         ExtVector::<D>::from_column_slice_generic(self.dim, Const::<1>, values)
     }
 
-    /// Pseudo-arclength corrector: from the predictor `y0 + ds t`, Newton on
-    /// `[F(y); t.(y - y0) - ds] = 0`. On success `y` holds the point and the iteration
-    /// count is returned; on failure `None`.
+    /// Pseudo-arclength corrector on equilibria: [`Kernel::correct_system`] for
+    /// `G = f(x, lambda)`.
     pub fn correct<P: DynProblem + ?Sized>(
         &mut self,
         eval: &mut Evaluator<P>,
@@ -159,42 +189,94 @@ where
         ds: f64,
         settings: &Settings,
     ) -> Option<usize> {
-        let m = y0.len();
-        let n = m - 1;
-        y.copy_from(y0);
-        y.axpy(ds, t, 1.0);
+        self.correct_system(&mut EquilibriumEquations(eval), y, y0, t, ds, settings)
+    }
+
+    /// Pseudo-arclength corrector: from the predictor `z0 + ds t`, Newton on
+    /// `[G(z); t.(z - z0) - ds] = 0`. On success `z` holds the point and the iteration
+    /// count is returned; on failure `None`.
+    pub fn correct_system<S: ExtendedSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+        z: &mut ExtVector<D>,
+        z0: &ExtVector<D>,
+        t: &ExtVector<D>,
+        ds: f64,
+        settings: &Settings,
+    ) -> Option<usize> {
+        let unknowns = z0.len();
+        let m = unknowns - 1;
+        z.copy_from(z0);
+        z.axpy(ds, t, 1.0);
         for it in 1..=settings.max_newton_iterations {
-            eval.jacobian(
-                y.as_slice(),
-                &mut self.r.as_mut_slice()[..n],
-                self.a.as_mut_slice(),
-                m,
-                m,
-            );
-            for j in 0..m {
-                self.a[(n, j)] = t[j];
+            if !system.evaluate(
+                z.as_slice(),
+                &mut self.r.as_mut_slice()[..m],
+                Some(self.a.as_mut_slice()),
+            ) {
+                return None;
             }
             let mut constraint = -ds;
-            for j in 0..m {
-                constraint += t[j] * (y[j] - y0[j]);
+            for j in 0..unknowns {
+                self.a[(m, j)] = t[j];
+                constraint += t[j] * (z[j] - z0[j]);
             }
-            self.r[n] = constraint;
+            self.r[m] = constraint;
             self.r.neg_mut();
             D::solve_in_place(self.a.clone(), &mut self.r)?;
             let step = self.r.amax();
             if !step.is_finite() {
                 return None;
             }
-            *y += &self.r;
-            if converged(step, y.amax(), settings) {
-                eval.residual(y.as_slice(), &mut self.r.as_mut_slice()[..n]);
-                let residual = max_norm(&self.r.as_slice()[..n]);
+            *z += &self.r;
+            if converged(step, z.amax(), settings) {
+                if !system.evaluate(z.as_slice(), &mut self.r.as_mut_slice()[..m], None) {
+                    return None;
+                }
+                let residual = max_norm(&self.r.as_slice()[..m]);
                 if residual <= settings.residual_tolerance {
                     return Some(it);
                 }
             }
         }
         None
+    }
+
+    /// The unit null vector of `G_z` at `z` oriented along `reference` (the solution of
+    /// `[G_z; reference^T] t = e`, normalised) and `det([G_z; reference^T]) |t|`; `None`
+    /// when that matrix is singular or `G` cannot be evaluated.
+    pub fn tangent_system<S: ExtendedSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+        z: &ExtVector<D>,
+        reference: &ExtVector<D>,
+    ) -> Option<(ExtVector<D>, f64)> {
+        let m = z.len() - 1;
+        if !system.evaluate(
+            z.as_slice(),
+            &mut self.r.as_mut_slice()[..m],
+            Some(self.a.as_mut_slice()),
+        ) {
+            return None;
+        }
+        self.bordered_tangent(reference)
+    }
+
+    /// The tangent from the Jacobian in the top rows of `a`, bordered by `reference`.
+    fn bordered_tangent(&mut self, reference: &ExtVector<D>) -> Option<(ExtVector<D>, f64)> {
+        let m = reference.len() - 1;
+        for j in 0..=m {
+            self.a[(m, j)] = reference[j];
+        }
+        let mut tangent = self.zeros();
+        tangent[m] = 1.0;
+        let det = D::solve_in_place(self.a.clone(), &mut tangent)?;
+        let norm = tangent.norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        tangent /= norm;
+        Some((tangent, det * norm))
     }
 
     /// Tangent, branch-point test and eigenvalues at a converged point `y`; the tangent is
@@ -219,18 +301,7 @@ where
         for j in 0..n {
             self.fx[j * n..(j + 1) * n].copy_from_slice(&self.a.as_slice()[j * m..j * m + n]);
         }
-        for j in 0..m {
-            self.a[(n, j)] = reference[j];
-        }
-        let mut tangent = self.zeros();
-        tangent[n] = 1.0;
-        let det = D::solve_in_place(self.a.clone(), &mut tangent)?;
-        if tangent.iter().any(|v| !v.is_finite()) {
-            return None;
-        }
-        let norm = tangent.norm();
-        tangent /= norm;
-        let bp_test = det * norm;
+        let (tangent, bp_test) = self.bordered_tangent(reference)?;
         let eigenvalues = if with_eigenvalues {
             eigenvalues(&self.fx, n).unwrap_or_default()
         } else {

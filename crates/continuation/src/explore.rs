@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 use crate::branch::Branch;
 use crate::corrector::max_norm;
 use crate::deflation::{find_roots, RootSearch};
-use crate::driver::continue_branch;
+use crate::equilibria::continue_branch;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
 use crate::linalg::AugDim;
@@ -99,17 +99,10 @@ pub enum CurveKind {
     Closed,
 }
 
-/// The kind of a branch from its termination reason: closed when one of its runs stopped
-/// with the driver's "closed curve" reason.
+/// The kind of a branch from its termination: closed when one of its runs returned to
+/// its start.
 pub fn curve_kind(branch: &Branch) -> CurveKind {
-    let closed = branch.termination.reason.split("; ").any(|part| {
-        let part = part
-            .strip_prefix("backward: ")
-            .or_else(|| part.strip_prefix("forward: "))
-            .unwrap_or(part);
-        part.starts_with("closed curve")
-    });
-    if closed {
+    if branch.termination.is_closed() {
         CurveKind::Closed
     } else {
         CurveKind::Open

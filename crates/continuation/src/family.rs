@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use crate::branch::Branch;
-use crate::driver::continue_branch;
+use crate::equilibria::continue_branch;
 use crate::error::ContinuationError;
 use crate::problem::DynProblem;
 use crate::settings::Settings;

@@ -11,7 +11,7 @@ pub mod codim2;
 pub mod corrector;
 pub mod cycles;
 pub mod deflation;
-pub mod driver;
+pub mod equilibria;
 pub mod error;
 pub mod eval;
 pub mod events;
@@ -24,13 +24,15 @@ pub mod problem;
 pub mod settings;
 mod stepsize;
 pub mod switching;
+pub mod termination;
+pub mod tracer;
 
 pub use branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination};
 pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use cycles::{
     continue_cycles, continue_period_doubled, CycleSettings, HopfPoint, PeriodDoublingPoint,
 };
-pub use driver::{continue_branch, continue_branch_from};
+pub use equilibria::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;
 pub use family::continue_family;
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};

@@ -8,15 +8,7 @@
 //! allowed angle forbids growth.
 
 use crate::settings::Settings;
-
-/// Why a trial step was rejected.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Rejection {
-    /// Newton's method (or the tangent computation after it) failed.
-    Newton,
-    /// The step converged but its tangent turned by this angle (radians), more than allowed.
-    Turn(f64),
-}
+use crate::termination::{StepFailure, Stop};
 
 /// The current arclength step and the rules that change it.
 #[derive(Clone, Debug)]
@@ -48,18 +40,13 @@ impl StepSize {
         angle <= self.max_angle || self.ds <= self.ds_min
     }
 
-    /// Halves the step after a rejection; at `ds_min` it returns why the run stops instead.
-    pub(crate) fn halve(&mut self, rejection: Rejection) -> Result<(), String> {
+    /// Halves the step after a rejected trial; at `ds_min` it returns why the run stops
+    /// instead.
+    pub(crate) fn halve(&mut self, rejection: StepFailure) -> Result<(), Stop> {
         if self.ds <= self.ds_min {
-            return Err(match rejection {
-                Rejection::Newton => format!(
-                    "Newton failed to converge at the minimum step size {}",
-                    self.ds_min
-                ),
-                Rejection::Turn(angle) => format!(
-                    "the tangent turns by {angle:.3} rad at the minimum step size {}",
-                    self.ds_min
-                ),
+            return Err(Stop::StepUnderflow {
+                cause: rejection,
+                ds_min: self.ds_min,
             });
         }
         self.ds = (0.5 * self.ds).max(self.ds_min);
@@ -110,14 +97,17 @@ mod tests {
     fn halving_stops_at_the_minimum_and_then_names_the_reason() {
         let mut step = StepSize::new(&settings());
         let mut halvings = 0;
-        while step.halve(Rejection::Newton).is_ok() {
+        while step.halve(StepFailure::Newton).is_ok() {
             halvings += 1;
             assert!(step.get() >= 0.01);
         }
         // 0.2 -> 0.1 -> 0.05 -> 0.025 -> 0.0125 -> 0.01 (clamped), then the run stops.
         assert_eq!(halvings, 5);
         assert_eq!(step.get(), 0.01);
-        let why = step.halve(Rejection::Turn(0.7)).unwrap_err();
+        let why = step
+            .halve(StepFailure::Turn { angle: 0.7 })
+            .unwrap_err()
+            .to_string();
         assert!(why.contains("0.700 rad") && why.contains("0.01"), "{why}");
     }
 
@@ -125,7 +115,7 @@ mod tests {
     fn any_turn_is_accepted_at_the_minimum_step() {
         let mut step = StepSize::new(&settings());
         assert!(step.accepts(0.2) && !step.accepts(0.21));
-        while step.halve(Rejection::Turn(1.0)).is_ok() {}
+        while step.halve(StepFailure::Turn { angle: 1.0 }).is_ok() {}
         assert!(step.accepts(3.0));
     }
 

@@ -19,7 +19,7 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use crate::branch::{Branch, SpecialKind};
 use crate::corrector::max_norm;
-use crate::driver::continue_branch_through;
+use crate::equilibria::continue_branch_through;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
 use crate::problem::DynProblem;
@@ -384,7 +384,7 @@ pub fn switch_data<P: DynProblem + ?Sized>(
 /// The point is refined and the new branch's tangent `d` computed by [`switch_data`]; each
 /// half of the new branch starts at `y_bp +- h d`, `h = ds / 2`, corrected in the
 /// hyperplane orthogonal to `d`, and is traced away from the branch point by the normal
-/// driver ([`continue_branch_through`]): along `d` (`Forward`), against `d` (`Backward`),
+/// equilibria tracer ([`continue_branch_through`]): along `d` (`Forward`), against `d` (`Backward`),
 /// or both joined through the branch point (`Both`), which the branch contains as a point
 /// and as its special point `BP`. Forward is the way the parameter increases along the
 /// new branch (see [`Switch::direction`]).
@@ -424,7 +424,7 @@ pub fn switch_branch<P: DynProblem + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::driver::continue_branch;
+    use crate::equilibria::continue_branch;
     use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
     use crate::settings::Direction;
 

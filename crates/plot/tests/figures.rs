@@ -145,6 +145,8 @@ fn point(index: usize, parameter: f64, x: f64, stable: bool) -> Point {
         period: None,
         multipliers: vec![],
         profile: None,
+        trivial_multiplier_error: None,
+        multipliers_trusted: None,
     }
 }
 
@@ -185,10 +187,13 @@ fn branch() -> Branch {
             period: None,
             multipliers: vec![],
             profile: None,
+            trivial_multiplier_error: None,
+            multipliers_trusted: None,
         }],
         termination: Termination {
             reason: "max steps".into(),
             steps: 30,
+            ends: vec![],
         },
     }
 }

@@ -89,7 +89,7 @@ fn supercritical_normal_form_family_matches_radius_period_and_multiplier() {
         ..CycleSettings::default()
     };
     let branch = normal_form_cycles(&problem, &settings, &cycle);
-    assert_eq!(branch.termination.reason, "parameter bound reached");
+    assert_eq!(branch.termination.reason, "parameter bound reached (1)");
     assert!(branch.points.len() > 5);
     let last = branch.points.last().unwrap();
     assert!((last.parameter - 1.0).abs() < 1e-9, "{}", last.parameter);
@@ -108,7 +108,7 @@ fn supercritical_normal_form_family_matches_radius_period_and_multiplier() {
             (mu2[0] - expected).abs() < 1e-7 && mu2[1].abs() < 1e-12,
             "{mu} {mu2:?} {expected}"
         );
-        assert!(point.derived.get("trivial_multiplier_error").unwrap() < 1e-8);
+        assert!(point.trivial_multiplier_error.unwrap() < 1e-8);
         assert!(point.stable);
         // max_x = r (sampled maximum of r cos), l2 norm = r.
         assert!((point.derived.get("max_x").unwrap() - r).abs() < 1e-4 * r);
@@ -148,7 +148,7 @@ fn fold_of_cycles_of_the_quintic_normal_form_is_located_at_mu_minus_a_quarter() 
     assert!((mu2[0] - 1.0).abs() < 1e-3, "{mu2:?}");
     // Small cycles (before the fold) are unstable, large ones stable; the run ends at
     // the upper bound on the large branch.
-    assert_eq!(branch.termination.reason, "parameter bound reached");
+    assert_eq!(branch.termination.reason, "parameter bound reached (0.5)");
     let index = fold.index;
     assert!(branch.points[1..=index].iter().all(|p| !p.stable));
     assert!(branch.points[index + 2..].iter().all(|p| p.stable));
@@ -280,7 +280,7 @@ fn brusselator_cycles_start_with_period_two_pi_over_omega_and_square_root_amplit
         &CycleSettings::default(),
     )
     .unwrap();
-    assert_eq!(branch.termination.reason, "parameter bound reached");
+    assert_eq!(branch.termination.reason, "parameter bound reached (2.5)");
     // Amplitude near the Hopf point, from the normal form (Kuznetsov 3.5): the orbit is
     // x_H + 2 Re(z q) with |z|^2 = -beta / (omega l1), beta = Re eigenvalue
     // = trace/2 = (B - 1 - A^2)/2 = (B - 2)/2, and the Brusselator's l1 = -1/2 at A = 1
@@ -309,7 +309,7 @@ fn brusselator_cycles_start_with_period_two_pi_over_omega_and_square_root_amplit
             );
         }
         assert!(point.stable, "l1 < 0: the cycles are stable");
-        assert!(point.derived.get("trivial_multiplier_error").unwrap() < 1e-7);
+        assert!(point.trivial_multiplier_error.unwrap() < 1e-7);
     }
     assert!(near >= 3, "{near} points near the Hopf point");
 }
@@ -502,7 +502,7 @@ fn period_doubling_is_located_and_the_doubled_branch_is_the_analytic_one() {
         },
     )
     .unwrap();
-    assert_eq!(doubled.termination.reason, "parameter bound reached");
+    assert_eq!(doubled.termination.reason, "parameter bound reached (0.1)");
     assert_eq!(doubled.settings["cycles"]["ntst"], 40);
     assert!(doubled.points.len() > 3);
     for point in &doubled.points[1..] {

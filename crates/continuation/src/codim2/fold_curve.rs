@@ -1,12 +1,13 @@
 //! The fold curve: unknowns `z = (x, p1, p2)`, equations `f = 0`, `g = 0`, with `g` from
 //! the bordered system `[[f_x, b], [c^T, 0]] [v; g] = [0; 1]` (see the module docs).
 
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{Complex, DMatrix, DMatrixViewMut, DVector};
 
 use super::coefficients::{bogdanov_takens_coefficients, cusp_coefficient};
-use super::curve::{CurveSystem, Found};
+use super::curve::{DefiningSystem, Found};
 use super::eval2::Eval2;
 use crate::branch::{Branch, SpecialKind};
+use crate::corrector::ExtendedSystem;
 use crate::error::ContinuationError;
 use crate::linalg::{eigenvalues, real_null_vectors};
 use crate::problem::DynProblem;
@@ -158,12 +159,8 @@ pub(crate) fn hopf_pair_frequency(ev: &[Complex<f64>]) -> Option<f64> {
     (li.im.abs() > 1e-8 * scale && (li - lj.conj()).norm() < 1e-6 * scale).then(|| li.im.abs())
 }
 
-impl<P: DynProblem + ?Sized> CurveSystem for FoldSystem<'_, P> {
-    fn state_dim(&self) -> usize {
-        self.n
-    }
-
-    fn evaluate(&mut self, z: &[f64], res: &mut [f64], jac: Option<&mut DMatrix<f64>>) -> bool {
+impl<P: DynProblem + ?Sized> ExtendedSystem for FoldSystem<'_, P> {
+    fn evaluate(&mut self, z: &[f64], res: &mut [f64], jac: Option<&mut [f64]>) -> bool {
         let n = self.n;
         let Some(sys) = self.bordered(z) else {
             return false;
@@ -171,6 +168,15 @@ impl<P: DynProblem + ?Sized> CurveSystem for FoldSystem<'_, P> {
         res[..n].copy_from_slice(&sys.f);
         res[n] = sys.g;
         if let Some(jac) = jac {
+            // The top rows of the corrector's square matrix (leading dimension: unknowns).
+            let unknowns = n + 2;
+            let mut jac = DMatrixViewMut::from_slice_with_strides_mut(
+                jac,
+                unknowns - 1,
+                unknowns,
+                1,
+                unknowns,
+            );
             jac.view_mut((0, 0), (n, n + 2)).copy_from(&self.jac);
             // g_z = -w^T (f_x)_z v.
             self.eval
@@ -180,6 +186,12 @@ impl<P: DynProblem + ?Sized> CurveSystem for FoldSystem<'_, P> {
             }
         }
         res.iter().all(|v| v.is_finite())
+    }
+}
+
+impl<P: DynProblem + ?Sized> DefiningSystem for FoldSystem<'_, P> {
+    fn state_dim(&self) -> usize {
+        self.n
     }
 
     fn update_borders(&mut self, z: &[f64]) -> bool {

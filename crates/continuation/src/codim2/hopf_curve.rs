@@ -3,14 +3,15 @@
 //! The two entries are the pair that makes the extended Jacobian best conditioned
 //! (largest volume spanned by its unit rows), chosen again at every border update.
 
-use nalgebra::{Complex, DMatrix};
+use nalgebra::{Complex, DMatrix, DMatrixViewMut};
 
 use super::coefficients::bogdanov_takens_coefficients;
-use super::curve::{CurveSystem, Found};
+use super::curve::{DefiningSystem, Found};
 use super::eval2::Eval2;
 use super::fold_curve::{hopf_pair_frequency, pair_sum_product};
 use super::lyapunov::lyapunov_coefficients;
 use crate::branch::{Branch, SpecialKind};
+use crate::corrector::ExtendedSystem;
 use crate::error::ContinuationError;
 use crate::linalg::{eigenvalues, real_null_vectors};
 use crate::normal_form::first_lyapunov_coefficient;
@@ -220,12 +221,8 @@ fn without_pair(ev: &[Complex<f64>], kappa: f64) -> Vec<Complex<f64>> {
         .collect()
 }
 
-impl<P: DynProblem + ?Sized> CurveSystem for HopfSystem<'_, P> {
-    fn state_dim(&self) -> usize {
-        self.n
-    }
-
-    fn evaluate(&mut self, z: &[f64], res: &mut [f64], jac: Option<&mut DMatrix<f64>>) -> bool {
+impl<P: DynProblem + ?Sized> ExtendedSystem for HopfSystem<'_, P> {
+    fn evaluate(&mut self, z: &[f64], res: &mut [f64], jac: Option<&mut [f64]>) -> bool {
         let n = self.n;
         let Some(sys) = self.bordered(z) else {
             return false;
@@ -235,6 +232,15 @@ impl<P: DynProblem + ?Sized> CurveSystem for HopfSystem<'_, P> {
             res[n + r] = sys.g[(i, j)];
         }
         if let Some(jac) = jac {
+            // The top rows of the corrector's square matrix (leading dimension: unknowns).
+            let unknowns = n + 3;
+            let mut jac = DMatrixViewMut::from_slice_with_strides_mut(
+                jac,
+                unknowns - 1,
+                unknowns,
+                1,
+                unknowns,
+            );
             jac.fill(0.0);
             jac.view_mut((0, 0), (n, n + 2)).copy_from(&self.jac);
             let grads = self.gradients(z, &sys);
@@ -246,6 +252,12 @@ impl<P: DynProblem + ?Sized> CurveSystem for HopfSystem<'_, P> {
             }
         }
         res.iter().all(|v| v.is_finite())
+    }
+}
+
+impl<P: DynProblem + ?Sized> DefiningSystem for HopfSystem<'_, P> {
+    fn state_dim(&self) -> usize {
+        self.n
     }
 
     fn update_borders(&mut self, z: &[f64]) -> bool {

@@ -53,16 +53,15 @@ pub mod lyapunov;
 pub use fold_curve::continue_fold_curve;
 pub use hopf_curve::continue_hopf_curve;
 
-use nalgebra::Complex;
+use nalgebra::{Const, DefaultAllocator, Dyn};
 
-use crate::branch::{
-    complex_pairs, Branch, Labeler, NamedValues, Point, SpecialPoint, Termination, BRANCH_SCHEMA,
-};
+use crate::branch::Branch;
 use crate::error::ContinuationError;
-use crate::linalg::count_unstable;
+use crate::linalg::{AugDim, Storage};
 use crate::problem::DynProblem;
-use crate::settings::{Direction, Settings};
-use curve::{Bounds, CurveSystem, Run};
+use crate::settings::Settings;
+use crate::tracer::{assemble, trace};
+use curve::{Codim2Curve, CurveRecord, DefiningSystem, NonCritical};
 
 /// Checks the inputs shared by both curve types.
 fn check_inputs<P: DynProblem + ?Sized>(
@@ -131,9 +130,10 @@ fn check_inputs<P: DynProblem + ?Sized>(
 }
 
 /// The common part of both curve runs: onto the curve, both directions as asked,
-/// assembled into a codim-2 branch.
+/// assembled into a codim-2 branch. The tracer runs with the stack kernel of the curve's
+/// number of unknowns (`n + 2` or `n + 3`) up to 10, with the heap kernel above.
 #[allow(clippy::too_many_arguments)]
-fn run_curve<P: DynProblem + ?Sized, S: CurveSystem>(
+fn run_curve<P: DynProblem + ?Sized, S: DefiningSystem>(
     problem: &P,
     params: &[f64],
     free: [usize; 2],
@@ -165,25 +165,6 @@ fn run_curve<P: DynProblem + ?Sized, S: CurveSystem>(
         orient[n + 1] = 1.0;
         t0 = curve::initial_tangent(sys, &z0, &orient).ok_or(ContinuationError::SingularStart)?;
     }
-    let bounds = Bounds {
-        lo: [settings.param_min, bounds2.0],
-        hi: [settings.param_max, bounds2.1],
-    };
-    let backward_t: Vec<f64> = t0.iter().map(|v| -v).collect();
-    let run = match settings.direction {
-        Direction::Forward => curve::trace(sys, &z0, &t0, settings, bounds),
-        Direction::Backward => {
-            let mut run = curve::trace(sys, &z0, &backward_t, settings, bounds);
-            run.reason = format!("backward: {}", run.reason);
-            run
-        }
-        Direction::Both => {
-            let backward = curve::trace(sys, &z0, &backward_t, settings, bounds);
-            sys.update_borders(&z0);
-            let forward = curve::trace(sys, &z0, &t0, settings, bounds);
-            curve::join(backward, forward)
-        }
-    };
     let mut json = settings.to_json();
     let finite = |v: f64| {
         if v.is_finite() {
@@ -195,102 +176,40 @@ fn run_curve<P: DynProblem + ?Sized, S: CurveSystem>(
     json["curve"] = serde_json::json!(curve_name);
     json["param2_min"] = finite(bounds2.0);
     json["param2_max"] = finite(bounds2.1);
-    Ok(assemble(problem, params, free, run, json, noncritical))
+    let record = CurveRecord {
+        problem,
+        params,
+        free,
+        bounds2,
+        settings_json: json,
+        noncritical,
+    };
+    macro_rules! by_unknowns {
+        ($($m:literal),*) => {
+            match z0.len() {
+                $($m => traced::<P, S, Const<$m>>(sys, &z0, &t0, settings, record),)*
+                _ => traced::<P, S, Dyn>(sys, &z0, &t0, settings, record),
+            }
+        };
+    }
+    Ok(by_unknowns!(3, 4, 5, 6, 7, 8, 9, 10))
 }
 
-/// The eigenvalues at a curve point `z` other than the critical one(s) (the zero
-/// eigenvalue on a fold curve, the pair `+-sqrt(-kappa)` on a Hopf curve).
-type NonCritical = fn(&[f64], &[Complex<f64>]) -> Vec<Complex<f64>>;
-
-fn assemble<P: DynProblem + ?Sized>(
-    problem: &P,
-    params: &[f64],
-    free: [usize; 2],
-    run: Run,
-    settings: serde_json::Value,
-    noncritical: NonCritical,
-) -> Branch {
-    let info = problem.info();
-    let n = info.dim();
-    let names = [
-        info.parameters[free[0]].name.clone(),
-        info.parameters[free[1]].name.clone(),
-    ];
-    let mut derived_buf = vec![0.0; info.derived.len()];
-    let mut p = params.to_vec();
-    let mut derived = |z: &[f64]| {
-        p[free[0]] = z[n];
-        p[free[1]] = z[n + 1];
-        problem.derived(&z[..n], &p, &mut derived_buf);
-        NamedValues::from_names(&info.derived, &derived_buf)
-    };
-    let both = |z: &[f64]| NamedValues::from_names(&names, &z[n..n + 2]);
-    let points = run
-        .points
-        .iter()
-        .enumerate()
-        .map(|(index, (z, ev))| {
-            // Stability of the equilibrium apart from the critical eigenvalue(s), which
-            // are zero only to Newton's tolerance.
-            let unstable = count_unstable(&noncritical(z, ev));
-            Point {
-                index,
-                parameter: z[n],
-                x: z[..n].to_vec(),
-                derived: derived(z),
-                stable: !ev.is_empty() && unstable == 0,
-                unstable,
-                eigenvalues: complex_pairs(ev),
-                parameters: Some(both(z)),
-                period: None,
-                multipliers: Vec::new(),
-                profile: None,
-            }
-        })
-        .collect();
-    let mut labels = Labeler::default();
-    let special_points = run
-        .specials
-        .iter()
-        .map(|s| SpecialPoint {
-            kind: s.kind,
-            label: labels.next(s.kind),
-            index: s.index,
-            parameter: s.z[n],
-            x: s.z[..n].to_vec(),
-            derived: derived(&s.z),
-            residual: s.residual,
-            normal_form: NamedValues(s.normal_form.clone()),
-            frequency: s.frequency,
-            eigenvalues: complex_pairs(&s.eigenvalues),
-            parameters: Some(both(&s.z)),
-            period: None,
-            multipliers: Vec::new(),
-            profile: None,
-        })
-        .collect();
-    Branch {
-        schema: BRANCH_SCHEMA.into(),
-        problem: info.name.clone(),
-        variables: info.variables.clone(),
-        derived: info.derived.clone(),
-        parameters: NamedValues(
-            info.parameters
-                .iter()
-                .zip(params)
-                .map(|(p, v)| (p.name.clone(), *v))
-                .collect(),
-        ),
-        continuation_parameter: names[0].clone(),
-        continuation_parameters: Some(names.to_vec()),
-        settings,
-        points,
-        special_points,
-        termination: Termination {
-            reason: run.reason,
-            steps: run.steps,
-        },
-    }
+/// The curve from `z0` along `t0` traced and assembled, with the kernel for `D` unknowns.
+fn traced<P: DynProblem + ?Sized, S: DefiningSystem, D: AugDim>(
+    sys: &mut S,
+    z0: &[f64],
+    t0: &[f64],
+    settings: &Settings,
+    record: CurveRecord<P>,
+) -> Branch
+where
+    DefaultAllocator: Storage<D>,
+{
+    let mut curve = Codim2Curve::<P, S, D>::new(sys, z0.len(), settings, record);
+    let start = curve.start(z0, t0);
+    let run = trace(&mut curve, start, settings);
+    assemble(&mut curve, run)
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 use super::*;
 use crate::branch::SpecialKind;
 use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
+use crate::settings::Direction;
 
 fn info(variables: &[&str], parameters: &[(&str, f64)]) -> ProblemInfo {
     ProblemInfo {
@@ -460,7 +461,7 @@ fn start_correction_is_normal_to_the_curve() {
     // correcting a perturbed start would be singular and can drift along the curve (it
     // did: to the neutral saddle beta2 = 0.41). Correcting normal to the tangent lands
     // next to the guess.
-    use super::curve::{start_point, CurveSystem};
+    use super::curve::{start_point, DefiningSystem};
     let problem = Bt(info(
         &["x", "y"],
         &[("beta1", 0.0), ("beta2", 0.0), ("s", -1.0)],

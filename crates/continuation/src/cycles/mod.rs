@@ -23,7 +23,7 @@ pub mod periodic_schur;
 pub mod start;
 pub mod trace;
 
-pub use trace::{continue_cycles, continue_period_doubled};
+pub use trace::{continue_cycles, continue_period_doubled, MULTIPLIER_TRUST};
 
 use serde::{Deserialize, Serialize};
 

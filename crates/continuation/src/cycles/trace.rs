@@ -1,4 +1,5 @@
-//! The pseudo-arclength continuation of a cycle family from a Hopf point.
+//! A family of cycles as a curve kind of the [tracer](crate::tracer), started at a Hopf
+//! point or at a period doubling.
 //!
 //! Each step predicts along the unit tangent `(u', T', lambda')` and corrects with Newton
 //! on the collocation equations, the phase condition `integral <u, v'> dt = 0` against
@@ -7,20 +8,18 @@
 //! new tangent solves the same Jacobian with the arclength row as right-hand side; the
 //! monodromy matrix comes from that solve. Test functions: the tangent's `lambda'` (LPC),
 //! `prod (mu + 1)` (PD), `prod (mu_i mu_j - 1)` over the non-trivial multipliers (NS); a
-//! sign change between two points is located by Brent's method in the arclength from
-//! the earlier point, each trial being a corrected cycle.
+//! sign change between two points is located by the tracer (Brent's method in the
+//! arclength from the earlier point, each trial being a corrected cycle). The mesh is
+//! adapted to the accepted cycles every `adapt_every` steps.
 
-use crate::branch::{
-    Branch, Labeler, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination,
-    BRANCH_SCHEMA,
-};
+use crate::branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint};
 use crate::corrector::max_norm;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
-use crate::events::brent;
 use crate::problem::DynProblem;
 use crate::settings::{Direction, Settings};
-use crate::stepsize::{Rejection, StepSize};
+use crate::termination::Stop;
+use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
 
 use super::collocation::{Border, Discretisation};
 use super::doubling::period_doubled_start;
@@ -58,8 +57,9 @@ pub fn continue_cycles<P: DynProblem + ?Sized>(
         hopf.frequency,
     )
     .map_err(ContinuationError::InvalidInput)?;
-    let run = tracer.run(start.y, start.tangent);
-    Ok(tracer.assemble(run))
+    let start = tracer.start(start.y, start.tangent);
+    let run = trace(&mut tracer, start, settings);
+    Ok(assemble(&mut tracer, run))
 }
 
 /// Continues the period-doubled cycles born at the period-doubling point `pd` (a cycle
@@ -119,34 +119,30 @@ pub fn continue_period_doubled<P: DynProblem + ?Sized>(
         .map_err(ContinuationError::InvalidInput)?;
     tracer.weights = doubled.node_weights();
     tracer.disc = doubled;
-    let run = tracer.run(y2, tangent);
-    Ok(tracer.assemble(run))
+    let start = tracer.start(y2, tangent);
+    let run = trace(&mut tracer, start, settings);
+    Ok(assemble(&mut tracer, run))
 }
 
 /// A computed cycle with what the continuation needs about it.
 #[derive(Clone, Debug)]
-struct Cycle {
+pub(crate) struct Cycle {
     y: Vec<f64>,
     mesh: Vec<f64>,
     tangent: Vec<f64>,
     multipliers: Option<Multipliers>,
 }
 
-/// A located special point.
-struct Special {
+/// A located special point: its kind, the cycle there and the test function's absolute
+/// value at it.
+pub(crate) struct Special {
     kind: SpecialKind,
-    index: usize,
     cycle: Cycle,
     residual: f64,
 }
 
-struct Run {
-    cycles: Vec<Cycle>,
-    specials: Vec<Special>,
-    reason: String,
-}
-
-struct Tracer<'a, P: ?Sized> {
+/// Cycles of `x' = f(x, lambda)` by orthogonal collocation as a curve kind of the tracer.
+pub(crate) struct Tracer<'a, P: ?Sized> {
     eval: Evaluator<'a, P>,
     disc: Discretisation,
     weights: Vec<f64>,
@@ -154,15 +150,11 @@ struct Tracer<'a, P: ?Sized> {
     cycle: &'a CycleSettings,
 }
 
-/// A test function changing sign between two cycles.
-#[derive(Clone, Copy)]
-enum Test {
-    Fold,
-    PeriodDoubling,
-    NeimarkSacker,
-    Parameter(f64),
-    Period(f64),
-}
+/// The test functions of cycles, in the order of [`Tracer::test_value`], with the kind
+/// of their zeros: fold (the tangent's parameter component), period doubling
+/// (`prod (mu + 1)`) and Neimark-Sacker (`prod (mu_i mu_j - 1)` over the non-trivial
+/// multipliers).
+const TESTS: [SpecialKind; 3] = [SpecialKind::LPC, SpecialKind::PD, SpecialKind::NS];
 
 impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
     /// Checks the input and sets up the evaluator at `parameter`.
@@ -308,185 +300,26 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         ))
     }
 
-    fn test(&self, test: Test, c: &Cycle) -> Option<f64> {
-        let d = &self.disc;
-        match test {
-            Test::Fold => Some(c.tangent[d.param_index()]),
-            Test::PeriodDoubling => c.multipliers.as_ref().map(|m| m.period_doubling_test()),
-            Test::NeimarkSacker => c.multipliers.as_ref().and_then(|m| m.neimark_sacker_test()),
-            Test::Parameter(bound) => Some(c.y[d.param_index()] - bound),
-            Test::Period(bound) => Some(c.y[d.period_index()] - bound),
-        }
-    }
-
-    /// The cycle between `a` and `b = step(a, ds)` where `test` vanishes, the test's
-    /// absolute value there and its arclength from `a`.
-    fn locate(&mut self, test: Test, a: &Cycle, b: &Cycle, ds: f64) -> Option<(Cycle, f64, f64)> {
-        let (fa, fb) = (self.test(test, a)?, self.test(test, b)?);
-        let tol = self.settings.event_tolerance * ds.abs();
-        let s = brent(
-            |s| {
-                let (c, _) = self.step(a, s)?;
-                self.test(test, &c)
-            },
-            0.0,
-            ds,
-            fa,
-            fb,
-            tol,
-            60,
-        )?;
-        let (c, _) = self.step(a, s)?;
-        let value = self.test(test, &c)?;
-        Some((c, value.abs(), s))
-    }
-
-    fn run(&mut self, y0: Vec<f64>, tangent0: Vec<f64>) -> Run {
-        let settings = self.settings;
-        let stationary = {
-            let phase = Border {
-                coefficients: self.disc.phase_coefficients(&tangent0),
-                rhs: 0.0,
-            };
-            let arclength = self.arclength_border(&y0, &tangent0, 0.0, &y0);
-            self.disc
-                .assemble(&mut self.eval, &y0, [&phase, &arclength], false)
-                .monodromy()
-                .and_then(|m| Multipliers::from_monodromy(&m))
+    /// The start cycle `y0` with its unit tangent `tangent0` and its multipliers (from
+    /// the Jacobian bordered by the start's own tangent: the start may be a Hopf point,
+    /// where the tangent solve of a step is singular).
+    fn start(&mut self, y0: Vec<f64>, tangent0: Vec<f64>) -> Cycle {
+        let phase = Border {
+            coefficients: self.disc.phase_coefficients(&tangent0),
+            rhs: 0.0,
         };
-        let mut cycles = vec![Cycle {
+        let arclength = self.arclength_border(&y0, &tangent0, 0.0, &y0);
+        let multipliers = self
+            .disc
+            .assemble(&mut self.eval, &y0, [&phase, &arclength], false)
+            .monodromy()
+            .and_then(|m| Multipliers::from_monodromy(&m));
+        Cycle {
             y: y0,
             mesh: self.disc.mesh.clone(),
             tangent: tangent0,
-            multipliers: stationary,
-        }];
-        let mut specials: Vec<Special> = Vec::new();
-        let mut step = StepSize::new(settings);
-        let mut steps = 0;
-        let reason = loop {
-            if steps >= settings.max_steps {
-                break format!("maximum number of steps ({}) reached", settings.max_steps);
-            }
-            let prev = cycles.last().expect("the start is a cycle").clone();
-            let ds = step.get();
-            let outcome = match self.step(&prev, ds) {
-                Some((next, iterations)) => {
-                    let cos = self.disc.dot(&self.weights, &prev.tangent, &next.tangent);
-                    let angle = cos.clamp(-1.0, 1.0).acos();
-                    if step.accepts(angle) {
-                        Ok((next, iterations, angle))
-                    } else {
-                        Err(Rejection::Turn(angle))
-                    }
-                }
-                None => Err(Rejection::Newton),
-            };
-            let (next, iterations, angle) = match outcome {
-                Ok(accepted) => accepted,
-                Err(rejection) => match step.halve(rejection) {
-                    Ok(()) => continue,
-                    Err(why) => {
-                        break format!(
-                            "{why} at {} = {}, period {}",
-                            self.parameter_name(),
-                            prev.y[self.disc.param_index()],
-                            prev.y[self.disc.period_index()],
-                        )
-                    }
-                },
-            };
-            steps += 1;
-            let index = cycles.len() - 1;
-            // Bounds: locate the crossing and end there.
-            let lambda = next.y[self.disc.param_index()];
-            let period = next.y[self.disc.period_index()];
-            let bound = if lambda > settings.param_max {
-                Some((
-                    Test::Parameter(settings.param_max),
-                    "parameter bound reached".to_string(),
-                ))
-            } else if lambda < settings.param_min {
-                Some((
-                    Test::Parameter(settings.param_min),
-                    "parameter bound reached".to_string(),
-                ))
-            } else if period > self.cycle.max_period {
-                Some((
-                    Test::Period(self.cycle.max_period),
-                    format!("period bound {} reached", self.cycle.max_period),
-                ))
-            } else {
-                None
-            };
-            if let Some((test, why)) = bound {
-                if let Some((end, _, s_end)) = self.locate(test, &prev, &next, ds) {
-                    self.detect(&prev, &end, s_end, index, &mut specials);
-                    cycles.push(end);
-                    break why;
-                }
-                break format!("{why}; the crossing could not be located");
-            }
-            if max_norm(&next.y[..self.disc.period_index()]) > settings.state_bound {
-                break format!("state bound {} exceeded", settings.state_bound);
-            }
-            self.detect(&prev, &next, ds, index, &mut specials);
-            cycles.push(next);
-            step.adapt(iterations, angle);
-            if self.cycle.adapt_every > 0 && steps % self.cycle.adapt_every == 0 {
-                if let Err(e) = self.adapt(cycles.last_mut().expect("just pushed")) {
-                    break e;
-                }
-            }
-        };
-        Run {
-            cycles,
-            specials,
-            reason,
+            multipliers,
         }
-    }
-
-    /// Detects and locates LPC, PD and NS between `a` and `b = step(a, ds)`.
-    fn detect(&mut self, a: &Cycle, b: &Cycle, ds: f64, index: usize, specials: &mut Vec<Special>) {
-        let mut found = Vec::new();
-        for (test, kind) in [
-            (Test::Fold, SpecialKind::LPC),
-            (Test::PeriodDoubling, SpecialKind::PD),
-            (Test::NeimarkSacker, SpecialKind::NS),
-        ] {
-            let (Some(fa), Some(fb)) = (self.test(test, a), self.test(test, b)) else {
-                continue;
-            };
-            if kind != SpecialKind::LPC && !(trusted(a) && trusted(b)) {
-                continue;
-            }
-            if fa == 0.0 || fb == 0.0 || fa.signum() == fb.signum() {
-                continue;
-            }
-            let Some((cycle, residual, s)) = self.locate(test, a, b, ds) else {
-                continue;
-            };
-            let genuine = cycle.multipliers.as_ref().is_some_and(|m| match kind {
-                // Not a neutral saddle cycle (real mu_i mu_j = 1).
-                SpecialKind::NS => m.has_unit_complex_pair(EVENT_MULTIPLIER_TOLERANCE),
-                // Not a sign change through a pole (a huge real multiplier changing sign).
-                SpecialKind::PD => m.has_multiplier_near(-1.0, EVENT_MULTIPLIER_TOLERANCE),
-                _ => true,
-            });
-            if !genuine {
-                continue;
-            }
-            found.push((
-                s,
-                Special {
-                    kind,
-                    index,
-                    cycle,
-                    residual,
-                },
-            ));
-        }
-        found.sort_by(|x, y| x.0.partial_cmp(&y.0).unwrap_or(std::cmp::Ordering::Equal));
-        specials.extend(found.into_iter().map(|(_, s)| s));
     }
 
     /// Adapts the mesh to the cycle `c` and carries `c` and its tangent over.
@@ -506,137 +339,208 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         Ok(())
     }
 
-    fn parameter_name(&self) -> String {
+    /// The derived quantities of a cycle with its discretisation: the largest and
+    /// smallest value of every variable and derived quantity along the orbit, and its L2
+    /// norm.
+    fn describe(&self, c: &Cycle) -> (Discretisation, NamedValues) {
         let info = self.eval.problem().info();
-        info.parameters[self.eval.free()].name.clone()
+        let n = info.dim();
+        let disc = Discretisation {
+            n,
+            mesh: c.mesh.clone(),
+            basis: self.disc.basis.clone(),
+        };
+        let names = self.derived_names();
+        let mut p = self.eval.parameters().to_vec();
+        p[self.eval.free()] = c.y[disc.param_index()];
+        let nd = info.derived.len();
+        let problem = self.eval.problem();
+        let (max, min) = extremes(&disc, &c.y, nd, &mut |u: &[f64], out: &mut [f64]| {
+            problem.derived(u, &p, out)
+        });
+        let mut values = Vec::with_capacity(names.len());
+        for v in 0..n + nd {
+            values.push(max[v]);
+            values.push(min[v]);
+        }
+        values.push(l2_norm(&disc, &c.y));
+        (disc, NamedValues::from_names(&names, &values))
     }
 
-    /// The branch file of a run.
-    fn assemble(&mut self, run: Run) -> Branch {
-        let info = self.eval.problem().info().clone();
-        let n = info.dim();
-        let mut derived_names: Vec<String> = Vec::new();
+    /// Names of the derived quantities of a cycle (see [`Tracer::describe`]).
+    fn derived_names(&self) -> Vec<String> {
+        let info = self.eval.problem().info();
+        let mut names: Vec<String> = Vec::new();
         for v in info.variables.iter().chain(&info.derived) {
-            derived_names.push(format!("max_{v}"));
-            derived_names.push(format!("min_{v}"));
+            names.push(format!("max_{v}"));
+            names.push(format!("min_{v}"));
         }
-        derived_names.push("l2_norm".into());
-        let problem = self.eval.problem();
-        let (base, free) = (self.eval.parameters().to_vec(), self.eval.free());
-        derived_names.push("trivial_multiplier_error".into());
-        let basis = self.disc.basis.clone();
-        let last = run.cycles.len() - 1;
-        let describe = |c: &Cycle| {
-            let disc = Discretisation {
-                n,
-                mesh: c.mesh.clone(),
-                basis: basis.clone(),
-            };
-            let mut values = Vec::with_capacity(derived_names.len());
-            let mut p = base.clone();
-            p[free] = c.y[disc.param_index()];
-            let nd = info.derived.len();
-            let (max, min) = extremes(&disc, &c.y, nd, &mut |u: &[f64], out: &mut [f64]| {
-                problem.derived(u, &p, out)
+        names.push("l2_norm".into());
+        names
+    }
+}
+
+impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
+    type Point = Cycle;
+    type Special = Special;
+
+    fn unknowns<'p>(&self, point: &'p Cycle) -> &'p [f64] {
+        &point.y
+    }
+
+    fn unknowns_mut<'p>(&self, point: &'p mut Cycle) -> &'p mut [f64] {
+        &mut point.y
+    }
+
+    fn state<'p>(&self, point: &'p Cycle) -> &'p [f64] {
+        &point.y[..self.disc.period_index()]
+    }
+
+    fn step(&mut self, from: &Cycle, ds: f64, _detail: Detail) -> Option<(Cycle, usize)> {
+        // One solve gives the tangent and the multipliers together: every step is full.
+        self.step(from, ds)
+    }
+
+    fn tangent_cosine(&self, a: &Cycle, b: &Cycle) -> f64 {
+        self.disc.dot(&self.weights, &a.tangent, &b.tangent)
+    }
+
+    fn reversed(&self, point: &Cycle) -> Cycle {
+        Cycle {
+            tangent: point.tangent.iter().map(|t| -t).collect(),
+            ..point.clone()
+        }
+    }
+
+    fn limits(&self) -> Vec<Limit> {
+        vec![
+            Limit {
+                component: self.disc.param_index(),
+                min: self.settings.param_min,
+                max: self.settings.param_max,
+                stop: |bound| Stop::ParameterBound {
+                    bound,
+                    first_of_two: false,
+                },
+            },
+            Limit {
+                component: self.disc.period_index(),
+                min: f64::NEG_INFINITY,
+                max: self.cycle.max_period,
+                stop: |bound| Stop::PeriodBound { bound },
+            },
+        ]
+    }
+
+    fn test_count(&self) -> usize {
+        TESTS.len()
+    }
+
+    fn test_value(&self, test: usize, c: &Cycle) -> Option<f64> {
+        let multipliers = c.multipliers.as_ref().filter(|_| trusted(c));
+        match TESTS[test] {
+            SpecialKind::LPC => Some(c.tangent[self.disc.param_index()]),
+            SpecialKind::PD => multipliers.map(|m| m.period_doubling_test()),
+            _ => multipliers.and_then(|m| m.neimark_sacker_test()),
+        }
+    }
+
+    fn special(&mut self, crossing: Crossing<Cycle>) -> Option<Special> {
+        if !crossing.located {
+            return None;
+        }
+        let kind = TESTS[crossing.test];
+        let residual = self.test_value(crossing.test, &crossing.point)?.abs();
+        let genuine = crossing
+            .point
+            .multipliers
+            .as_ref()
+            .is_some_and(|m| match kind {
+                // Not a neutral saddle cycle (real mu_i mu_j = 1).
+                SpecialKind::NS => m.has_unit_complex_pair(EVENT_MULTIPLIER_TOLERANCE),
+                // Not a sign change through a pole (a huge real multiplier changing sign).
+                SpecialKind::PD => m.has_multiplier_near(-1.0, EVENT_MULTIPLIER_TOLERANCE),
+                _ => true,
             });
-            for v in 0..n + nd {
-                values.push(max[v]);
-                values.push(min[v]);
-            }
-            values.push(l2_norm(&disc, &c.y));
-            let mut derived = NamedValues::from_names(&derived_names, &values);
-            // Omitted (JSON has no NaN) when the multipliers could not be computed.
-            if let Some(m) = &c.multipliers {
-                derived
-                    .0
-                    .push((derived_names[values.len()].clone(), m.trivial_error()));
-            }
-            (disc, derived)
-        };
-        let profile = |disc: &Discretisation, y: &[f64]| Profile {
-            ncol: disc.ncol(),
-            mesh: disc.mesh.clone(),
-            t: (0..disc.nodes()).map(|k| disc.node_time(k)).collect(),
-            x: (0..disc.nodes())
-                .map(|k| y[k * n..(k + 1) * n].to_vec())
-                .collect(),
-        };
-        let points = run
-            .cycles
-            .iter()
-            .enumerate()
-            .map(|(index, c)| {
-                let (disc, derived) = describe(c);
-                let unstable = c.multipliers.as_ref().map_or(0, |m| m.unstable());
-                Point {
-                    index,
-                    parameter: c.y[disc.param_index()],
-                    x: c.y[..n].to_vec(),
-                    derived,
-                    stable: trusted(c) && unstable == 0,
-                    unstable,
-                    eigenvalues: Vec::new(),
-                    parameters: None,
-                    period: Some(c.y[disc.period_index()]),
-                    multipliers: c.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
-                    profile: (index % self.cycle.profile_every == 0 || index == last)
-                        .then(|| profile(&disc, &c.y)),
-                }
-            })
-            .collect();
-        let mut labels = Labeler::default();
-        let special_points = run
-            .specials
-            .iter()
-            .map(|s| {
-                let (disc, derived) = describe(&s.cycle);
-                SpecialPoint {
-                    kind: s.kind,
-                    label: labels.next(s.kind),
-                    index: s.index,
-                    parameter: s.cycle.y[disc.param_index()],
-                    x: s.cycle.y[..n].to_vec(),
-                    derived,
-                    residual: s.residual,
-                    normal_form: NamedValues::default(),
-                    frequency: None,
-                    eigenvalues: Vec::new(),
-                    parameters: None,
-                    period: Some(s.cycle.y[disc.period_index()]),
-                    multipliers: s
-                        .cycle
-                        .multipliers
-                        .as_ref()
-                        .map_or(Vec::new(), |m| m.pairs()),
-                    profile: Some(profile(&disc, &s.cycle.y)),
-                }
-            })
-            .collect();
-        let params = self.eval.parameters().to_vec();
+        genuine.then_some(Special {
+            kind,
+            cycle: crossing.point,
+            residual,
+        })
+    }
+
+    fn accept(&mut self, point: &mut Cycle, steps: usize) -> Result<(), Stop> {
+        if self.cycle.adapt_every > 0 && steps % self.cycle.adapt_every == 0 {
+            self.adapt(point)
+                .map_err(|cause| Stop::MeshAdaptation { cause })?;
+        }
+        Ok(())
+    }
+
+    fn detects_closed_curves(&self) -> bool {
+        // The unknowns are node values on a mesh that adapts: a distance between cycles on
+        // different meshes says nothing.
+        false
+    }
+
+    fn header(&self) -> Header {
         let mut settings = self.settings.to_json();
         settings["cycles"] = self.cycle.to_json();
-        Branch {
-            schema: BRANCH_SCHEMA.into(),
-            problem: info.name.clone(),
-            variables: info.variables.clone(),
-            derived: derived_names,
-            parameters: NamedValues(
-                info.parameters
-                    .iter()
-                    .zip(params)
-                    .map(|(p, v)| (p.name.clone(), v))
-                    .collect(),
-            ),
-            continuation_parameter: info.parameters[self.eval.free()].name.clone(),
-            continuation_parameters: None,
+        Header::new(
+            self.eval.problem().info(),
+            self.eval.parameters(),
+            &[self.eval.free()],
+            self.derived_names(),
             settings,
-            points,
-            special_points,
-            termination: Termination {
-                reason: run.reason,
-                steps: run.cycles.len() - 1,
-            },
+        )
+    }
+
+    fn record(&mut self, c: &Cycle, index: usize, last: bool) -> Point {
+        let (disc, derived) = self.describe(c);
+        let unstable = c.multipliers.as_ref().map_or(0, |m| m.unstable());
+        let store_profile = index % self.cycle.profile_every == 0 || last;
+        Point {
+            index,
+            parameter: c.y[disc.param_index()],
+            x: c.y[..disc.n].to_vec(),
+            derived,
+            stable: trusted(c) && unstable == 0,
+            unstable,
+            period: Some(c.y[disc.period_index()]),
+            multipliers: c.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
+            profile: store_profile.then(|| profile(&disc, &c.y)),
+            trivial_multiplier_error: c.multipliers.as_ref().map(|m| m.trivial_error()),
+            multipliers_trusted: Some(trusted(c)),
+            ..Point::default()
         }
+    }
+
+    fn record_special(&mut self, s: &Special, index: usize, label: String) -> SpecialPoint {
+        let c = &s.cycle;
+        let (disc, derived) = self.describe(c);
+        let at = (c.y[disc.param_index()], c.y[..disc.n].to_vec());
+        SpecialPoint {
+            derived,
+            period: Some(c.y[disc.period_index()]),
+            multipliers: c.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
+            profile: Some(profile(&disc, &c.y)),
+            trivial_multiplier_error: c.multipliers.as_ref().map(|m| m.trivial_error()),
+            multipliers_trusted: Some(trusted(c)),
+            ..SpecialPoint::new(s.kind, label, index, at, s.residual)
+        }
+    }
+}
+
+/// The orbit `y` on the mesh of `disc`, as a branch file stores it.
+fn profile(disc: &Discretisation, y: &[f64]) -> Profile {
+    let n = disc.n;
+    Profile {
+        ncol: disc.ncol(),
+        mesh: disc.mesh.clone(),
+        t: (0..disc.nodes()).map(|k| disc.node_time(k)).collect(),
+        x: (0..disc.nodes())
+            .map(|k| y[k * n..(k + 1) * n].to_vec())
+            .collect(),
     }
 }
 
@@ -648,9 +552,9 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// the discretised variational equation itself has lost the trivial multiplier (seen on
 /// cycles close to a homoclinic orbit, at NTST 60 and 150 alike, while the periodic QR
 /// algorithm computes the discrete multipliers to rounding): PD and NS are not detected
-/// and the cycle is not reported stable. The error is in every point's
-/// `trivial_multiplier_error`.
-const MULTIPLIER_TRUST: f64 = 1e-3;
+/// and the cycle is not reported stable. Every point records the error
+/// (`trivial_multiplier_error`) and the verdict (`multipliers_trusted`).
+pub const MULTIPLIER_TRUST: f64 = 1e-3;
 
 fn trusted(c: &Cycle) -> bool {
     c.multipliers

@@ -1,0 +1,238 @@
+//! Why a run stopped: a typed reason per end of the curve, and the record a branch file
+//! keeps of it (the human-readable text beside a machine-readable kind per end).
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+/// Why one direction of a run stopped. The run keeps every point computed before.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Stop {
+    /// The (first) continuation parameter reached a bound; the last point lies on it.
+    ParameterBound {
+        /// The bound.
+        bound: f64,
+        /// Whether the curve has two continuation parameters (it then says "first").
+        #[serde(default)]
+        first_of_two: bool,
+    },
+    /// The second continuation parameter of a codim-2 curve reached a bound.
+    SecondParameterBound {
+        /// The bound.
+        bound: f64,
+    },
+    /// The period of a cycle reached its bound; the last cycle lies on it.
+    PeriodBound {
+        /// The bound.
+        bound: f64,
+    },
+    /// The maximum number of accepted steps was reached.
+    StepLimit {
+        /// The limit.
+        max_steps: usize,
+    },
+    /// A step failed at the minimum step size.
+    StepUnderflow {
+        /// What failed.
+        cause: StepFailure,
+        /// The minimum step size.
+        ds_min: f64,
+    },
+    /// The curve returned to its start, moving the same way: a closed curve (an isola).
+    ClosedCurve,
+    /// A state component exceeded the state bound.
+    StateBound {
+        /// The bound on the max-norm of the state.
+        bound: f64,
+    },
+    /// The bordered system of a minimally augmented curve became singular.
+    SingularBorders,
+    /// The collocation mesh could not be adapted to the last cycle.
+    MeshAdaptation {
+        /// What went wrong.
+        cause: String,
+    },
+}
+
+/// What failed at the minimum step size.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "failure", rename_all = "snake_case")]
+pub enum StepFailure {
+    /// Newton's method (or the tangent after it) did not converge.
+    Newton,
+    /// The tangent turned by more than the allowed angle (radians).
+    Turn {
+        /// The angle the tangent turned by.
+        angle: f64,
+    },
+}
+
+impl fmt::Display for Stop {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        match self {
+            Stop::ParameterBound {
+                bound,
+                first_of_two,
+            } => {
+                let which = if *first_of_two { "first " } else { "" };
+                write!(f, "{which}parameter bound reached ({bound})")
+            }
+            Stop::SecondParameterBound { bound } => {
+                write!(f, "second parameter bound reached ({bound})")
+            }
+            Stop::PeriodBound { bound } => write!(f, "period bound {bound} reached"),
+            Stop::StepLimit { max_steps } => {
+                write!(f, "maximum number of steps ({max_steps}) reached")
+            }
+            Stop::StepUnderflow {
+                cause: StepFailure::Newton,
+                ds_min,
+            } => write!(
+                f,
+                "Newton failed to converge at the minimum step size {ds_min}"
+            ),
+            Stop::StepUnderflow {
+                cause: StepFailure::Turn { angle },
+                ds_min,
+            } => write!(
+                f,
+                "the tangent turns by {angle:.3} rad at the minimum step size {ds_min}"
+            ),
+            Stop::ClosedCurve => f.write_str("closed curve: the branch returned to its start"),
+            Stop::StateBound { bound } => write!(f, "state bound exceeded (|x| > {bound})"),
+            Stop::SingularBorders => f.write_str("the bordered system became singular"),
+            Stop::MeshAdaptation { cause } => write!(f, "mesh adaptation failed: {cause}"),
+        }
+    }
+}
+
+/// Which way from the start point an end of a run lies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// Against the start's orientation (the parameter decreasing at the start).
+    Backward,
+    /// Along the start's orientation (the parameter increasing at the start).
+    Forward,
+}
+
+/// How one direction of a run ended.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct End {
+    /// Which way from the start.
+    pub side: Side,
+    /// Accepted steps in this direction.
+    pub steps: usize,
+    /// Why it stopped.
+    #[serde(flatten)]
+    pub stop: Stop,
+}
+
+/// Why a run stopped, and after how many steps.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Termination {
+    /// Human-readable reason, e.g. `parameter bound reached (3)`; for a run both ways,
+    /// `backward: ...; forward: ...`.
+    pub reason: String,
+    /// Number of accepted continuation steps.
+    pub steps: usize,
+    /// The typed reason of each end, backward first (empty in files written before it
+    /// existed).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ends: Vec<End>,
+}
+
+impl Termination {
+    /// The record of a run whose ends stopped as `ends` (backward first).
+    pub fn from_ends(ends: Vec<End>) -> Self {
+        let labelled = ends.len() > 1 || ends.iter().any(|e| e.side == Side::Backward);
+        let reason = ends
+            .iter()
+            .map(|e| match (labelled, e.side) {
+                (false, _) => e.stop.to_string(),
+                (true, Side::Backward) => format!("backward: {}", e.stop),
+                (true, Side::Forward) => format!("forward: {}", e.stop),
+            })
+            .collect::<Vec<_>>()
+            .join("; ");
+        Termination {
+            reason,
+            steps: ends.iter().map(|e| e.steps).sum(),
+            ends,
+        }
+    }
+
+    /// Whether an end of the run returned to its start (the branch is a closed curve).
+    pub fn is_closed(&self) -> bool {
+        self.ends.iter().any(|e| e.stop == Stop::ClosedCurve)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reasons_name_the_sides_of_a_run_both_ways() {
+        let bound = |side, bound| End {
+            side,
+            steps: 3,
+            stop: Stop::ParameterBound {
+                bound,
+                first_of_two: false,
+            },
+        };
+        let one = Termination::from_ends(vec![bound(Side::Forward, 3.0)]);
+        assert_eq!(one.reason, "parameter bound reached (3)");
+        let both =
+            Termination::from_ends(vec![bound(Side::Backward, 1.0), bound(Side::Forward, 2.0)]);
+        assert_eq!(
+            both.reason,
+            "backward: parameter bound reached (1); forward: parameter bound reached (2)"
+        );
+        assert_eq!(both.steps, 6);
+        assert!(!both.is_closed());
+        let closed = Termination::from_ends(vec![End {
+            side: Side::Backward,
+            steps: 40,
+            stop: Stop::ClosedCurve,
+        }]);
+        assert_eq!(
+            closed.reason,
+            "backward: closed curve: the branch returned to its start"
+        );
+        assert!(closed.is_closed());
+    }
+
+    #[test]
+    fn ends_round_trip_through_json_and_old_records_still_read() {
+        let t = Termination::from_ends(vec![
+            End {
+                side: Side::Backward,
+                steps: 4,
+                stop: Stop::StepLimit { max_steps: 4 },
+            },
+            End {
+                side: Side::Forward,
+                steps: 9,
+                stop: Stop::StepUnderflow {
+                    cause: StepFailure::Turn { angle: 0.5 },
+                    ds_min: 1e-8,
+                },
+            },
+        ]);
+        let json = serde_json::to_value(&t).unwrap();
+        assert_eq!(json["ends"][0]["kind"], "step_limit");
+        assert_eq!(json["ends"][1]["kind"], "step_underflow");
+        assert_eq!(json["ends"][1]["side"], "forward");
+        assert_eq!(json["ends"][1]["cause"]["failure"], "turn");
+        let back: Termination = serde_json::from_value(json).unwrap();
+        assert_eq!(back, t);
+        let old: Termination =
+            serde_json::from_str(r#"{"reason": "parameter bound reached (3)", "steps": 5}"#)
+                .unwrap();
+        assert!(old.ends.is_empty() && old.steps == 5);
+    }
+}
