@@ -313,11 +313,6 @@ where
             eigenvalues,
         })
     }
-
-    /// `f_x` (column-major, `n x n`) from the last [`Kernel::analyze`] call.
-    pub fn last_fx(&self) -> &[f64] {
-        &self.fx
-    }
 }
 
 #[cfg(test)]

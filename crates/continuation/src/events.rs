@@ -1,18 +1,7 @@
-//! Test functions and their roots along a branch. A special point is detected when a
-//! test function changes sign between two accepted points and located by Brent's method
-//! in the arclength `s` from the earlier point, each trial `s` being a corrected point on
-//! the branch (so every located point is an equilibrium to Newton tolerance).
-
-/// Which test function changed sign.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Event {
-    /// Tangent's parameter component: a fold.
-    Fold,
-    /// Augmented determinant: a branch point.
-    BranchPoint,
-    /// Bialternate product: a Hopf point or a neutral saddle.
-    Hopf,
-}
+//! Roots of test functions along a branch: the tracer detects a special point when a test
+//! function changes sign between two accepted points and locates it by Brent's method in
+//! the arclength `s` from the earlier point, each trial `s` being a corrected point on the
+//! curve (so every located point solves the curve's equations to Newton tolerance).
 
 /// Brent's root finder on `[a, b]` with `f(a) = fa`, `f(b) = fb` of opposite signs.
 /// `f` returns `None` where it cannot be evaluated; then the search stops with `None`.
