@@ -4,8 +4,8 @@
 use anyhow::{bail, Context, Result};
 use continuation::{continue_fold_curve, continue_hopf_curve, Branch, SpecialKind};
 
-use super::continue_cmd::Args;
-use super::continue_from::FromPoint;
+use crate::continue_options::Args;
+use crate::from_point::FromPoint;
 
 /// Continues the fold curve (from an LP) or the Hopf curve (from an H) in `--param` and
 /// `--param2`, with `--min/--max` bounding the first and `--min2/--max2` the second.
@@ -15,20 +15,7 @@ pub fn run(from: &FromPoint, args: &Args) -> Result<Branch> {
         .as_deref()
         .context("a fold or Hopf curve needs --param2 NAME")?;
     let free2 = from.parameter_index(name2)?;
-    for (flag, value) in [
-        ("--min", args.min),
-        ("--max", args.max),
-        ("--min2", args.min2),
-        ("--max2", args.max2),
-        ("--ds", args.ds),
-    ] {
-        if let Some(v) = value {
-            if !v.is_finite() {
-                bail!("{flag} {v} is not a finite number");
-            }
-        }
-    }
-    let settings = args.settings();
+    let settings = args.settings()?;
     let bounds2 = (
         args.min2.unwrap_or(f64::NEG_INFINITY),
         args.max2.unwrap_or(f64::INFINITY),

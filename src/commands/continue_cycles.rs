@@ -8,8 +8,8 @@ use continuation::{
     PeriodDoublingPoint, SpecialKind,
 };
 
-use super::continue_cmd::{Args, DirectionArg};
-use super::continue_from::FromPoint;
+use crate::continue_options::{Args, DirectionArg};
+use crate::from_point::FromPoint;
 
 /// The cycle options of `args` over the engine defaults.
 fn cycle_settings(args: &Args) -> CycleSettings {
@@ -40,7 +40,7 @@ pub fn run(from: &FromPoint, args: &Args) -> Result<Branch> {
         );
     }
     let cycle = cycle_settings(args);
-    let settings = args.settings();
+    let settings = args.settings()?;
     let context = || {
         format!(
             "cannot start the cycles of '{}' at {}",

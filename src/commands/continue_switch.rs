@@ -5,8 +5,8 @@ use anyhow::{bail, Context, Result};
 use continuation::switching::secant_tangent;
 use continuation::{switch_branch, Branch};
 
-use super::continue_cmd::Args;
-use super::continue_from::FromPoint;
+use crate::continue_options::Args;
+use crate::from_point::FromPoint;
 
 /// Traces the other branch through the branch point `from.point` (in the branch file's
 /// continuation parameter, which `--param` must name).
@@ -37,7 +37,7 @@ pub fn run(from: &FromPoint, args: &Args) -> Result<Branch> {
         from.free,
         &y,
         &known,
-        &args.settings(),
+        &args.settings()?,
     )
     .with_context(|| format!("cannot switch branches at {label}"))
 }

@@ -6,12 +6,16 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use continuation::branch::write_atomically;
 use continuation::explore::{explore, CurveKind, Exploration, ExploreOptions, ExploreStats};
 use continuation::{NamedValues, ProblemInfo};
 use serde::Serialize;
 
 use crate::assign::{parameters, parse_assignment, start_state};
+use crate::continue_options::{check_max_steps, check_step};
+use crate::output::Destination;
+
+/// Most deflated Newton starts of one exploration (`--samples` times `--guesses`).
+pub const ATTEMPTS_CAP: usize = 1_000_000;
 
 /// Schema of the index file.
 pub const INDEX_SCHEMA: &str = "bifurcar.explore/1";
@@ -155,6 +159,25 @@ impl Args {
                 self.max
             );
         }
+        let attempts = self.samples.saturating_mul(self.guesses);
+        if attempts > ATTEMPTS_CAP {
+            bail!(
+                "--samples {} x --guesses {} = {attempts} Newton starts is above the cap of \
+                 {ATTEMPTS_CAP}; explore a narrower range or with fewer guesses",
+                self.samples,
+                self.guesses
+            );
+        }
+        if self.threads == Some(0) {
+            bail!("--threads must be at least 1");
+        }
+        if self.batch == 0 {
+            bail!("--batch must be at least 1");
+        }
+        check_step("--ds", self.ds)?;
+        check_step("--ds-max", self.ds_max)?;
+        check_step("--ds-min", self.ds_min)?;
+        check_max_steps(self.max_steps)?;
         let mut o = ExploreOptions::new(self.bounds(info)?, self.min, self.max);
         o.samples = self.samples;
         o.guesses = self.guesses;
@@ -197,7 +220,7 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let previous = previous_files(&index_path);
     let text = serde_json::to_string_pretty(&index)? + "\n";
-    write_atomically(&index_path, text.as_bytes())?;
+    crate::output::write_file(&index_path, text.as_bytes())?;
     for stale in previous.iter().filter(|f| !files.contains(f)) {
         // A curve file of an earlier run that this run did not rewrite.
         let _ = std::fs::remove_file(args.out_dir.join(stale));
@@ -211,7 +234,7 @@ fn write_curves(dir: &Path, stem: &str, result: &Exploration) -> Result<Vec<Stri
     let mut files = Vec::new();
     for (k, curve) in result.curves.iter().enumerate() {
         let name = format!("{stem}-{}.json", k + 1);
-        curve.branch.write(&dir.join(&name))?;
+        crate::branch_file::write(&curve.branch, &Destination::File(dir.join(&name)))?;
         files.push(name);
     }
     Ok(files)

@@ -3,8 +3,10 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::Result;
 use continuation::Branch;
+
+use crate::output::Destination;
 
 /// Options of `bifurcar export`.
 #[derive(clap::Args)]
@@ -70,22 +72,16 @@ pub fn to_csv(branch: &Branch) -> String {
 
 /// Reads the branch and writes its CSV.
 pub fn run(args: &Args) -> Result<()> {
-    let branch = Branch::read(&args.branch)?;
-    let text = to_csv(&branch);
-    if args.csv == "-" {
-        print!("{text}");
-        return Ok(());
+    let branch = crate::branch_file::read(&args.branch)?;
+    let destination = Destination::parse(&args.csv, "--csv")?;
+    crate::output::write(&destination, to_csv(&branch).as_bytes())?;
+    if destination != Destination::Stdout {
+        eprintln!(
+            "{} points of {} -> {}",
+            branch.points.len(),
+            args.branch.display(),
+            args.csv
+        );
     }
-    if args.csv.is_empty() {
-        bail!("--csv needs a file name (or - for stdout)");
-    }
-    continuation::branch::write_atomically(std::path::Path::new(&args.csv), text.as_bytes())
-        .with_context(|| format!("cannot write {}", args.csv))?;
-    eprintln!(
-        "{} points of {} -> {}",
-        branch.points.len(),
-        args.branch.display(),
-        args.csv
-    );
     Ok(())
 }

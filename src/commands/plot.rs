@@ -74,7 +74,7 @@ pub fn run(args: &Args) -> Result<()> {
     let branches = args
         .branches
         .iter()
-        .map(|p| Branch::read(p).map_err(anyhow::Error::from))
+        .map(|p| crate::branch_file::read(p))
         .collect::<Result<Vec<_>>>()?;
     let names = legend_names(&args.branches);
     let mut panel = if args.orbit.is_empty() {
@@ -105,7 +105,7 @@ pub fn run(args: &Args) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.branches[0]));
-    plot::render(&[panel], 1, &out).with_context(|| "cannot draw the figure".to_string())?;
+    crate::figure::write(&[panel], 1, &out).context("cannot draw the figure")?;
     eprintln!(
         "{} branch file(s), {} against {} -> {}",
         branches.len(),

@@ -1,6 +1,6 @@
 //! `bifurcar problems`: list the built-in problems.
 
-use std::io::Write;
+use std::fmt::Write as _;
 
 use anyhow::Result;
 
@@ -9,31 +9,30 @@ use anyhow::Result;
 #[command(after_help = "Example:\n  bifurcar problems")]
 pub struct Args {}
 
-/// Prints each problem's name, description, variables, parameters and defaults.
-/// A closed pipe (`bifurcar problems | head`) ends the listing quietly.
+/// Prints the listing to stdout ([`crate::output::print`]: a closed pipe, as in
+/// `bifurcar problems | head`, ends it quietly).
 pub fn run(_args: &Args) -> Result<()> {
-    match write_listing(&mut std::io::stdout().lock()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        other => Ok(other?),
-    }
+    crate::output::print(listing().as_bytes())
 }
 
-fn write_listing(out: &mut impl Write) -> std::io::Result<()> {
+/// Each built-in problem's name, description, variables, parameters and defaults.
+pub fn listing() -> String {
+    let mut out = String::new();
     for problem in crate::registry::builtin() {
         let info = problem.info();
-        writeln!(out, "{}", info.name)?;
-        writeln!(out, "  {}", info.description)?;
-        writeln!(out, "  variables: {}", info.variables.join(", "))?;
+        let _ = writeln!(out, "{}", info.name);
+        let _ = writeln!(out, "  {}", info.description);
+        let _ = writeln!(out, "  variables: {}", info.variables.join(", "));
         if !info.derived.is_empty() {
-            writeln!(out, "  derived:   {}", info.derived.join(", "))?;
+            let _ = writeln!(out, "  derived:   {}", info.derived.join(", "));
         }
-        writeln!(out, "  parameters:")?;
+        let _ = writeln!(out, "  parameters:");
         for p in &info.parameters {
-            writeln!(
+            let _ = writeln!(
                 out,
                 "    {:<10} = {:<12} {}",
                 p.name, p.default, p.description
-            )?;
+            );
         }
         let start: Vec<String> = info
             .variables
@@ -41,8 +40,8 @@ fn write_listing(out: &mut impl Write) -> std::io::Result<()> {
             .zip(&info.start)
             .map(|(v, x)| format!("{v}={x}"))
             .collect();
-        writeln!(out, "  start:     {}", start.join(", "))?;
-        writeln!(out)?;
+        let _ = writeln!(out, "  start:     {}", start.join(", "));
+        let _ = writeln!(out);
     }
-    Ok(())
+    out
 }

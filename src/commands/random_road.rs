@@ -2,7 +2,9 @@
 //! a random road (thesis chapters 2-3), covariance analysis over speed and currents, figures,
 //! and the Monte Carlo check of the equivalent linearisation.
 
-use anyhow::{Context, Result};
+use std::fmt::Write as _;
+
+use anyhow::{bail, Result};
 use mr_damper::model::Delay;
 use mr_damper::montecarlo::{compare, McOptions};
 use mr_damper::params::Parameters;
@@ -49,31 +51,6 @@ fn load_params(path: Option<&Path>) -> Result<Parameters> {
         Some(p) => Parameters::from_file(p)?,
         None => Parameters::thesis(),
     })
-}
-
-/// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
-    }
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-    std::fs::write(&tmp, text).with_context(|| format!("{}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("{}", path.display()))?;
-    Ok(())
-}
-
-/// Prints to standard output; a closed pipe (`| head`) ends the output quietly.
-fn print_stdout(text: &str) -> Result<()> {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    match writeln!(out, "{text}").and_then(|_| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
-        _ => Ok(()),
-    }
 }
 
 /// Options of `bifurcar random-road`.
@@ -128,28 +105,33 @@ pub fn run(args: &Args) -> Result<()> {
     spec.speeds = parse_range(&args.speeds).map_err(|e| anyhow::anyhow!("--speeds {e}"))?;
     spec.delay = delay_of(args.delay, args.no_delay);
     let report = sweep(&params, &spec)?;
-    let text = serde_json::to_string_pretty(&report.to_json())?;
+    let text = serde_json::to_string_pretty(&report.to_json())? + "\n";
+    // With --out the summary and the files written go to stdout; without, stdout is the
+    // JSON and the files written are listed on stderr.
+    let mut log = String::new();
     match &args.out {
         Some(path) => {
-            write_atomic(path, &text)?;
-            print_summary(&report);
-            println!("wrote {}", path.display());
+            crate::output::write_file(path, text.as_bytes())?;
+            log.push_str(&summary(&report));
+            let _ = writeln!(log, "wrote {}", path.display());
         }
-        None => print_stdout(&text)?,
+        None => crate::output::print(text.as_bytes())?,
     }
     if let Some(dir) = &args.plots {
         for file in figures(&report, dir)? {
             if args.out.is_some() {
-                println!("wrote {}", file.display());
+                let _ = writeln!(log, "wrote {}", file.display());
             } else {
                 eprintln!("wrote {}", file.display());
             }
         }
     }
-    Ok(())
+    crate::output::print(log.as_bytes())
 }
 
-fn print_summary(report: &Report) {
+/// The sweep in a few lines: convergence, then the rms values at three speeds.
+fn summary(report: &Report) -> String {
+    let mut text = String::new();
     let names = report.spec.model.outputs();
     let max_it = report
         .points
@@ -163,30 +145,32 @@ fn print_summary(report: &Report) {
         .iter()
         .map(|p| p.lyapunov_residual)
         .fold(0.0, f64::max);
-    println!(
+    let _ = writeln!(
+        text,
         "{} car, delay {}, {} points: max iterations {max_it}, max linearisation residual \
          {max_res:.1e}, max Lyapunov residual {max_lyap:.1e}",
         report.spec.model.name(),
         report.to_json()["delay"].as_str().unwrap_or("exact"),
         report.points.len()
     );
-    print!("{:>7} {:>6}", "I [A]", "V[m/s]");
+    let _ = write!(text, "{:>7} {:>6}", "I [A]", "V[m/s]");
     for n in names {
-        print!(" {:>12}", short(n));
+        let _ = write!(text, " {:>12}", short(n));
     }
-    println!();
+    text.push('\n');
     let speeds = &report.spec.speeds;
     let pick: Vec<f64> = [0, speeds.len() / 2, speeds.len().saturating_sub(1)]
         .iter()
         .map(|&i| speeds[i])
         .collect();
     for p in report.points.iter().filter(|p| pick.contains(&p.speed)) {
-        print!("{:>7} {:>6}", p.current, p.speed);
+        let _ = write!(text, "{:>7} {:>6}", p.current, p.speed);
         for (_, v) in &p.rms {
-            print!(" {v:>12.4e}");
+            let _ = write!(text, " {v:>12.4e}");
         }
-        println!();
+        text.push('\n');
     }
+    text
 }
 
 fn short(name: &str) -> String {
@@ -259,12 +243,18 @@ fn figures(report: &Report, dir: &Path) -> Result<Vec<PathBuf>> {
             .collect();
         for ext in ["svg", "png"] {
             let path = dir.join(format!("random-road-{stem}-{fig}.{ext}"));
-            plot::render(&panels, 2, &path)?;
+            crate::figure::write(&panels, 2, &path)?;
             written.push(path);
         }
     }
     Ok(written)
 }
+
+/// Most RK4 time steps of one `random-road-mc` run, over all paths: 40 times the default
+/// run (200 paths of 25 s at dt = 2e-5 s, 2.5e8 steps). At the rate reported in the issue
+/// that asked for the cap (1e6 default paths in about 46 h, 0.17 s per path of 1.25e6
+/// steps), the cap is about 22 minutes.
+pub const MC_STEPS_CAP: f64 = 1e10;
 
 /// Options of `bifurcar random-road-mc`.
 #[derive(clap::Args)]
@@ -331,6 +321,18 @@ pub fn run_mc(args: &McArgs) -> Result<()> {
         check_dt: !args.no_dt_check,
     };
     let delay = delay_of(args.delay, args.no_delay);
+    let steps_per_path = (args.burn_in + args.duration) / args.dt;
+    let steps = args.paths as f64 * steps_per_path;
+    if steps.is_finite() && steps > MC_STEPS_CAP {
+        bail!(
+            "--paths {} x (--burn-in {} + --duration {}) / --dt {} = {steps:.2e} time steps is \
+             above the cap of {MC_STEPS_CAP:.0e} (about 20 minutes)",
+            args.paths,
+            args.burn_in,
+            args.duration,
+            args.dt
+        );
+    }
     let c = compare(
         &params,
         args.model.into(),
@@ -339,7 +341,9 @@ pub fn run_mc(args: &McArgs) -> Result<()> {
         delay,
         &opts,
     )?;
-    println!(
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
         "{} car, {} A, {} m/s, {} paths x {} s (burn-in {} s), dt {} s, seed {}",
         c.model.name(),
         c.current,
@@ -350,12 +354,14 @@ pub fn run_mc(args: &McArgs) -> Result<()> {
         opts.dt,
         opts.seed
     );
-    println!(
+    let _ = writeln!(
+        text,
         "{:<22} {:>12} {:>12} {:>10} {:>9} {:>7} {:>11}",
         "measure", "covariance", "monte carlo", "std err", "rel diff", "z", "dt->2dt"
     );
     for r in &c.rows {
-        println!(
+        let _ = writeln!(
+            text,
             "{:<22} {:>12.5e} {:>12.5e} {:>10.2e} {:>+9.4} {:>+7.2} {:>11}",
             r.name,
             r.covariance,
@@ -378,8 +384,9 @@ pub fn run_mc(args: &McArgs) -> Result<()> {
             "options": c.options,
             "rows": c.rows,
         });
-        write_atomic(path, &serde_json::to_string_pretty(&doc)?)?;
-        println!("wrote {}", path.display());
+        let json = serde_json::to_string_pretty(&doc)? + "\n";
+        crate::output::write_file(path, json.as_bytes())?;
+        let _ = writeln!(text, "wrote {}", path.display());
     }
-    Ok(())
+    crate::output::print(text.as_bytes())
 }

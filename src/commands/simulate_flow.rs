@@ -9,8 +9,8 @@ use continuation::DynProblem;
 use halfcar::ode::{DormandPrince, OdeOptions, OdeStats};
 use serde_json::{json, Map, Value};
 
-use super::simulate::{parameter_object, write_output, Args};
 use crate::assign::{parameters, start_state};
+use crate::simulation::{ode_options, parameter_object, write_json, Args};
 
 /// The recorded part of a run.
 pub struct FlowRecord {
@@ -158,7 +158,7 @@ pub fn run(args: &Args) -> Result<()> {
     if args.samples < 2 {
         bail!("--samples {} must be at least 2", args.samples);
     }
-    let options = super::simulate::ode_options(args.rtol, args.atol)?;
+    let options = ode_options(args.rtol, args.atol)?;
     let rec = integrate_flow(
         problem.as_ref(),
         &p,
@@ -221,7 +221,7 @@ pub fn run(args: &Args) -> Result<()> {
             "evaluations": rec.stats.evaluations,
         },
     });
-    write_output(args.out.as_deref(), &serde_json::to_string_pretty(&value)?)
+    write_json(args.out.as_deref(), &value)
 }
 
 #[cfg(test)]

@@ -8,10 +8,10 @@ use anyhow::{bail, Result};
 use halfcar::{SimulationOptions, SweepOptions, SweepStep};
 use serde_json::json;
 
-use super::simulate::{
-    amplitude_object, halfcar_problem, ode_options, parameter_object, write_output,
-};
 use crate::assign::{parameters, parse_assignment};
+use crate::simulation::{
+    amplitude_object, halfcar_problem, ode_options, parameter_object, write_json,
+};
 
 /// Options of `bifurcar sweep`.
 #[derive(clap::Args)]
@@ -191,5 +191,5 @@ pub fn run(args: &Args) -> Result<()> {
         "points": points,
         "largest_change": {"up": jump_up, "down": jump_down},
     });
-    write_output(args.out.as_deref(), &serde_json::to_string_pretty(&value)?)
+    write_json(args.out.as_deref(), &value)
 }

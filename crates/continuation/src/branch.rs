@@ -489,6 +489,90 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), BranchFileError
     result.map_err(io)
 }
 
+/// A branch file whose parts disagree with its header: where ([`Inconsistency::place`],
+/// e.g. `point 3: x`) and what is wrong.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{place}: {message}")]
+pub struct Inconsistency {
+    /// The point (or special point) and field, as `point 3: x` or `special point LP1: index`.
+    pub place: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl Branch {
+    /// Checks that every point agrees with the header: each state (and each node of an
+    /// orbit profile) has one value per variable, derived quantities are among the
+    /// branch's `derived` names, and each special point's `index` is a point of the
+    /// branch. The first disagreement is returned.
+    pub fn check_consistency(&self) -> Result<(), Inconsistency> {
+        let n = self.variables.len();
+        let fail = |place: String, message: String| Err(Inconsistency { place, message });
+        let check = |place: &str,
+                     x: &[f64],
+                     derived: &NamedValues,
+                     profile: &Option<Profile>|
+         -> Result<(), Inconsistency> {
+            if x.len() != n {
+                return fail(
+                    format!("{place}: x"),
+                    format!(
+                        "{} values, but the branch has {n} variables ({})",
+                        x.len(),
+                        self.variables.join(", ")
+                    ),
+                );
+            }
+            if let Some((name, _)) = derived.0.iter().find(|(d, _)| !self.derived.contains(d)) {
+                return fail(
+                    format!("{place}: derived"),
+                    format!(
+                        "'{name}' is not a derived quantity of the branch ({})",
+                        if self.derived.is_empty() {
+                            "it has none".to_owned()
+                        } else {
+                            self.derived.join(", ")
+                        }
+                    ),
+                );
+            }
+            if let Some(p) = profile {
+                if p.t.len() != p.x.len() {
+                    return fail(
+                        format!("{place}: profile"),
+                        format!("{} times but {} states", p.t.len(), p.x.len()),
+                    );
+                }
+                if let Some(k) = p.x.iter().position(|row| row.len() != n) {
+                    return fail(
+                        format!("{place}: profile.x[{k}]"),
+                        format!("{} values, but the branch has {n} variables", p.x[k].len()),
+                    );
+                }
+            }
+            Ok(())
+        };
+        for (k, p) in self.points.iter().enumerate() {
+            check(&format!("point {k}"), &p.x, &p.derived, &p.profile)?;
+        }
+        for s in &self.special_points {
+            let place = format!("special point {}", s.label);
+            check(&place, &s.x, &s.derived, &s.profile)?;
+            if s.index >= self.points.len() {
+                return fail(
+                    format!("{place}: index"),
+                    format!(
+                        "{} is not a point of the branch, which has {} points",
+                        s.index,
+                        self.points.len()
+                    ),
+                );
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,6 +1,7 @@
 //! Model files (TOML) and the problem they define.
 
 use std::fmt;
+use std::io::Read;
 use std::ops::Range;
 use std::path::Path;
 
@@ -10,6 +11,10 @@ use toml::Spanned;
 
 use crate::expr::{compile, is_identifier, is_reserved, line_column, ExprError};
 use crate::program::Program;
+
+/// Largest model file [`ModelProblem::load`] reads: 1 MiB, far above any set of equations
+/// written by hand.
+pub const MAX_MODEL_FILE_BYTES: u64 = 1 << 20;
 
 /// What kind of problem a model file has.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,15 +79,28 @@ pub struct ModelProblem {
 }
 
 impl ModelProblem {
-    /// Reads and compiles a model file.
+    /// Reads and compiles a model file; a file larger than [`MAX_MODEL_FILE_BYTES`] (or a
+    /// device that never ends, such as `/dev/zero`) is refused after reading one byte past
+    /// the limit.
     pub fn load(path: &Path) -> Result<ModelProblem, ModelError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ModelError {
+        let io_error = |message: String| ModelError {
             file: file.clone(),
             position: None,
             kind: ErrorKind::Io,
-            message: e.to_string(),
-        })?;
+            message,
+        };
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_MODEL_FILE_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(|e| io_error(e.to_string()))?;
+        if bytes.len() as u64 > MAX_MODEL_FILE_BYTES {
+            return Err(io_error(format!(
+                "larger than the limit of {MAX_MODEL_FILE_BYTES} bytes (1 MiB) for a model file"
+            )));
+        }
+        let text =
+            String::from_utf8(bytes).map_err(|e| io_error(format!("not UTF-8 text: {e}")))?;
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

@@ -1,0 +1,255 @@
+//! The special point of a branch file that a run starts from (`continue BRANCH.json --from
+//! LABEL`): the file read and checked, the point found, its problem resolved, its
+//! parameters gathered, and the point itself re-verified against the problem before any
+//! run trusts it.
+
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+use continuation::{Branch, DynProblem, SpecialKind, SpecialPoint};
+use nalgebra::DMatrix;
+use num_dual::Dual64;
+
+/// A special point of a branch file together with the problem it belongs to.
+pub struct FromPoint {
+    /// The problem of the branch file (built in, or the `--model` file).
+    pub problem: Box<dyn DynProblem>,
+    /// The branch file the point comes from.
+    pub source: Branch,
+    /// The special point named by `--from`.
+    pub point: SpecialPoint,
+    /// Every parameter value at the point, in the problem's order.
+    pub params: Vec<f64>,
+    /// Index of `--param` in the problem's parameters.
+    pub free: usize,
+}
+
+impl FromPoint {
+    /// Index of the parameter called `name`, or an error listing the problem's parameters.
+    pub fn parameter_index(&self, name: &str) -> Result<usize> {
+        crate::assign::parameter_index(self.problem.info(), name)
+    }
+}
+
+/// Reads the branch file, finds the point `label` and the problem, and gathers the
+/// parameter values at the point.
+pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Result<FromPoint> {
+    if !path.is_file() {
+        let hint =
+            match crate::registry::find(&path.to_string_lossy()) {
+                Ok(problem) => {
+                    format!(
+                "; '{0}' is a problem: compute its branch first, e.g. `bifurcar continue {0} \
+                 --param {1} --out {0}.json`, then start from a special point of that file",
+                problem.info().name,
+                problem.info().parameters.first().map_or("P", |p| p.name.as_str())
+            )
+                }
+                Err(_) if path.exists() => format!("; {} is not a regular file", path.display()),
+                Err(_) => format!("; {} does not exist", path.display()),
+            };
+        bail!("--from {label} needs a branch file (JSON) as the first argument{hint}");
+    }
+    let source = crate::branch_file::read(path)?;
+    let point = source
+        .special_points
+        .iter()
+        .find(|sp| sp.label == label)
+        .cloned()
+        .with_context(|| {
+            let labels: Vec<&str> = source
+                .special_points
+                .iter()
+                .map(|s| s.label.as_str())
+                .collect();
+            format!(
+                "{}: no special point '{label}'; the file has: {}",
+                path.display(),
+                if labels.is_empty() {
+                    "none".to_owned()
+                } else {
+                    labels.join(", ")
+                }
+            )
+        })?;
+    let problem = match model {
+        Some(file) => {
+            let problem = crate::registry::resolve(file)?;
+            if problem.info().name != source.problem {
+                bail!(
+                    "{}: the branch comes from problem '{}', but model file {file} defines '{}'",
+                    path.display(),
+                    source.problem,
+                    problem.info().name
+                );
+            }
+            problem
+        }
+        None => crate::registry::find(&source.problem).with_context(|| {
+            format!(
+                "{}: problem '{}' is not built in; name its model file with --model FILE.toml",
+                path.display(),
+                source.problem
+            )
+        })?,
+    };
+    let info = problem.info();
+    if info.variables != source.variables {
+        bail!(
+            "{}: the branch has variables [{}], problem '{}' has [{}]",
+            path.display(),
+            source.variables.join(", "),
+            info.name,
+            info.variables.join(", ")
+        );
+    }
+    let mut params = info.default_parameters();
+    for (name, value) in source
+        .parameters
+        .0
+        .iter()
+        .chain(point.parameters.iter().flat_map(|p| p.0.iter()))
+    {
+        match info.parameter_index(name) {
+            Some(i) => params[i] = *value,
+            None => bail!(
+                "{}: parameter '{name}' is not a parameter of problem '{}'",
+                path.display(),
+                info.name
+            ),
+        }
+    }
+    if point.parameters.is_none() {
+        let i = info
+            .parameter_index(&source.continuation_parameter)
+            .with_context(|| {
+                format!(
+                    "{}: continuation parameter '{}' is not a parameter of problem '{}'",
+                    path.display(),
+                    source.continuation_parameter,
+                    info.name
+                )
+            })?;
+        params[i] = point.parameter;
+    }
+    let mut from = FromPoint {
+        problem,
+        source,
+        point,
+        params,
+        free: 0,
+    };
+    from.free = from.parameter_index(param)?;
+    verify(&from, path)?;
+    Ok(from)
+}
+
+/// Largest `|f(x, p)|` (max-norm, relative to `max(1, |x|)`) at a stored fold, Hopf or
+/// branch point: the engine locates them to a residual near 1e-10 and the file keeps every
+/// digit, so a larger one means the point was edited or belongs to another problem.
+pub const START_RESIDUAL: f64 = 1e-6;
+
+/// Largest `|Re lambda| / max(1, |lambda|)` of the critical pair at a stored Hopf point,
+/// and largest relative difference between its `Im lambda` and the stored frequency.
+pub const HOPF_TOLERANCE: f64 = 1e-6;
+
+/// Re-verifies a stored equilibrium special point (LP, H, BP of an equilibrium branch)
+/// against the problem: `f(x, p)` vanishes at it, and at a Hopf point `f_x` has a pair of
+/// eigenvalues on the imaginary axis at the stored frequency. Points of cycle branches
+/// (PD) are not equilibria and are left to the cycle run's own start.
+fn verify(from: &FromPoint, path: &Path) -> Result<()> {
+    let point = &from.point;
+    if !matches!(
+        point.kind,
+        SpecialKind::LP | SpecialKind::H | SpecialKind::BP
+    ) || point.period.is_some()
+        || point.profile.is_some()
+    {
+        return Ok(());
+    }
+    let problem = from.problem.as_ref();
+    let (x, p) = (&point.x, &from.params);
+    let mut f = vec![0.0; x.len()];
+    problem.rhs_f64(x, p, &mut f);
+    let scale = x.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+    let residual = f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if !(residual <= START_RESIDUAL * scale) {
+        bail!(
+            "{}: {} is not an equilibrium of problem '{}': |f(x, p)| = {residual:.3e} at its \
+             stored state and parameters (at most {:.0e} expected); the file was changed or \
+             belongs to another problem",
+            path.display(),
+            point.label,
+            problem.info().name,
+            START_RESIDUAL * scale
+        );
+    }
+    if point.kind != SpecialKind::H {
+        return Ok(());
+    }
+    let Some(omega) = point.frequency else {
+        return Ok(());
+    };
+    let n = x.len();
+    let schur = nalgebra::linalg::Schur::try_new(jacobian(problem, x, p), 1e-14, 100 * n.max(10));
+    let Some(schur) = schur else {
+        eprintln!(
+            "warning: {}: the eigenvalues at {} could not be computed to check the Hopf point",
+            path.display(),
+            point.label
+        );
+        return Ok(());
+    };
+    let nearest = schur
+        .complex_eigenvalues()
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .map(|l| (l.re.abs() / l.norm().max(1.0), *l))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let ok = nearest.is_some_and(|(distance, l)| {
+        distance <= HOPF_TOLERANCE && (l.im - omega).abs() <= HOPF_TOLERANCE * omega.abs().max(1.0)
+    });
+    if !ok {
+        let found = match nearest {
+            Some((_, l)) => format!(
+                "the complex pair nearest the imaginary axis is {:.6e} +- {:.6e} i",
+                l.re, l.im
+            ),
+            None => "f_x has only real eigenvalues".to_owned(),
+        };
+        bail!(
+            "{}: {} is not a Hopf point of problem '{}' at its stored state and parameters: \
+             {found}, not +- {omega:.6e} i on the imaginary axis",
+            path.display(),
+            point.label,
+            problem.info().name
+        );
+    }
+    Ok(())
+}
+
+/// The Jacobian `f_x` at `(x, p)`, column by column with dual numbers (exact).
+fn jacobian(problem: &dyn DynProblem, x: &[f64], p: &[f64]) -> DMatrix<f64> {
+    let n = x.len();
+    let p: Vec<Dual64> = p.iter().map(|&v| Dual64::from_re(v)).collect();
+    let mut f = vec![Dual64::from_re(0.0); n];
+    let mut jac = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let xd: Vec<Dual64> = x
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| {
+                if i == j {
+                    Dual64::from_re(v).derivative()
+                } else {
+                    Dual64::from_re(v)
+                }
+            })
+            .collect();
+        problem.rhs_dual(&xd, &p, &mut f);
+        for i in 0..n {
+            jac[(i, j)] = f[i].eps;
+        }
+    }
+    jac
+}
