@@ -34,7 +34,7 @@ impl FromPoint {
 /// Reads the branch file, finds the point `label` and the problem, and gathers the
 /// parameter values at the point.
 pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Result<FromPoint> {
-    if !path.is_file() {
+    if !path.exists() {
         let hint =
             match crate::registry::find(&path.to_string_lossy()) {
                 Ok(problem) => {
@@ -45,8 +45,7 @@ pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Re
                 problem.info().parameters.first().map_or("P", |p| p.name.as_str())
             )
                 }
-                Err(_) if path.exists() => format!("; {} is not a regular file", path.display()),
-                Err(_) => format!("; {} does not exist", path.display()),
+                Err(_) => format!("; there is no file {}", path.display()),
             };
         bail!("--from {label} needs a branch file (JSON) as the first argument{hint}");
     }

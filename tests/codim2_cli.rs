@@ -2,30 +2,10 @@
 //! Hopf curves in two parameters from the real binary, checked against closed-form
 //! curves and codim-2 points, and drawn by `bifurcar plot` with a parameter on each axis.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
+use common::{bifurcar, ok, temp_dir};
 use continuation::{Branch, SpecialKind};
-
-fn bifurcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = bifurcar(args);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "{args:?}: {err}");
-    err
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bifurcar-codim2-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn param(branch: &Branch, point: &continuation::Point, name: &str) -> f64 {
     point.parameters.as_ref().unwrap().get(name).unwrap();
@@ -40,7 +20,7 @@ fn duffing_fold_curve_meets_at_the_analytic_cusp_and_plots() {
     // = 0, so nu = beta u / 2; then G_u = mu^2 - 3 beta^2 u^2 / 4 = 0 gives
     // u = 2 mu / (sqrt 3 beta), nu = mu / sqrt 3, sigma = nu + beta u = sqrt 3 mu and
     // k^2 = 4 u (mu^2 + nu^2) = 256 mu^3 / (9 sqrt 3 alpha).
-    let d = dir("duffing");
+    let d = temp_dir("duffing");
     let one = d.join("duffing-sigma.json");
     let two = d.join("fold.json");
     let svg = d.join("fold.svg");
@@ -148,7 +128,7 @@ fn duffing_fold_curve_meets_at_the_analytic_cusp_and_plots() {
 fn cusp_fold_curve_and_coefficient() {
     // x' = mu + lambda x - x^3: folds where lambda = 3 x^2, mu = -2 x^3, i.e.
     // mu = +-2 (lambda/3)^(3/2); cusp at the origin with c = f_xxx/6 = -1.
-    let d = dir("cusp");
+    let d = temp_dir("cusp");
     let one = d.join("cusp-mu.json");
     let two = d.join("fold.json");
     ok(&[
@@ -206,7 +186,7 @@ fn cusp_fold_curve_and_coefficient() {
 fn brusselator_hopf_curve_is_b_equals_one_plus_a_squared() {
     // Equilibrium (A, B/A); f_x = [[B - 1, A^2], [-B, -A^2]]: trace B - 1 - A^2 vanishes on
     // the Hopf curve B = 1 + A^2, where det = A^2 = omega^2.
-    let d = dir("brusselator");
+    let d = temp_dir("brusselator");
     let one = d.join("b.json");
     let two = d.join("hopf.json");
     let svg = d.join("hopf.svg");
@@ -282,7 +262,7 @@ fn brusselator_hopf_curve_is_b_equals_one_plus_a_squared() {
 fn bogdanov_takens_sample_from_both_curves() {
     // x' = y, y' = beta1 + beta2 x + x^2 + s x y, s = -1: fold curve beta1 = beta2^2/4,
     // Hopf curve beta1 = 0 (beta2 < 0); BT at the origin with a = 1, b = s = -1.
-    let d = dir("bt");
+    let d = temp_dir("bt");
     let eq = d.join("eq.json");
     let fold = d.join("fold.json");
     // Equilibria x^2 + x + beta1 = 0 from beta1 = 0, x = -1: a fold at beta1 = 1/4.
@@ -395,7 +375,7 @@ fn bogdanov_takens_sample_from_both_curves() {
 
 #[test]
 fn bad_second_parameter_and_wrong_start_are_named() {
-    let d = dir("errors");
+    let d = temp_dir("errors");
     let one = d.join("cusp-mu.json");
     ok(&[
         "continue",
@@ -467,7 +447,7 @@ fn bad_second_parameter_and_wrong_start_are_named() {
 fn bautin_generalised_hopf_with_l2() {
     // z' = (beta1 + i) z + beta2 z|z|^2 + s z|z|^4, s = -1: Hopf at beta1 = 0 with
     // l1 = 2 beta2 (normalisation <q, q> = 1); GH at beta2 = 0 with l2 = 4 s = -4.
-    let d = dir("bautin");
+    let d = temp_dir("bautin");
     let one = d.join("b1.json");
     let two = d.join("hopf.json");
     ok(&[
@@ -521,7 +501,7 @@ fn fold_hopf_zero_hopf_from_both_curves() {
     // Equilibria y = z = 0, x^2 = -beta1, eigenvalues 2x and beta2 + x +- i. The fold
     // curve beta1 = 0 and the Hopf curve beta1 = -beta2^2 (x = -beta2) both pass through
     // the zero-Hopf point beta1 = beta2 = 0 with omega = 1.
-    let d = dir("fold-hopf");
+    let d = temp_dir("fold-hopf");
     let one = d.join("b1.json");
     ok(&[
         "continue",

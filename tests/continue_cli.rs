@@ -1,27 +1,10 @@
 //! End-to-end tests of `bifurcar problems` and `bifurcar continue`: the real binary, its
 //! files, its exit codes and its error messages.
 
-use std::process::{Command, Output};
+mod common;
 
+use common::{bifurcar, stderr, temp_path};
 use continuation::{Branch, SpecialKind};
-
-fn bifurcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn temp(name: &str) -> std::path::PathBuf {
-    std::env::temp_dir().join(format!(
-        "bifurcar-continue-cli-{}-{name}",
-        std::process::id()
-    ))
-}
 
 #[test]
 fn problems_lists_every_sample_with_its_parameters() {
@@ -43,7 +26,7 @@ fn problems_lists_every_sample_with_its_parameters() {
 
 #[test]
 fn continue_writes_a_branch_file_and_summarises_the_folds() {
-    let path = temp("duffing.json");
+    let path = temp_path("duffing.json");
     let out = bifurcar(&[
         "continue",
         "duffing",

@@ -1,31 +1,16 @@
 //! End to end: `bifurcar continue BRANCH.json --from H1 --cycles` and
 //! `bifurcar plot --orbit` on the Brusselator, with the real binary.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
+use common::{bifurcar, stderr, temp_path};
 use continuation::Branch;
-
-fn bifurcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bifurcar-cycles-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
 
 /// The Brusselator's equilibria in B at A = 1 (Hopf point H1 at B = 2, omega = 1).
 fn equilibria(name: &str) -> PathBuf {
-    let path = temp(name);
+    let path = temp_path(name);
     let out = bifurcar(&[
         "continue",
         "brusselator",
@@ -49,7 +34,7 @@ fn equilibria(name: &str) -> PathBuf {
 #[test]
 fn cycles_from_the_brusselator_hopf_point_and_their_orbit_figure() {
     let source = equilibria("brusselator.json");
-    let cycles = temp("cycles.json");
+    let cycles = temp_path("cycles.json");
     let out = bifurcar(&[
         "continue",
         source.to_str().unwrap(),
@@ -102,7 +87,7 @@ fn cycles_from_the_brusselator_hopf_point_and_their_orbit_figure() {
     }
     assert!((branch.points.last().unwrap().parameter - 3.0).abs() < 1e-9);
 
-    let figure = temp("orbits.svg");
+    let figure = temp_path("orbits.svg");
     let out = bifurcar(&[
         "plot",
         cycles.to_str().unwrap(),
@@ -124,7 +109,7 @@ fn cycles_from_the_brusselator_hopf_point_and_their_orbit_figure() {
         "legend names the orbits"
     );
 
-    let figure = temp("period.svg");
+    let figure = temp_path("period.svg");
     let out = bifurcar(&[
         "plot",
         cycles.to_str().unwrap(),
@@ -188,7 +173,7 @@ fn cycles_need_a_hopf_point_and_valid_options() {
     assert!(!out.status.success());
     assert!(stderr(&out).contains("--direction"), "{}", stderr(&out));
     // A period bound ends the run at that period.
-    let path = temp("bounded.json");
+    let path = temp_path("bounded.json");
     let out = bifurcar(&[
         "continue",
         src,
@@ -233,10 +218,10 @@ z2 = 0.0
 
 #[test]
 fn period_doubling_from_the_command_line_and_the_doubled_branch() {
-    let model = temp("twisted.toml");
+    let model = temp_path("twisted.toml");
     std::fs::write(&model, TWISTED).unwrap();
     let model = model.to_str().unwrap();
-    let equilibria = temp("twisted-eq.json");
+    let equilibria = temp_path("twisted-eq.json");
     let out = bifurcar(&[
         "continue",
         model,
@@ -248,7 +233,7 @@ fn period_doubling_from_the_command_line_and_the_doubled_branch() {
         equilibria.to_str().unwrap(),
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
-    let cycles = temp("twisted-cycles.json");
+    let cycles = temp_path("twisted-cycles.json");
     let out = bifurcar(&[
         "continue",
         equilibria.to_str().unwrap(),
@@ -274,7 +259,7 @@ fn period_doubling_from_the_command_line_and_the_doubled_branch() {
         .unwrap();
     let mu_pd = ((1.8f64.sqrt() - 1.0) / 2.0).powi(2);
     assert!((pd.parameter - mu_pd).abs() < 1e-8);
-    let doubled = temp("twisted-doubled.json");
+    let doubled = temp_path("twisted-doubled.json");
     let out = bifurcar(&[
         "continue",
         cycles.to_str().unwrap(),

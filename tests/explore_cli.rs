@@ -3,30 +3,12 @@
 //! pitchfork samples, checking the number of curves, their kinds and their points
 //! against closed-form equilibrium sets.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
+use std::path::Path;
+
+use common::{bifurcar, stderr, temp_path};
 use continuation::{Branch, SpecialKind};
-
-fn bifurcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "bifurcar-explore-cli-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 /// Runs `explore` into `dir` and returns the index and the curves it lists.
 fn explore(dir: &Path, args: &[&str]) -> (serde_json::Value, Vec<(String, Branch)>) {
@@ -79,7 +61,7 @@ fn the_isola_and_the_open_branch_are_found_once_each() {
     // y = x^2 and either the ellipse (x - 2)^2 + 4 mu^2 = 1 (semi-axes 1 in x, 1/2 in mu,
     // folds at mu = +-1/2, x = 2) or the line x = -mu; the first factor is
     // 5 mu^2 + 4 mu + 3 > 0 on the line, so they are disjoint.
-    let dir = temp("isola");
+    let dir = temp_path("isola");
     let (index, curves) = explore(&dir, &ISOLA_ARGS);
     assert_eq!(curves.len(), 2, "{index:#}");
     let closed: Vec<&Branch> = curves
@@ -161,8 +143,8 @@ fn the_isola_and_the_open_branch_are_found_once_each() {
 
 #[test]
 fn the_result_is_the_same_with_one_or_two_threads() {
-    let one = temp("threads-1");
-    let two = temp("threads-2");
+    let one = temp_path("threads-1");
+    let two = temp_path("threads-2");
     let mut args = ISOLA_ARGS.to_vec();
     args.extend_from_slice(&["--threads", "1"]);
     let (_, a) = explore(&one, &args);
@@ -180,7 +162,7 @@ fn duffing_has_one_s_shaped_branch() {
     // Slow flow p' = -mu p - s q, q' = -mu q + s p - k/2 with s = sigma - 3 alpha a^2/8,
     // a^2 = p^2 + q^2. At an equilibrium mu p + s q = 0 and s p - mu q = k/2; squaring and
     // adding gives (mu^2 + s^2) a^2 = k^2/4 (mu = 0.1, alpha = 1, k = 0.3 by default).
-    let dir = temp("duffing");
+    let dir = temp_path("duffing");
     let (index, curves) = explore(
         &dir,
         &["duffing", "--param", "sigma", "--min", "-1", "--max", "3"],
@@ -209,7 +191,7 @@ fn pitchfork_gives_the_trivial_branch_and_the_parabola_separately() {
     // x' = mu x - x^3: equilibria x = 0 and mu = x^2, crossing at the branch point (0, 0).
     // They are two curves: the continuation passes straight through the branch point on
     // each, and a root is merged only with a curve it lies on.
-    let dir = temp("pitchfork");
+    let dir = temp_path("pitchfork");
     let (index, curves) = explore(
         &dir,
         &["pitchfork", "--param", "mu", "--min", "-1", "--max", "1"],
@@ -303,7 +285,7 @@ fn free_parameter_newton_finds_the_isola_between_two_samples() {
         "--box",
         "y=-1:10",
     ];
-    let dir = temp("free");
+    let dir = temp_path("free");
     let (_, with_free) = explore(&dir, &args);
     let kinds: Vec<&str> = with_free.iter().map(|(k, _)| k.as_str()).collect();
     assert_eq!(kinds.len(), 2, "{kinds:?}");

@@ -2,25 +2,12 @@
 //! files equal single runs, the Duffing folds move with the forcing as the closed form
 //! says, and a failing member is reported without losing the others.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
+use std::path::Path;
+
+use common::{bifurcar, stderr, temp_path};
 use continuation::{Branch, SpecialKind};
-
-fn bifurcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn temp(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("bifurcar-family-cli-{}-{name}", std::process::id()))
-}
 
 const DUFFING: [&str; 8] = [
     "continue", "duffing", "--param", "sigma", "--min", "-1", "--max", "3",
@@ -99,7 +86,7 @@ fn duffing_folds(k: f64) -> Vec<(f64, f64)> {
 
 #[test]
 fn members_equal_single_runs_and_their_folds_follow_the_closed_form() {
-    let dir = temp("duffing");
+    let dir = temp_path("duffing");
     let mut args = DUFFING.to_vec();
     args.extend([
         "--family",
@@ -120,7 +107,7 @@ fn members_equal_single_runs_and_their_folds_follow_the_closed_form() {
     for k in ks {
         let file = dir.join(format!("duffing-sigma-k={k}.json"));
         let member = Branch::read(&file).unwrap();
-        let single_file = temp(&format!("single-{k}.json"));
+        let single_file = temp_path(&format!("single-{k}.json"));
         let set = format!("k={k}");
         let mut args = DUFFING.to_vec();
         args.extend(["--set", &set, "--out", single_file.to_str().unwrap()]);
@@ -163,7 +150,7 @@ fn members_equal_single_runs_and_their_folds_follow_the_closed_form() {
 
 #[test]
 fn a_failing_member_is_named_and_the_others_are_written() {
-    let dir = temp("brusselator");
+    let dir = temp_path("brusselator");
     let out = bifurcar(&[
         "continue",
         "brusselator",

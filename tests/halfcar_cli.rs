@@ -1,28 +1,12 @@
 //! End-to-end tests of `bifurcar simulate` and `bifurcar sweep` with the real binary.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn bifurcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .args(args)
-        .output()
-        .expect("run bifurcar")
-}
-
-fn temp_file(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bifurcar-halfcar-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
-fn read_json(path: &PathBuf) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
+use common::{bifurcar, read_json, temp_path};
 
 #[test]
 fn simulate_writes_time_series_and_amplitudes() {
-    let out = temp_file("sim.json");
+    let out = temp_path("sim.json");
     let o = bifurcar(&[
         "simulate",
         "halfcar-1to3-primary",
@@ -57,7 +41,7 @@ fn simulate_writes_time_series_and_amplitudes() {
 
 #[test]
 fn sweep_up_and_down_writes_every_step() {
-    let out = temp_file("sweep.json");
+    let out = temp_path("sweep.json");
     let o = bifurcar(&[
         "sweep",
         "halfcar-1to1",

@@ -1,26 +1,12 @@
 //! End-to-end: `bifurcar continue` on the shipped model files gives the same special points
 //! as on their built-in twins, and a broken model file fails with file, line and column.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use std::path::Path;
+
+use common::{bin, model, temp_dir};
 use continuation::Branch;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bifurcar-model-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn model(file: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("problems/models")
-        .join(file)
-}
 
 fn continue_to(problem: &str, args: &[&str], out: &Path) -> Branch {
     let result = bin()
@@ -41,7 +27,7 @@ fn continue_to(problem: &str, args: &[&str], out: &Path) -> Branch {
 
 #[test]
 fn model_files_give_the_same_special_points_as_their_twins() {
-    let d = dir("twins");
+    let d = temp_dir("twins");
     let cases: [(&str, &str, &[&str]); 5] = [
         (
             "duffing.toml",
@@ -100,7 +86,7 @@ fn model_files_give_the_same_special_points_as_their_twins() {
 
 #[test]
 fn a_broken_model_file_fails_with_its_position() {
-    let d = dir("broken");
+    let d = temp_dir("broken");
     let path = d.join("broken.toml");
     std::fs::write(
         &path,

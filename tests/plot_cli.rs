@@ -1,91 +1,9 @@
 //! End-to-end tests of `bifurcar plot` and `bifurcar export` on branch files written here.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-use continuation::branch::BRANCH_SCHEMA;
-use continuation::{Branch, NamedValues, Point, SpecialKind, SpecialPoint, Termination};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bifurcar-plot-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(cmd: &mut Command) -> Output {
-    cmd.output().expect("the binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// A fold-shaped branch of `x' = mu + x - x^3` written as a branch file: the S curve
-/// `mu = x^3 - x` for x from -1.5 to 1.5, unstable between the folds at x = +-1/sqrt 3.
-fn s_curve(problem: &str) -> Branch {
-    let xf = 1.0 / 3f64.sqrt();
-    let points = (0..=60)
-        .map(|i| {
-            let x = -1.5 + 3.0 * i as f64 / 60.0;
-            let stable = x.abs() > xf;
-            Point {
-                index: i,
-                parameter: x * x * x - x,
-                x: vec![x],
-                derived: NamedValues(vec![("amp".into(), x.abs())]),
-                stable,
-                unstable: usize::from(!stable),
-                eigenvalues: vec![[1.0 - 3.0 * x * x, 0.0]],
-                parameters: None,
-                period: None,
-                multipliers: vec![],
-                profile: None,
-            }
-        })
-        .collect();
-    let fold = |label: &str, x: f64, index: usize| SpecialPoint {
-        kind: SpecialKind::LP,
-        label: label.into(),
-        index,
-        parameter: x * x * x - x,
-        x: vec![x],
-        derived: NamedValues(vec![("amp".into(), x.abs())]),
-        residual: 1e-13,
-        normal_form: NamedValues(vec![("a".into(), -3.0 * x)]),
-        frequency: None,
-        eigenvalues: vec![[0.0, 0.0]],
-        parameters: None,
-        period: None,
-        multipliers: vec![],
-        profile: None,
-    };
-    Branch {
-        schema: BRANCH_SCHEMA.into(),
-        problem: problem.into(),
-        variables: vec!["x".into()],
-        derived: vec!["amp".into()],
-        parameters: NamedValues(vec![("mu".into(), 0.0), ("lambda".into(), 1.0)]),
-        continuation_parameter: "mu".into(),
-        continuation_parameters: None,
-        settings: serde_json::json!({"ds": 0.05}),
-        points,
-        special_points: vec![fold("LP1", -xf, 12), fold("LP2", xf, 41)],
-        termination: Termination {
-            reason: "parameter bound reached".into(),
-            steps: 60,
-        },
-    }
-}
-
-fn write_branch(d: &Path, file: &str, problem: &str) -> PathBuf {
-    let path = d.join(file);
-    s_curve(problem).write(&path).unwrap();
-    path
-}
+use common::{bin, run, stderr, temp_dir, write_s_curve};
+use continuation::Branch;
 
 /// The trimmed contents of every `<text>` element of an SVG document.
 fn svg_texts(svg: &str) -> Vec<String> {
@@ -100,9 +18,9 @@ fn svg_texts(svg: &str) -> Vec<String> {
 
 #[test]
 fn plot_svg_with_two_branches_has_legend_labels_and_title() {
-    let d = dir("svg");
-    let a = write_branch(&d, "cusp-a.json", "cusp");
-    let b = write_branch(&d, "cusp-b.json", "cusp-model");
+    let d = temp_dir("svg");
+    let a = write_s_curve(&d, "cusp-a.json", "cusp");
+    let b = write_s_curve(&d, "cusp-b.json", "cusp-model");
     let out = d.join("fig.svg");
     let result = run(bin()
         .args(["plot"])
@@ -137,8 +55,8 @@ fn plot_svg_with_two_branches_has_legend_labels_and_title() {
 
 #[test]
 fn plot_png_has_signature_and_size() {
-    let d = dir("png");
-    let a = write_branch(&d, "cusp.json", "cusp");
+    let d = temp_dir("png");
+    let a = write_s_curve(&d, "cusp.json", "cusp");
     let out = d.join("fig.png");
     let result = run(bin()
         .arg("plot")
@@ -157,8 +75,8 @@ fn plot_png_has_signature_and_size() {
 
 #[test]
 fn plot_default_output_is_beside_the_branch() {
-    let d = dir("default");
-    let a = write_branch(&d, "b.json", "cusp");
+    let d = temp_dir("default");
+    let a = write_s_curve(&d, "b.json", "cusp");
     let result = run(bin().arg("plot").arg(&a).args(["--x", "mu", "--y", "x"]));
     assert!(result.status.success(), "{}", stderr(&result));
     let svg = std::fs::read_to_string(d.join("b.svg")).unwrap();
@@ -168,8 +86,8 @@ fn plot_default_output_is_beside_the_branch() {
 
 #[test]
 fn plot_errors_exit_non_zero_with_a_cause() {
-    let d = dir("errors");
-    let a = write_branch(&d, "b.json", "cusp");
+    let d = temp_dir("errors");
+    let a = write_s_curve(&d, "b.json", "cusp");
     let result = run(bin().arg("plot").arg(&a).args(["--x", "mu", "--y", "nope"]));
     assert!(!result.status.success());
     let err = stderr(&result);
@@ -215,8 +133,8 @@ fn plot_errors_exit_non_zero_with_a_cause() {
 
 #[test]
 fn export_writes_one_row_per_point_and_a_stability_column() {
-    let d = dir("export");
-    let a = write_branch(&d, "b.json", "cusp");
+    let d = temp_dir("export");
+    let a = write_s_curve(&d, "b.json", "cusp");
     let csv = d.join("b.csv");
     let result = run(bin().arg("export").arg(&a).arg("--csv").arg(&csv));
     assert!(result.status.success(), "{}", stderr(&result));
@@ -244,7 +162,7 @@ fn export_writes_one_row_per_point_and_a_stability_column() {
 
 #[test]
 fn export_of_a_missing_file_fails() {
-    let d = dir("export-missing");
+    let d = temp_dir("export-missing");
     let result = run(bin()
         .arg("export")
         .arg(d.join("none.json"))

@@ -1,32 +1,12 @@
 //! End-to-end tests of `bifurcar random-road` and `bifurcar random-road-mc` (real binary).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!(
-        "bifurcar-random-road-{}-{name}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(cmd: &mut Command) -> Output {
-    cmd.output().expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+use common::{bin, run, temp_dir, text};
 
 #[test]
 fn quarter_sweep_writes_schema_json_and_figures() {
-    let d = dir("quarter");
+    let d = temp_dir("quarter");
     let out = d.join("q.json");
     let plots = d.join("plots");
     let o = run(bin()
@@ -117,7 +97,7 @@ fn half_sweep_to_stdout_with_both_delay_treatments() {
 
 #[test]
 fn bad_params_file_error_names_file_and_key() {
-    let d = dir("bad");
+    let d = temp_dir("bad");
     let bad = d.join("bad.toml");
     std::fs::write(
         &bad,
@@ -190,7 +170,7 @@ fn bad_arguments_fail_cleanly() {
 
 #[test]
 fn monte_carlo_command_reports_comparison() {
-    let d = dir("mc");
+    let d = temp_dir("mc");
     let out = d.join("mc.json");
     let o = run(bin()
         .args([

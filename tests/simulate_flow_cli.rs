@@ -2,34 +2,27 @@
 //! measures the period, checked on the Stuart-Landau oscillator whose limit cycle is known
 //! in closed form (radius sqrt(-mu/s), period 2 pi / (omega + b r^2)).
 
-use std::path::Path;
-use std::process::Command;
+mod common;
+
+use common::{bifurcar, bin, model, read_json, run as output_of, stderr, temp_path};
 
 /// Runs `simulate --slow-flow` on the Stuart-Landau model; `name` keeps the output files
 /// of tests running in parallel apart.
 fn run(name: &str, args: &[&str]) -> serde_json::Value {
-    let out = std::env::temp_dir().join(format!(
-        "bifurcar-flow-cli-{}-{name}.json",
-        std::process::id()
-    ));
-    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/models/stuart-landau.toml");
-    let result = Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .arg("simulate")
-        .arg(&model)
-        .arg("--slow-flow")
-        .args(args)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
+    let out = temp_path(&format!("{name}.json"));
+    let result = output_of(
+        bin()
+            .arg("simulate")
+            .arg(model("stuart-landau.toml"))
+            .arg("--slow-flow")
+            .args(args)
+            .arg("--out")
+            .arg(&out),
     );
-    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(result.status.success(), "{}", stderr(&result));
+    let value = read_json(&out);
     std::fs::remove_file(&out).unwrap();
-    serde_json::from_str(&text).unwrap()
+    value
 }
 
 #[test]
@@ -73,11 +66,8 @@ fn below_the_hopf_point_the_orbit_settles_on_the_equilibrium() {
 
 #[test]
 fn bad_options_name_the_option() {
-    let result = Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .args(["simulate", "brusselator", "--slow-flow", "--time", "-1"])
-        .output()
-        .unwrap();
+    let result = bifurcar(&["simulate", "brusselator", "--slow-flow", "--time", "-1"]);
     assert!(!result.status.success());
-    let err = String::from_utf8_lossy(&result.stderr);
+    let err = stderr(&result);
     assert!(err.contains("--time -1"), "{err}");
 }

@@ -2,31 +2,16 @@
 //! `bifurcar continue BRANCH.json --from BP1`, with the new branch checked against the
 //! closed-form solutions of the normal forms.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
+use common::{bifurcar, stderr, temp_path};
 use continuation::{Branch, SpecialKind};
-
-fn bifurcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn temp(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("bifurcar-switch-cli-{}-{name}", std::process::id()))
-}
 
 /// The primary branch of `problem` from its default `mu = -1` over `[-1, 1]`, then the
 /// switched branch at its `BP1` with `extra` options; returns both.
 fn primary_and_switched(problem: &str, extra: &[&str]) -> (Branch, Branch) {
-    let primary = temp(&format!("{problem}.json"));
-    let switched = temp(&format!("{problem}-BP1{}.json", extra.join("")));
+    let primary = temp_path(&format!("{problem}.json"));
+    let switched = temp_path(&format!("{problem}-BP1{}.json", extra.join("")));
     let out = bifurcar(&[
         "continue",
         problem,
@@ -147,7 +132,7 @@ fn transcritical_second_branch_is_x_equals_mu_with_exchanged_stability() {
 
 #[test]
 fn switching_in_another_parameter_is_refused_with_the_branch_parameter_named() {
-    let primary = temp("pitchfork-param.json");
+    let primary = temp_path("pitchfork-param.json");
     let out = bifurcar(&[
         "continue",
         "pitchfork",
