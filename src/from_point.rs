@@ -171,8 +171,15 @@ fn verify(from: &FromPoint, path: &Path) -> Result<()> {
     let mut f = vec![0.0; x.len()];
     problem.rhs_f64(x, p, &mut f);
     let scale = x.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-    let residual = f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    if !(residual <= START_RESIDUAL * scale) {
+    // The max-norm, NaN when any component is NaN (f64::max would drop it).
+    let residual = f.iter().fold(0.0_f64, |m, v| {
+        if m.is_nan() || v.is_nan() {
+            f64::NAN
+        } else {
+            m.max(v.abs())
+        }
+    });
+    if residual.is_nan() || residual > START_RESIDUAL * scale {
         bail!(
             "{}: {} is not an equilibrium of problem '{}': |f(x, p)| = {residual:.3e} at its \
              stored state and parameters (at most {:.0e} expected); the file was changed or \

@@ -121,7 +121,9 @@ fn a_fold_relabelled_as_hopf_point_is_refused_for_its_real_eigenvalues() {
 #[test]
 fn an_inconsistent_branch_file_is_refused_with_file_point_and_field() {
     let dir = temp_dir("consistency");
-    let cases: [(&str, fn(&mut continuation::Branch), &str); 3] = [
+    /// A file name, how its branch is spoiled, and the error expected.
+    type Case = (&'static str, fn(&mut continuation::Branch), &'static str);
+    let cases: [Case; 3] = [
         (
             "x.json",
             |b| b.points[5].x.push(0.5),
