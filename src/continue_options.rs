@@ -6,6 +6,7 @@ use anyhow::{bail, Result};
 use continuation::{Direction, Settings};
 
 use crate::assign::parse_assignment;
+use crate::numbers::shown;
 
 /// Options of `bifurcar continue`.
 #[derive(clap::Args)]
@@ -71,23 +72,24 @@ pub struct Args {
     /// Direction at the start: forward (parameter increases), backward, or both.
     #[arg(long, value_enum, default_value = "forward")]
     pub direction: DirectionArg,
-    /// Initial arclength step.
+    /// Initial arclength step (positive; the direction is --direction).
     #[arg(long)]
     pub ds: Option<f64>,
-    /// Largest arclength step.
+    /// Largest arclength step (positive).
     #[arg(long = "ds-max")]
     pub ds_max: Option<f64>,
-    /// Smallest arclength step.
+    /// Smallest arclength step (positive).
     #[arg(long = "ds-min")]
     pub ds_min: Option<f64>,
-    /// Maximum number of continuation steps.
+    /// Maximum number of continuation steps (at most 1,000,000).
     #[arg(long = "max-steps")]
     pub max_steps: Option<usize>,
     /// Output file; `-` writes the JSON to stdout. Default: output/<problem>-<param>.json.
     #[arg(long)]
     pub out: Option<String>,
     /// A family of branches, traced in parallel: one per value of a second parameter,
-    /// `NAME=V1,V2,...` or `NAME=FROM:TO:COUNT` (COUNT equally spaced values).
+    /// `NAME=V1,V2,...` or `NAME=FROM:TO:COUNT` (COUNT equally spaced values; at most
+    /// 1000 members).
     #[arg(long, value_name = "NAME=VALUES", value_parser = parse_family)]
     pub family: Option<Family>,
     /// Folder of the family's branch files <problem>-<param>-<NAME>=<value>.json
@@ -120,8 +122,9 @@ pub const FAMILY_MEMBERS_CAP: usize = 1000;
 pub fn check_step(flag: &str, value: Option<f64>) -> Result<()> {
     match value {
         Some(v) if !(v.is_finite() && v > 0.0) => bail!(
-            "{flag} {v} must be a positive number (a step length; the direction of the run is \
-             --direction forward, backward or both)"
+            "{flag} {} must be a positive number (a step length; the direction of the run is \
+             --direction forward, backward or both)",
+            shown(v)
         ),
         _ => Ok(()),
     }
@@ -252,7 +255,10 @@ pub fn parse_family(text: &str) -> Result<Family, String> {
     }
     for (i, v) in values.iter().enumerate() {
         if values[..i].contains(v) {
-            return Err(format!("{name} = {v} is listed twice in '{text}'"));
+            return Err(format!(
+                "{name} = {} is listed twice in '{text}'",
+                shown(*v)
+            ));
         }
     }
     Ok(Family {

@@ -18,6 +18,7 @@ mod commands;
 mod continue_options;
 mod figure;
 mod from_point;
+mod numbers;
 mod output;
 mod registry;
 mod simulation;

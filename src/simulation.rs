@@ -9,6 +9,7 @@ use halfcar::Case;
 use serde_json::{json, Map, Value};
 
 use crate::assign::parse_assignment;
+use crate::numbers::shown;
 use crate::output::Destination;
 
 /// Names of the simulated state components, in state order.
@@ -84,10 +85,10 @@ pub fn halfcar_problem(name: &str) -> Result<(Case, Box<dyn DynProblem>)> {
 /// Checks integrator tolerances given on the command line.
 pub fn ode_options(rtol: f64, atol: f64) -> Result<OdeOptions> {
     if !(rtol.is_finite() && rtol > 0.0 && rtol < 1.0) {
-        bail!("--rtol {rtol} must be a number between 0 and 1");
+        bail!("--rtol {} must be a number between 0 and 1", shown(rtol));
     }
     if !(atol.is_finite() && atol > 0.0) {
-        bail!("--atol {atol} must be a positive number");
+        bail!("--atol {} must be a positive number", shown(atol));
     }
     Ok(OdeOptions {
         rtol,

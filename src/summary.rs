@@ -4,6 +4,7 @@
 use anyhow::Result;
 use continuation::Branch;
 
+use crate::numbers::fixed;
 use crate::output::Destination;
 
 /// Writes `branch` to `destination` ([`crate::branch_file::write`]) and prints its
@@ -30,23 +31,27 @@ pub fn summary(branch: &Branch, destination: &Destination) -> String {
             .variables
             .iter()
             .zip(&sp.x)
-            .map(|(v, x)| format!("{v}={x:.6}"))
+            .map(|(v, x)| format!("{v}={}", fixed(*x, 6)))
             .collect();
         let parameters = match &sp.parameters {
             Some(both) => both
                 .0
                 .iter()
-                .map(|(name, value)| format!("{name}={value:<.10}"))
+                .map(|(name, value)| format!("{name}={}", fixed(*value, 10)))
                 .collect::<Vec<_>>()
                 .join(" "),
-            None => format!("{}={:<.10}", branch.continuation_parameter, sp.parameter),
+            None => format!(
+                "{}={}",
+                branch.continuation_parameter,
+                fixed(sp.parameter, 10)
+            ),
         };
         let mut line = format!("  {:<5} {parameters} {}", sp.label, x.join(" "));
         for (name, value) in &sp.normal_form.0 {
             line.push_str(&format!(" [normal form {name} = {value:.6e}]"));
         }
         if let Some(omega) = sp.frequency {
-            line.push_str(&format!(" omega={omega:.6}"));
+            line.push_str(&format!(" omega={}", fixed(omega, 6)));
         }
         line.push_str(&format!(" (residual {:.1e})\n", sp.residual));
         text.push_str(&line);

@@ -314,4 +314,21 @@ fn messages_name_the_cause_once_and_in_words() {
         err.contains("--threads must be at least 1") && !err.contains("Some("),
         "{err}"
     );
+
+    let err = fails(&[
+        "explore",
+        "duffing",
+        "--param",
+        "sigma",
+        "--min",
+        "-1",
+        "--max",
+        "3",
+        "--scale=-1e300",
+    ]);
+    assert!(
+        err.contains("--scale -1e300 must be a positive number"),
+        "{err}"
+    );
+    assert!(err.len() < 200, "{err}");
 }

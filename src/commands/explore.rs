@@ -12,6 +12,7 @@ use serde::Serialize;
 
 use crate::assign::{parameters, parse_assignment, start_state};
 use crate::continue_options::{check_max_steps, check_step};
+use crate::numbers::shown;
 use crate::output::Destination;
 
 /// Most deflated Newton starts of one exploration (`--samples` times `--guesses`).
@@ -54,7 +55,8 @@ pub struct Args {
     /// Number of parameter values (midpoints of equal cells of the range).
     #[arg(long, default_value_t = 20)]
     pub samples: usize,
-    /// Starting guesses of deflated Newton per parameter value.
+    /// Starting guesses of deflated Newton per parameter value (--samples x --guesses at
+    /// most 1,000,000).
     #[arg(long, default_value_t = 40)]
     pub guesses: usize,
     /// Seed of the pseudo-random guesses (the same seed gives the same curves).
@@ -73,13 +75,13 @@ pub struct Args {
     /// Worker threads (default: one per core); the result does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Initial arclength step.
+    /// Initial arclength step (positive).
     #[arg(long)]
     pub ds: Option<f64>,
-    /// Largest arclength step.
+    /// Largest arclength step (positive).
     #[arg(long = "ds-max")]
     pub ds_max: Option<f64>,
-    /// Smallest arclength step.
+    /// Smallest arclength step (positive).
     #[arg(long = "ds-min")]
     pub ds_min: Option<f64>,
     /// Maximum number of continuation steps per direction.
@@ -122,7 +124,7 @@ impl Args {
     /// The guess box: `start +- scale max(1, |start|)` per variable, then `--box`.
     fn bounds(&self, info: &ProblemInfo) -> Result<Vec<(f64, f64)>> {
         if !(self.scale.is_finite() && self.scale > 0.0) {
-            bail!("--scale {} must be a positive number", self.scale);
+            bail!("--scale {} must be a positive number", shown(self.scale));
         }
         let start = start_state(info, &self.starts)?;
         let mut bounds: Vec<(f64, f64)> = start
@@ -155,8 +157,8 @@ impl Args {
         if self.min >= self.max {
             bail!(
                 "--min {} must be below --max {} (the explored range is empty)",
-                self.min,
-                self.max
+                shown(self.min),
+                shown(self.max)
             );
         }
         let attempts = self.samples.saturating_mul(self.guesses);

@@ -277,7 +277,7 @@ pub struct McArgs {
     /// Speed [m/s].
     #[arg(long)]
     pub speed: f64,
-    /// Number of independent paths.
+    /// Number of independent paths (all paths together at most 1e10 time steps).
     #[arg(long, default_value_t = McOptions::default().paths)]
     pub paths: usize,
     /// Seed (path i uses stream i of ChaCha8 with this seed).

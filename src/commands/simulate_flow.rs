@@ -10,6 +10,7 @@ use halfcar::ode::{DormandPrince, OdeOptions, OdeStats};
 use serde_json::{json, Map, Value};
 
 use crate::assign::{parameters, start_state};
+use crate::numbers::shown;
 use crate::simulation::{ode_options, parameter_object, write_json, Args};
 
 /// The recorded part of a run.
@@ -149,11 +150,15 @@ pub fn run(args: &Args) -> Result<()> {
     let x0 = start_state(info, &args.starts)?;
     let time = args.time;
     if !(time.is_finite() && time > 0.0) {
-        bail!("--time {time} must be a positive number");
+        bail!("--time {} must be a positive number", shown(time));
     }
     let record = args.record_time.unwrap_or(time / 4.0);
     if !(record.is_finite() && record > 0.0 && record <= time) {
-        bail!("--record-time {record} must be positive and at most --time {time}");
+        bail!(
+            "--record-time {} must be positive and at most --time {}",
+            shown(record),
+            shown(time)
+        );
     }
     if args.samples < 2 {
         bail!("--samples {} must be at least 2", args.samples);

@@ -9,6 +9,7 @@ use halfcar::{SimulationOptions, SweepOptions, SweepStep};
 use serde_json::json;
 
 use crate::assign::{parameters, parse_assignment};
+use crate::numbers::shown;
 use crate::simulation::{
     amplitude_object, halfcar_problem, ode_options, parameter_object, write_json,
 };
@@ -96,8 +97,8 @@ pub fn run(args: &Args) -> Result<()> {
     if !(args.min.is_finite() && args.max.is_finite()) || args.min >= args.max {
         bail!(
             "--min {} and --max {} must be finite numbers with min < max",
-            args.min,
-            args.max
+            shown(args.min),
+            shown(args.max)
         );
     }
     if args.steps < 2 {
