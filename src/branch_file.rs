@@ -24,10 +24,13 @@ pub fn read(path: &Path) -> Result<Branch> {
 }
 
 /// Writes `branch` as JSON to `destination`; a number JSON cannot hold is refused before
-/// anything is written.
+/// anything is written. A file gets exactly the bytes of [`Branch::write`]; standard
+/// output ends the text with a newline.
 pub fn write(branch: &Branch, destination: &Destination) -> Result<()> {
     branch.check_finite(&destination.describe())?;
     let mut text = branch.to_json();
-    text.push('\n');
+    if *destination == Destination::Stdout {
+        text.push('\n');
+    }
     crate::output::write(destination, text.as_bytes())
 }

@@ -228,3 +228,20 @@ fn a_closed_stdout_pipe_ends_the_output_quietly_with_status_0() {
         assert_eq!(status.code(), Some(0), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn a_branch_file_has_exactly_the_bytes_of_the_engines_writer() {
+    let dir = temp_dir("bytes");
+    let cli = dir.join("cli.json");
+    let out = continue_to(&cli);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let engine = dir.join("engine.json");
+    continuation::Branch::read(&cli)
+        .unwrap()
+        .write(&engine)
+        .unwrap();
+    assert_eq!(
+        std::fs::read(&cli).unwrap(),
+        std::fs::read(&engine).unwrap()
+    );
+}
