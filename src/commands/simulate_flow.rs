@@ -9,8 +9,9 @@ use continuation::DynProblem;
 use halfcar::ode::{DormandPrince, OdeOptions, OdeStats};
 use serde_json::{json, Map, Value};
 
-use super::simulate::{parameter_object, write_output, Args};
 use crate::assign::{parameters, start_state};
+use crate::numbers::shown;
+use crate::simulation::{ode_options, parameter_object, write_json, Args};
 
 /// The recorded part of a run.
 pub struct FlowRecord {
@@ -149,16 +150,20 @@ pub fn run(args: &Args) -> Result<()> {
     let x0 = start_state(info, &args.starts)?;
     let time = args.time;
     if !(time.is_finite() && time > 0.0) {
-        bail!("--time {time} must be a positive number");
+        bail!("--time {} must be a positive number", shown(time));
     }
     let record = args.record_time.unwrap_or(time / 4.0);
     if !(record.is_finite() && record > 0.0 && record <= time) {
-        bail!("--record-time {record} must be positive and at most --time {time}");
+        bail!(
+            "--record-time {} must be positive and at most --time {}",
+            shown(record),
+            shown(time)
+        );
     }
     if args.samples < 2 {
         bail!("--samples {} must be at least 2", args.samples);
     }
-    let options = super::simulate::ode_options(args.rtol, args.atol)?;
+    let options = ode_options(args.rtol, args.atol)?;
     let rec = integrate_flow(
         problem.as_ref(),
         &p,
@@ -221,7 +226,7 @@ pub fn run(args: &Args) -> Result<()> {
             "evaluations": rec.stats.evaluations,
         },
     });
-    write_output(args.out.as_deref(), &serde_json::to_string_pretty(&value)?)
+    write_json(args.out.as_deref(), &value)
 }
 
 #[cfg(test)]
