@@ -3,10 +3,10 @@
 //! and the Monte Carlo check of the equivalent linearisation.
 
 use anyhow::{Context, Result};
-use mr_damper::model::Delay;
-use mr_damper::montecarlo::{compare, McOptions};
-use mr_damper::params::Parameters;
-use mr_damper::sweep::{parse_range, sweep, ModelKind, Report, SweepSpec};
+use random_road::model::Delay;
+use random_road::montecarlo::{compare, McOptions};
+use random_road::params::Parameters;
+use random_road::sweep::{parse_range, sweep, ModelKind, Report, SweepSpec};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -84,7 +84,7 @@ fn print_stdout(text: &str) -> Result<()> {
     for C_h, K_h (Newton), and reports rms values in SI units. Without --out the JSON \
     (schema bifurcar.random-road/1) goes to standard output.\n\n\
     Parameter files (TOML) override the defaults: sections [road], [quarter], [half] and \
-    [[damper]] entries keyed by current (see problems/mr-damper/MODEL.md).\n\n\
+    [[damper]] entries keyed by current (see crates/random-road/MODEL.md).\n\n\
     Examples:\n  \
     bifurcar random-road quarter --out output/random-road-quarter.json --plots output\n  \
     bifurcar random-road half --current 0.5 --current 1.5 --speeds 10:30:5 --delay neglected\n  \

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use anyhow::{bail, Context, Result};
 use continuation::branch::write_atomically;
 use continuation::DynProblem;
-use halfcar::ode::OdeOptions;
 use halfcar::{Case, Simulation, SimulationOptions};
+use ode::OdeOptions;
 use serde_json::{json, Map, Value};
 
 use crate::assign::{parameters, parse_assignment};

@@ -4,8 +4,8 @@
 use std::f64::consts::TAU;
 use std::fmt;
 
-use crate::ode::{DormandPrince, OdeError, OdeOptions, OdeStats};
 use crate::{validate_parameters, Case, Coefficients, PHYSICAL};
+use ode::{DormandPrince, OdeError, OdeOptions, OdeStats};
 
 /// The non-dimensional equations of motion in the ordering of the multiple-scales analysis,
 /// state `y = [z1, z1', z2, z2']` with `' = d/dtau`:

@@ -3,10 +3,10 @@
 //! coefficients) approach the equilibrium as eps -> 0, with an error falling like eps.
 
 use continuation::DynProblem;
-use halfcar::ode::OdeOptions;
 use halfcar::{initial_state, simulate, Case, HalfCar, SimulationOptions};
 use nalgebra::{Matrix4, Vector4};
 use num_dual::Dual64;
+use ode::OdeOptions;
 
 fn params(case: Case, set: &[(&str, f64)]) -> Vec<f64> {
     let problem = HalfCar::new(case);

@@ -9,7 +9,7 @@
 //! quasi-triangular) before use. (faer 0.24 keeps its real Schur routine crate-private, so it
 //! is not used here.)
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, SMatrix, SVector};
 
 /// Number of orthogonal-similarity retries after a non-converged Schur iteration.
 pub const SCHUR_RETRIES: usize = 4;
@@ -234,7 +234,7 @@ fn solve_quasi_triangular(
                     }
                 }
             }
-            let sol = small_solve(&mut k, &mut r, m)?;
+            let sol = small_solve(&k, &r, m)?;
             for a in 0..p {
                 for b in 0..q {
                     x[(i0 + a, j0 + b)] = sol[a + p * b];
@@ -245,41 +245,39 @@ fn solve_quasi_triangular(
     Ok(x)
 }
 
-/// Gaussian elimination with partial pivoting on an m x m system (m <= 4).
-#[allow(clippy::needless_range_loop)]
-fn small_solve(k: &mut [[f64; 4]; 4], r: &mut [f64; 4], m: usize) -> Result<[f64; 4], LinalgError> {
-    let scale = (0..m)
-        .flat_map(|i| (0..m).map(move |j| (i, j)))
-        .map(|(i, j)| k[i][j].abs())
-        .fold(0.0, f64::max);
-    let tiny = scale * 1e-14;
-    for col in 0..m {
-        let piv = (col..m)
-            .max_by(|&a, &b| k[a][col].abs().total_cmp(&k[b][col].abs()))
-            .unwrap_or(col);
-        let pivot = k[piv][col].abs();
-        if pivot.is_nan() || pivot <= tiny {
-            return Err(LinalgError::Singular);
-        }
-        k.swap(col, piv);
-        r.swap(col, piv);
-        for row in col + 1..m {
-            let f = k[row][col] / k[col][col];
-            for j in col..m {
-                k[row][j] -= f * k[col][j];
+/// Solves the `m x m` system `k s = r` (`m` = 1, 2 or 4: the sizes of a block pair) by
+/// nalgebra's LU with partial pivoting; singular when a pivot is at most `1e-14` times the
+/// largest entry of `k`.
+fn small_solve(k: &[[f64; 4]; 4], r: &[f64; 4], m: usize) -> Result<[f64; 4], LinalgError> {
+    // One arm per size, with nalgebra's stack matrices of that size.
+    macro_rules! solve {
+        ($n:literal) => {{
+            let a = SMatrix::<f64, $n, $n>::from_fn(|i, j| k[i][j]);
+            let b = SVector::<f64, $n>::from_fn(|i, _| r[i]);
+            let tiny = a.amax() * 1e-14;
+            let lu = a.lu();
+            if lu
+                .u()
+                .diagonal()
+                .iter()
+                .any(|p| p.is_nan() || p.abs() <= tiny)
+            {
+                return Err(LinalgError::Singular);
             }
-            r[row] -= f * r[col];
-        }
+            let x = lu.solve(&b).ok_or(LinalgError::Singular)?;
+            let mut s = [0.0f64; 4];
+            s[..$n].copy_from_slice(x.as_slice());
+            Ok(s)
+        }};
     }
-    let mut s = [0.0f64; 4];
-    for row in (0..m).rev() {
-        let mut v = r[row];
-        for j in row + 1..m {
-            v -= k[row][j] * s[j];
-        }
-        s[row] = v / k[row][row];
+    match m {
+        1 => solve!(1),
+        2 => solve!(2),
+        4 => solve!(4),
+        _ => Err(LinalgError::Dimension(format!(
+            "a block pair of Bartels-Stewart has 1, 2 or 4 unknowns, not {m}"
+        ))),
     }
-    Ok(s)
 }
 
 /// Solves `F P + P F^T + W = 0` by Bartels-Stewart; returns `P`.

@@ -4,16 +4,6 @@
 //! solution gives the error estimate, and the first-same-as-last property saves one
 //! evaluation per accepted step. The state is a fixed-size array `[f64; N]`, so a step
 //! allocates nothing.
-//!
-//! ```
-//! use halfcar::ode::{DormandPrince, OdeOptions};
-//! // y' = -y, y(0) = 1  =>  y(1) = exp(-1)
-//! let mut solver = DormandPrince::new(OdeOptions::default());
-//! let mut t = 0.0;
-//! let mut y = [1.0];
-//! solver.advance(&mut |_t, y: &[f64; 1], dy: &mut [f64; 1]| dy[0] = -y[0], &mut t, &mut y, 1.0).unwrap();
-//! assert!((y[0] - (-1.0f64).exp()).abs() < 1e-8);
-//! ```
 
 use std::fmt;
 

@@ -3,9 +3,9 @@
 //! `cargo bench -p mr-damper --bench sweep`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use mr_damper::model::Delay;
-use mr_damper::params::Parameters;
-use mr_damper::sweep::{sweep, ModelKind, SweepSpec};
+use random_road::model::Delay;
+use random_road::params::Parameters;
+use random_road::sweep::{sweep, ModelKind, SweepSpec};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
