@@ -89,7 +89,7 @@ pub fn branch_panel(branches: &[(&str, &Branch)], x: &str, y: &str) -> Result<Pa
                 });
             }
         }
-        let color = 1 + i % (crate::PALETTE.len() - 1);
+        let color = crate::curve_color(i);
         let value = |p, q: &str| branch.quantity(p, q).unwrap_or(f64::NAN);
         // Legend-only entry in solid style: the runs themselves carry no label.
         panel.series.push(Series {

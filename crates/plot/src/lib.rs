@@ -6,7 +6,9 @@
 //!   grid;
 //! - a branch one on top: [`branch_panel`] turns branch files into a panel with stable parts
 //!   solid, unstable parts dashed and special points marked and labelled (`LP1`, `H1`, ...);
-//!   [`orbit_panel`] draws the stored profiles of periodic orbits of a cycle branch.
+//!   [`orbit_panel`] draws the stored profiles of periodic orbits of a cycle branch;
+//! - layout helpers for figures of many curves: [`curve_color`], [`group_by_magnitude`],
+//!   [`recenter`].
 //!
 //! SVG and PNG come from the same drawing code (plotters). Text is laid out and, in PNG,
 //! rasterised with a font bundled into the binary (DejaVu Sans, see
@@ -16,10 +18,12 @@
 #![warn(missing_docs)]
 
 mod branch;
+mod layout;
 mod orbit;
 mod render;
 
 pub use branch::{available_quantities, branch_panel};
+pub use layout::{curve_color, group_by_magnitude, recenter};
 pub use orbit::orbit_panel;
 pub use render::{render, PALETTE};
 
