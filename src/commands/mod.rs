@@ -12,7 +12,6 @@ pub mod plot;
 pub mod problems;
 pub mod random_road;
 pub mod reproduce;
-pub mod reproduce_cycles;
 pub mod simulate;
 pub mod simulate_flow;
 pub mod sweep;

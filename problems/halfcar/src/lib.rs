@@ -18,9 +18,13 @@
 //!   `halfcar-1to3-primary`, `halfcar-1to3-superharmonic`;
 //! - the coefficients `omega1, omega2, B1..B14` computed from the physical parameters
 //!   ([`Coefficients`]), generic over the scalar so that every parameter derivative is exact;
-//! - a direct time integrator of the eps-ordered equations of motion ([`ode`], [`simulate()`]),
+//! - a direct time integration of the eps-ordered equations of motion ([`simulate()`], with the
+//!   `ode` crate's Dormand-Prince integrator),
 //!   the harmonic-amplitude extraction ([`amplitudes`]) and a slow frequency sweep ([`sweep()`]),
-//!   which check the slow flows against the original equations.
+//!   which check the slow flows against the original equations;
+//! - the reproduction of the thesis's figures 4.3-4.5 ([`reproduce`]): every curve found by
+//!   [`continuation::explore`], the limit cycles from its Hopf points, figure panels and a
+//!   report next to the printed values.
 //!
 //! The slow-flow state `(p_i, q_i)` means `z_i ~ p_i cos(w_i tau) + q_i sin(w_i tau)` where `w_i`
 //! is the response frequency of mode `i` ([`Case::response_frequencies`]), so the amplitudes
@@ -49,12 +53,12 @@
 //! Public entry points for other tools (for example `bifurcar reproduce`): [`HalfCar`] /
 //! [`all`] (problems), [`slow_flow`] (the right-hand side itself), [`Coefficients`],
 //! [`simulate()`], [`sweep()`] / [`sweep_with_progress`], [`amplitudes`], [`fourier`],
-//! [`initial_state`], [`EquationsOfMotion`] and the integrator in [`ode`]. The derivation
+//! [`initial_state`] and [`EquationsOfMotion`]. The derivation
 //! and the differences from the printed equations are in `DERIVATION.md` beside this crate.
 
 #![warn(missing_docs)]
 
-pub mod ode;
+pub mod reproduce;
 mod simulate;
 
 pub use simulate::{

@@ -1,6 +1,6 @@
 //! The 1:1 slow flow at the thesis parameters reproduces the limit points printed in
-//! section 4.4: (-58.74, a1 = 0.531, a2 = 0.006226) and (-58.39, a1 = 0.5294, a2 = 0.00623)
-//! on a curve detached from the small-amplitude branch (an isola).
+//! section 4.4 (`halfcar::reproduce::thesis::FIG4_3`) on a curve detached from the
+//! small-amplitude branch (an isola).
 //!
 //! The engine's continuation is not used here: a small pseudo-arclength loop written in the
 //! test follows the curve, and a Newton solve on the fold system `f = 0, J v = 0, v.v0 = 1`
@@ -9,6 +9,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use continuation::DynProblem;
+use halfcar::reproduce::thesis::{FIG4_3, FIG4_4_SIGMA1, FIG4_5_SIGMA1};
 use halfcar::{Case, HalfCar};
 use nalgebra::{SMatrix, SVector};
 use num_dual::Dual64;
@@ -191,7 +192,7 @@ fn one_to_one_isola_has_the_printed_limit_points() {
         .collect();
     lps.sort_by(|a, b| a.0.total_cmp(&b.0));
     eprintln!("limit points (sigma, a1, a2): {lps:?}");
-    let printed = [(-58.74, 0.531, 0.006226), (-58.39, 0.5294, 0.00623)];
+    let printed = FIG4_3.map(|p| (p.parameter, p.a1.unwrap(), p.a2.unwrap()));
     for ((s, a1, a2), (ps, pa1, pa2)) in lps.iter().zip(printed) {
         assert!((s - ps).abs() < 0.005, "sigma {s} vs printed {ps}");
         assert!((a1 - pa1).abs() < 0.0005, "a1 {a1} vs printed {pa1}");
@@ -251,12 +252,12 @@ fn trace_sigma1(
 
 #[test]
 fn one_to_three_maxima_are_near_the_printed_points() {
-    // Fig. 4.4(a): "maximum" (-15.15, 0.2701); fig. 4.5(a): (-21.42, 0.1936). The thesis
-    // notes say these are points near the maxima; the maxima are at the upper folds.
+    // The "maxima" of figs. 4.4(a) and 4.5(a) (`sigma1`, `a1`). The thesis notes say these are points near the maxima; the maxima are at the upper folds.
     for (case, printed) in [
-        (Case::OneToThreePrimary, (-15.15, 0.2701)),
-        (Case::OneToThreeSuperharmonic, (-21.42, 0.1936)),
+        (Case::OneToThreePrimary, &FIG4_4_SIGMA1[0]),
+        (Case::OneToThreeSuperharmonic, &FIG4_5_SIGMA1[0]),
     ] {
+        let printed = (printed.parameter, printed.a1.unwrap());
         let (best, folds) = trace_sigma1(case, &[], 10.0, -40.0);
         eprintln!("{case:?}: max a1 at {best:?}; folds (sigma1, a1, a2) {folds:?}");
         assert_eq!(folds.len(), 2, "{case:?}: an S-shaped curve has two folds");

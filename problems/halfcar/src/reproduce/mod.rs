@@ -1,0 +1,198 @@
+//! The reproduction of thesis Chapter 4 (figures 4.3, 4.4, 4.5): every curve of every run
+//! found by [`continuation::explore`] ([`search`]), the limit cycles from its Hopf points
+//! with their checks ([`cycles`]), the figures as panels ([`figures`]) and the report
+//! ([`report`]), all next to the values the thesis prints ([`thesis`]), which are reference
+//! data only.
+//!
+//! [`reproduce`] computes everything and returns it; writing the files is the caller's
+//! (the `bifurcar reproduce` command). The same density gives the same curves, files and
+//! report on every run and for any number of threads.
+//!
+//! ```no_run
+//! use halfcar::reproduce::{reproduce, SeedDensity};
+//!
+//! let r = reproduce(SeedDensity::Reduced).unwrap();
+//! for (file, branch) in r.branch_files() {
+//!     println!("{file}: {} points", branch.points.len());
+//! }
+//! assert!(r.report.contains("## Fig. 4.3"));
+//! ```
+
+pub mod cycles;
+pub mod figures;
+pub mod report;
+pub mod search;
+pub mod thesis;
+
+use continuation::explore::{ExploreOptions, ExploreStats};
+use continuation::{Branch, ContinuationError};
+
+pub use cycles::{CycleFailure, CycleFamily};
+pub use figures::Figure;
+pub use search::{Curve, SeedDensity};
+use thesis::{FigureSpec, RunSpec};
+
+/// Why the reproduction failed.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum ReproduceError {
+    /// A run names a parameter its problem does not have.
+    UnknownParameter {
+        /// The run.
+        run: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// The curve search of a run rejected its input.
+    Explore {
+        /// The run.
+        run: &'static str,
+        /// The engine's error.
+        source: ContinuationError,
+    },
+    /// A figure could not be laid out.
+    Figure {
+        /// The figure.
+        figure: String,
+        /// The plotting error.
+        source: plot::PlotError,
+    },
+}
+
+impl std::fmt::Display for ReproduceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ReproduceError::UnknownParameter { run, name } => {
+                write!(f, "run {run}: the problem has no parameter '{name}'")
+            }
+            ReproduceError::Explore { run, source } => {
+                write!(f, "run {run}: the curve search failed: {source}")
+            }
+            ReproduceError::Figure { figure, source } => {
+                write!(f, "figure {figure}: {source}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ReproduceError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ReproduceError::UnknownParameter { .. } => None,
+            ReproduceError::Explore { source, .. } => Some(source),
+            ReproduceError::Figure { source, .. } => Some(source),
+        }
+    }
+}
+
+/// Everything computed for one run.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// The run.
+    pub spec: RunSpec,
+    /// Its curves, in canonical order.
+    pub curves: Vec<Curve>,
+    /// The options of the search.
+    pub options: ExploreOptions,
+    /// The counts of the search.
+    pub stats: ExploreStats,
+    /// Wall-clock time of the search.
+    pub seconds: f64,
+    /// The cycle families from the Hopf points of the curves.
+    pub cycles: Vec<CycleFamily>,
+    /// Hopf points from which no family could start.
+    pub cycle_failures: Vec<CycleFailure>,
+}
+
+/// The result of [`reproduce`].
+#[derive(Clone, Debug)]
+pub struct Reproduction {
+    /// The density of the search.
+    pub density: SeedDensity,
+    /// The thesis figures, in order.
+    pub specs: Vec<FigureSpec>,
+    /// The runs of each figure.
+    pub runs: Vec<Vec<RunResult>>,
+    /// The figures to draw: the thesis figures, then one per run with cycles.
+    pub figures: Vec<Figure>,
+    /// The text of `REPORT.md`.
+    pub report: String,
+    /// The content of `summary.json`.
+    pub summary: serde_json::Value,
+}
+
+impl Reproduction {
+    /// Every branch to write, with its file name: the curves of each run, then its cycle
+    /// families.
+    pub fn branch_files(&self) -> impl Iterator<Item = (&str, &Branch)> {
+        self.runs.iter().flatten().flat_map(|run| {
+            let curves = run.curves.iter().map(|c| (c.file.as_str(), &c.branch));
+            let cycles = run.cycles.iter().map(|f| (f.file.as_str(), &f.branch));
+            curves.chain(cycles)
+        })
+    }
+
+    /// Whether `name` is a branch file name of one of the runs (of this or of an earlier
+    /// reproduction) that this one does not write: a stale file to remove.
+    pub fn is_stale(&self, name: &str) -> bool {
+        self.runs
+            .iter()
+            .flatten()
+            .any(|run| search::is_run_file(&run.spec, name))
+            && !self.branch_files().any(|(file, _)| file == name)
+    }
+}
+
+/// Stem of the cycle figure of a run.
+fn cycle_figure_stem(spec: &RunSpec) -> String {
+    format!("{}-cycles", spec.id)
+}
+
+/// Finds every curve of figures 4.3-4.5, traces the cycles from their Hopf points, lays out
+/// the figures and writes the report.
+pub fn reproduce(density: SeedDensity) -> Result<Reproduction, ReproduceError> {
+    let specs = thesis::figures();
+    let mut runs: Vec<Vec<RunResult>> = Vec::new();
+    let mut figures: Vec<Figure> = Vec::new();
+    let mut cycle_figures: Vec<Figure> = Vec::new();
+    for fig in &specs {
+        let mut fig_runs = Vec::new();
+        for spec in &fig.runs {
+            let found = search::search(spec, density)?;
+            let (families, failures) = cycles::trace_families(spec, &found.curves)?;
+            if let Some(f) =
+                figures::cycle_figure(cycle_figure_stem(spec), spec.free, &found.curves, &families)
+            {
+                cycle_figures.push(f);
+            }
+            fig_runs.push(RunResult {
+                spec: spec.clone(),
+                curves: found.curves,
+                options: found.options,
+                stats: found.stats,
+                seconds: found.seconds,
+                cycles: families,
+                cycle_failures: failures,
+            });
+        }
+        let figure = figures::equilibrium_figure(fig, &fig_runs).map_err(|source| {
+            ReproduceError::Figure {
+                figure: fig.id.to_owned(),
+                source,
+            }
+        })?;
+        figures.extend(figure);
+        runs.push(fig_runs);
+    }
+    figures.extend(cycle_figures);
+    let report = report::report(density, &specs, &runs, &figures);
+    let summary = report::summary_json(&specs, &runs);
+    Ok(Reproduction {
+        density,
+        specs,
+        runs,
+        figures,
+        report,
+        summary,
+    })
+}
