@@ -1,6 +1,6 @@
 //! Criterion benchmark of the thesis sweeps: 4 currents x 36 speeds (5..40 m/s), quarter car
 //! and half car (exact and neglected delay). Run with
-//! `cargo bench -p mr-damper --bench sweep`.
+//! `cargo bench -p random-road --bench sweep`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use random_road::model::Delay;

@@ -796,3 +796,69 @@ pub fn summary_json(figs: &[FigureSpec], runs: &[Vec<RunResult>]) -> serde_json:
     }
     serde_json::json!({ "schema": SUMMARY_SCHEMA, "figures": figures })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use continuation::explore::CurveKind;
+    use serde_json::json;
+
+    /// An open curve along `a1 = 1 - (sigma - 0.33)^2` at `sigma = -1, -0.9, ..., 1`.
+    fn parabola_curve() -> Curve {
+        let points: Vec<serde_json::Value> = (0..=20)
+            .map(|k| {
+                let sigma = -1.0 + 0.1 * k as f64;
+                let a1 = 1.0 - (sigma - 0.33f64).powi(2);
+                json!({
+                    "index": k, "parameter": sigma, "x": [a1, 0.0, 0.0, 0.0],
+                    "derived": {"a1": a1, "a2": 0.0}, "stable": true
+                })
+            })
+            .collect();
+        let branch: Branch = serde_json::from_value(json!({
+            "schema": "bifurcar.branch/1", "problem": "parabola",
+            "variables": ["p1", "q1", "p2", "q2"], "derived": ["a1", "a2"],
+            "parameters": {"sigma": 0.0}, "continuation_parameter": "sigma",
+            "points": points, "special_points": [],
+            "termination": {"reason": "parameter bound reached", "steps": 20}
+        }))
+        .unwrap();
+        Curve {
+            branch,
+            kind: CurveKind::Open,
+            seed: vec![0.0; 5],
+            file: String::new(),
+        }
+    }
+
+    #[test]
+    fn the_maximum_is_refined_between_the_computed_points() {
+        let curve = parabola_curve();
+        let maxima = local_maxima(&curve, "a1");
+        assert_eq!(maxima.len(), 1, "{maxima:?}");
+        let (parameter, value, a1, _) = maxima[0];
+        // The nearest computed point is at 0.3, value 0.9991.
+        assert!((parameter - 0.33).abs() < 5e-3, "{parameter}");
+        assert!(
+            (value - 1.0).abs() < 1e-4 && (a1 - value).abs() < 1e-12,
+            "{value}"
+        );
+    }
+
+    #[test]
+    fn values_at_a_parameter_interpolate_the_crossing() {
+        let curve = parabola_curve();
+        let v = values_at(&curve, 0.33, "a1");
+        assert_eq!(v.len(), 1, "{v:?}");
+        assert!((v[0] - 1.0).abs() < 5e-3, "{v:?}");
+        assert!(values_at(&curve, 2.0, "a1").is_empty());
+    }
+
+    #[test]
+    fn relative_differences_and_significant_digits() {
+        assert_eq!(rel(-58.7400920254, -58.74), "-1.57e-6");
+        assert_eq!(rel(1.0, 0.0), "-");
+        assert_eq!(fmt_sig(0.0062241), "0.006224");
+        assert_eq!(fmt_sig(2.2895e-4), "2.289500e-4");
+    }
+}
