@@ -71,9 +71,9 @@ impl Default for SolveOptions {
 /// Second-order statistics of one damper's Bouc-Wen velocity v and hysteretic variable z.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct WenStatistics {
-    /// sigma[v] [m/s].
+    /// sigma\[v\] \[m/s\].
     pub sigma_v: f64,
-    /// sigma[z] [m].
+    /// sigma\[z\] \[m\].
     pub sigma_z: f64,
     /// E[v z] [m^2/s].
     pub e_vz: f64,

@@ -337,7 +337,7 @@ impl Half {
         }
     }
 
-    /// Front-rear delay `tau = (a + b) / V` [s].
+    /// Front-rear delay `tau = (a + b) / V` \[s\].
     pub fn tau(&self) -> f64 {
         (self.car.front_distance + self.car.rear_distance) / self.speed
     }

@@ -30,11 +30,11 @@ pub struct McOptions {
     pub paths: usize,
     /// Base seed.
     pub seed: u64,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt: f64,
-    /// Discarded initial time [s].
+    /// Discarded initial time \[s\].
     pub burn_in: f64,
-    /// Averaging time per path [s].
+    /// Averaging time per path \[s\].
     pub duration: f64,
     /// Also run every path with step 2 dt and report the change.
     pub check_dt: bool,
@@ -366,7 +366,7 @@ pub struct ComparisonRow {
 pub struct Comparison {
     /// Model.
     pub model: ModelKind,
-    /// Current [A].
+    /// Current \[A\].
     pub current: f64,
     /// Speed [m/s].
     pub speed: f64,

@@ -124,7 +124,7 @@ impl Rule {
 /// `z' = -gamma |v| z - beta v |z| + A v` with `v = y' - y2'`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Damper {
-    /// Coil current [A].
+    /// Coil current \[A\].
     pub current: f64,
     /// K1 [N/m], spring in parallel with C1 and the Bouc-Wen element.
     pub k1: f64,
@@ -221,9 +221,9 @@ impl Default for Road {
 /// Quarter car (thesis eqs 2.1-2.2).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct QuarterCar {
-    /// M [kg].
+    /// M \[kg\].
     pub sprung_mass: f64,
-    /// m [kg].
+    /// m \[kg\].
     pub unsprung_mass: f64,
     /// Ks [N/m].
     pub suspension_stiffness: f64,
@@ -246,13 +246,13 @@ impl Default for QuarterCar {
 /// Half car (thesis eqs 3.1-3.4); the same damper table front and rear (thesis section 3.2).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HalfCar {
-    /// M [kg].
+    /// M \[kg\].
     pub sprung_mass: f64,
     /// I [kg m^2], pitch inertia.
     pub pitch_inertia: f64,
-    /// m_f [kg].
+    /// m_f \[kg\].
     pub front_unsprung_mass: f64,
-    /// m_r [kg].
+    /// m_r \[kg\].
     pub rear_unsprung_mass: f64,
     /// K_f [N/m].
     pub front_stiffness: f64,
@@ -262,9 +262,9 @@ pub struct HalfCar {
     pub front_tyre_stiffness: f64,
     /// K_tr [N/m].
     pub rear_tyre_stiffness: f64,
-    /// a [m], centre of gravity to front axle.
+    /// a \[m\], centre of gravity to front axle.
     pub front_distance: f64,
-    /// b [m], centre of gravity to rear axle.
+    /// b \[m\], centre of gravity to rear axle.
     pub rear_distance: f64,
 }
 

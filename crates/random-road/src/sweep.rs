@@ -95,7 +95,7 @@ pub enum SweepError {
 pub struct SweepSpec {
     /// Vehicle model.
     pub model: ModelKind,
-    /// Currents [A]; each must have a row in the damper table.
+    /// Currents \[A\]; each must have a row in the damper table.
     pub currents: Vec<f64>,
     /// Speeds [m/s].
     pub speeds: Vec<f64>,
@@ -121,7 +121,7 @@ impl SweepSpec {
 /// One (current, speed) result.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Point {
-    /// Current [A].
+    /// Current \[A\].
     pub current: f64,
     /// Speed [m/s].
     pub speed: f64,
