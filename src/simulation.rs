@@ -4,8 +4,8 @@
 
 use anyhow::{bail, Result};
 use continuation::DynProblem;
-use halfcar::ode::OdeOptions;
 use halfcar::Case;
+use ode::OdeOptions;
 use serde_json::{json, Map, Value};
 
 use crate::assign::parse_assignment;

@@ -1,11 +1,11 @@
 //! Criterion benchmark of the thesis sweeps: 4 currents x 36 speeds (5..40 m/s), quarter car
 //! and half car (exact and neglected delay). Run with
-//! `cargo bench -p mr-damper --bench sweep`.
+//! `cargo bench -p random-road --bench sweep`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use mr_damper::model::Delay;
-use mr_damper::params::Parameters;
-use mr_damper::sweep::{sweep, ModelKind, SweepSpec};
+use random_road::model::Delay;
+use random_road::params::Parameters;
+use random_road::sweep::{sweep, ModelKind, SweepSpec};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
