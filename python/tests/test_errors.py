@@ -1,0 +1,154 @@
+"""Bad input from Python raises a clear exception (the CLI's message where the CLI has
+one), never a crash of the interpreter."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+import bifurcar
+from conftest import MODELS, cli_error
+
+
+def test_unknown_names_give_the_cli_messages(cli):
+    with pytest.raises(bifurcar.InputError) as e:
+        bifurcar.problem("nope")
+    assert str(e.value) == cli_error(cli("continue", "nope", "--param", "x", check=False))
+    duffing = bifurcar.problem("duffing")
+    with pytest.raises(bifurcar.InputError) as e:
+        bifurcar.continuation(duffing, "nope")
+    assert str(e.value) == cli_error(cli("continue", "duffing", "--param", "nope", check=False))
+    with pytest.raises(bifurcar.InputError) as e:
+        bifurcar.continuation(duffing, "sigma", set={"nope": 1.0})
+    assert str(e.value) == cli_error(
+        cli("continue", "duffing", "--param", "sigma", "--set", "nope=1", check=False)
+    )
+    with pytest.raises(bifurcar.InputError, match="no state variable 'z'"):
+        bifurcar.continuation(duffing, "sigma", start={"z": 1.0})
+
+
+def test_a_start_that_does_not_converge_is_a_start_error_with_the_cli_message(cli):
+    args = ["--param", "sigma", "--start", "p=1e9", "--max-steps", "3"]
+    with pytest.raises(bifurcar.StartError) as e:
+        bifurcar.continuation(bifurcar.problem("duffing"), "sigma", start={"p": 1e9}, max_steps=3)
+    message = cli_error(cli("continue", "duffing", *args, check=False))
+    assert str(e.value) == message
+    assert message.startswith("cannot start the continuation of 'duffing' in sigma: ")
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"min": math.nan}, "min = NaN is not a finite number"),
+        ({"max": math.inf}, "max = inf is not a finite number"),
+        ({"set": {"k": math.nan}}, "k = NaN is not a finite number"),
+        ({"start": {"p": -math.inf}}, "p = -inf is not a finite number"),
+        ({"ds_max": math.nan}, "ds_max = NaN must be positive"),
+        ({"direction": "sideways"}, "direction must be 'forward', 'backward' or 'both'"),
+        ({"min": 2.0, "max": 1.0}, "parameter bounds [2, 1] are empty"),
+    ],
+)
+def test_unusable_values_are_input_errors(kwargs, message):
+    with pytest.raises(bifurcar.InputError) as e:
+        bifurcar.continuation(bifurcar.problem("duffing"), "sigma", **kwargs)
+    assert message in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: bifurcar.continuation("duffing", "sigma"),
+        lambda: bifurcar.continuation(bifurcar.problem("duffing"), 3),
+        lambda: bifurcar.continuation(bifurcar.problem("duffing"), "sigma", min="low"),
+        lambda: bifurcar.continuation(bifurcar.problem("duffing"), "sigma", set=[("k", 1)]),
+        lambda: bifurcar.continuation(bifurcar.problem("duffing"), "sigma", set={"k": "big"}),
+        lambda: bifurcar.continuation(bifurcar.problem("duffing"), "sigma", max_steps=-1),
+        lambda: bifurcar.Model(equations={"x": 1}),
+        lambda: bifurcar.family(bifurcar.problem("duffing"), "sigma", "k", "0.1"),
+    ],
+)
+def test_wrong_types_are_type_errors(call):
+    with pytest.raises((TypeError, OverflowError)):
+        call()
+
+
+def test_model_errors_name_the_place():
+    with pytest.raises(bifurcar.ModelError, match=r"<text>: line 3, column \d+: "):
+        bifurcar.Model.from_toml('variables = ["x"]\n[equations]\nx = "x +* 2"\n')
+    with pytest.raises(bifurcar.ModelError, match="no/such.toml"):
+        bifurcar.Model.from_toml("no/such.toml")
+    with pytest.raises(bifurcar.ModelError, match="equation 'x', column 5: .*'q'"):
+        bifurcar.Model(equations={"x": "a - q"}, parameters={"a": 1.0})
+    with pytest.raises(bifurcar.ModelError, match="'sin' is a function or constant"):
+        bifurcar.Model(equations={"sin": "1"})
+    with pytest.raises(bifurcar.ModelError, match="name 'a' is used twice"):
+        bifurcar.Model(equations={"a": "1"}, parameters={"a": 1.0})
+    with pytest.raises(bifurcar.InputError, match="parameter 'a' = NaN"):
+        bifurcar.Model(equations={"x": "a"}, parameters={"a": math.nan})
+    with pytest.raises(bifurcar.ModelError, match="at least one variable"):
+        bifurcar.Model(equations={})
+
+
+def test_special_point_starts_explain_what_is_missing(tmp_path):
+    br = bifurcar.continuation(bifurcar.problem("duffing"), "sigma", min=-1, max=3)
+    with pytest.raises(bifurcar.InputError, match="no special point 'H7'; the branch has: LP1, LP2"):
+        bifurcar.continuation(br, "sigma", at="H7")
+    with pytest.raises(bifurcar.InputError, match="LP1 is a LP: give param2=NAME"):
+        bifurcar.continuation(br, "sigma", at="LP1")
+    with pytest.raises(bifurcar.InputError, match="cycles start at a Hopf point"):
+        bifurcar.continuation(br, "sigma", at="LP1", cycles=True)
+    with pytest.raises(bifurcar.InputError, match="param2 needs at=LABEL"):
+        bifurcar.continuation(bifurcar.problem("duffing"), "sigma", param2="k")
+    with pytest.raises(bifurcar.InputError, match="pass a Branch"):
+        bifurcar.continuation(bifurcar.problem("duffing"), "sigma", at="LP1")
+    # A branch of a model that is not built in needs its model to continue.
+    model = bifurcar.Model.from_toml(str(MODELS / "brusselator.toml"))
+    bifurcar.continuation(model, "B", max=3).to_json(tmp_path / "b.json")
+    loaded = bifurcar.load(tmp_path / "b.json")
+    assert loaded.model is None
+    with pytest.raises(bifurcar.InputError, match="is not built in; pass its model"):
+        bifurcar.continuation(loaded, "B", at="H1", cycles=True)
+    with pytest.raises(bifurcar.InputError, match="but the model is 'duffing'"):
+        bifurcar.load(tmp_path / "b.json", model=bifurcar.problem("duffing"))
+
+
+def test_branch_files_that_do_not_read_are_branch_file_errors(tmp_path):
+    with pytest.raises(bifurcar.BranchFileError, match="missing.json"):
+        bifurcar.load(tmp_path / "missing.json")
+    (tmp_path / "bad.json").write_text('{"schema": "other/1"}')
+    with pytest.raises(bifurcar.BranchFileError, match="bad.json"):
+        bifurcar.load(tmp_path / "bad.json")
+    with pytest.raises(bifurcar.BranchFileError):
+        bifurcar.loads("not json")
+    br = bifurcar.continuation(bifurcar.problem("duffing"), "sigma", min=-1, max=3)
+    with pytest.raises(bifurcar.BranchFileError):
+        br.to_json(tmp_path / "no-such-dir" / "x" / "\0bad")
+
+
+def test_every_error_is_a_bifurcar_error_and_lookups_are_key_errors():
+    for e in (bifurcar.ModelError, bifurcar.InputError, bifurcar.StartError, bifurcar.BranchFileError):
+        assert issubclass(e, bifurcar.BifurcarError)
+    assert issubclass(bifurcar.Interrupted, KeyboardInterrupt)
+    br = bifurcar.continuation(bifurcar.problem("duffing"), "sigma", min=-1, max=3)
+    with pytest.raises(KeyError, match="no quantity 'a1'; it has: p, q, a, sigma"):
+        br["a1"]
+    with pytest.raises(KeyError):
+        br.special_points[0]["nope"]
+
+
+def test_family_values_are_checked_and_failed_members_are_named():
+    duffing = bifurcar.problem("duffing")
+    with pytest.raises(bifurcar.InputError, match="listed twice"):
+        bifurcar.family(duffing, "sigma", "k", [0.1, 0.1])
+    with pytest.raises(bifurcar.InputError, match="must differ from the continuation parameter"):
+        bifurcar.family(duffing, "sigma", "sigma", [0.1, 0.2])
+    with pytest.raises(bifurcar.InputError, match="k = NaN is not a finite number"):
+        bifurcar.family(duffing, "sigma", "k", [0.1, math.nan])
+    # x' = p - x^2 + q has no equilibrium for p + q < 0: the member p = -1 cannot start.
+    with pytest.raises(bifurcar.StartError, match="1 of 2 family members failed: p=-1: ") as e:
+        bifurcar.family(
+            bifurcar.Model(equations={"x": "p - x^2 + q"}, parameters={"p": 1.0, "q": 0.0}),
+            "q", "p", [1.0, -1.0], start={"x": 1.0}, max_steps=2,
+        )
+    assert e.value.branches[1] is None and len(e.value.branches[0]) > 0
