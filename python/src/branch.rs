@@ -223,14 +223,24 @@ impl Branch {
     /// shorter than the widest are padded with NaN).
     #[getter]
     fn eigenvalues<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
-        let rows: Vec<&[[f64; 2]]> = self.branch.points.iter().map(|p| &p.eigenvalues[..]).collect();
+        let rows: Vec<&[[f64; 2]]> = self
+            .branch
+            .points
+            .iter()
+            .map(|p| &p.eigenvalues[..])
+            .collect();
         complex_rows(py, &rows)
     }
 
     /// Floquet multipliers of each cycle, one row per point (empty rows on equilibria).
     #[getter]
     fn multipliers<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
-        let rows: Vec<&[[f64; 2]]> = self.branch.points.iter().map(|p| &p.multipliers[..]).collect();
+        let rows: Vec<&[[f64; 2]]> = self
+            .branch
+            .points
+            .iter()
+            .map(|p| &p.multipliers[..])
+            .collect();
         complex_rows(py, &rows)
     }
 

@@ -6,37 +6,37 @@ use pyo3::exceptions::{PyException, PyKeyboardInterrupt};
 use pyo3::prelude::*;
 
 create_exception!(
-    _bifurcar,
+    bifurcar,
     BifurcarError,
     PyException,
     "Base class of every error bifurcar raises."
 );
 create_exception!(
-    _bifurcar,
+    bifurcar,
     ModelError,
     BifurcarError,
     "A model (file, text or equations) does not read or compile; the message gives the place."
 );
 create_exception!(
-    _bifurcar,
+    bifurcar,
     InputError,
     BifurcarError,
     "An unknown name or an unusable value in the arguments of a call."
 );
 create_exception!(
-    _bifurcar,
+    bifurcar,
     StartError,
     BifurcarError,
     "A run could not start, e.g. Newton's method found no equilibrium from the start guess."
 );
 create_exception!(
-    _bifurcar,
+    bifurcar,
     BranchFileError,
     BifurcarError,
     "A branch file could not be read or written."
 );
 create_exception!(
-    _bifurcar,
+    bifurcar,
     Interrupted,
     PyKeyboardInterrupt,
     "Ctrl-C ended a run; `branch` holds the points computed before it (or None)."

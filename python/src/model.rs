@@ -122,7 +122,9 @@ pub fn finite(value: f64, what: &str) -> PyResult<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(errors::input(format!("{what} = {value} is not a finite number")))
+        Err(errors::input(format!(
+            "{what} = {value} is not a finite number"
+        )))
     }
 }
 
@@ -170,7 +172,7 @@ impl Model {
         let mut inputs = variables.clone();
         inputs.extend(params.iter().map(|p| p.name.clone()));
         let rhs = compile_all(&what, "equation", &equations, &inputs)?;
-                for (d, _) in &derived {
+        for (d, _) in &derived {
             check_name(&mut names, d, &what)?;
         }
         let derived_program = compile_all(&what, "derived quantity", &derived, &inputs)?;
@@ -186,7 +188,9 @@ impl Model {
         }
         let info = ProblemInfo {
             name: name.to_owned(),
-            description: description.clone().unwrap_or_else(|| "model from Python equations".into()),
+            description: description
+                .clone()
+                .unwrap_or_else(|| "model from Python equations".into()),
             variables,
             parameters: params,
             derived: derived.iter().map(|(d, _)| d.clone()).collect(),
@@ -241,8 +245,8 @@ impl Model {
     #[staticmethod]
     fn from_toml(path_or_text: &str) -> PyResult<Model> {
         let path = Path::new(path_or_text);
-        let looks_like_path = !path_or_text.contains('\n')
-            && (path_or_text.ends_with(".toml") || path.is_file());
+        let looks_like_path =
+            !path_or_text.contains('\n') && (path_or_text.ends_with(".toml") || path.is_file());
         if !looks_like_path {
             return Model::from_toml_text(path_or_text.to_owned(), "<text>".into(), "model".into());
         }
@@ -279,7 +283,14 @@ impl Model {
                 description,
             } => (
                 module.getattr("Model")?.getattr("_from_equations")?,
-                (equations.clone(), parameters.clone(), derived.clone(), start.clone(), name, description.clone()),
+                (
+                    equations.clone(),
+                    parameters.clone(),
+                    derived.clone(),
+                    start.clone(),
+                    name,
+                    description.clone(),
+                ),
             )
                 .into_pyobject(py)?,
         };

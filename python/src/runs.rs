@@ -591,7 +591,15 @@ pub fn continue_family_run(
     let x0 = start_state(info, &starts)?;
     let settings = steps.settings();
     let outcome = interrupt::run(py, model.problem.as_ref(), |problem| {
-        continue_family(problem, &params, free, member_index, &values, &x0, &settings)
+        continue_family(
+            problem,
+            &params,
+            free,
+            member_index,
+            &values,
+            &x0,
+            &settings,
+        )
     })?;
     let what = format!(
         "cannot start the continuation of '{}' in {param}",
@@ -608,7 +616,11 @@ pub fn continue_family_run(
             .filter_map(Result::ok)
             .map(|b| branch(computed_part(b)))
             .collect();
-        return Err(interrupted(py, signal, Some(partial.into_pyobject(py)?.into_any())));
+        return Err(interrupted(
+            py,
+            signal,
+            Some(partial.into_pyobject(py)?.into_any()),
+        ));
     }
     let mut failed = Vec::new();
     let mut branches = Vec::new();
@@ -724,7 +736,11 @@ pub fn explore_range(
         .map(|c| Branch::new(c.branch, Some(model.clone())))
         .collect();
     match outcome.interrupted {
-        Some(signal) => Err(interrupted(py, signal, Some(curves.into_pyobject(py)?.into_any()))),
+        Some(signal) => Err(interrupted(
+            py,
+            signal,
+            Some(curves.into_pyobject(py)?.into_any()),
+        )),
         None => Ok(curves),
     }
 }
