@@ -24,6 +24,7 @@ fn _bifurcar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(runs::continue_run, m)?)?;
     m.add_function(wrap_pyfunction!(runs::continue_family_run, m)?)?;
     m.add_function(wrap_pyfunction!(runs::explore_range, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::_bench_engine, m)?)?;
     errors::register(m)?;
     Ok(())
 }

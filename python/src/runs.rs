@@ -744,3 +744,42 @@ pub fn explore_range(
         None => Ok(curves),
     }
 }
+
+/// Seconds of each of `repeat` calls of the engine's `continue_branch` on `model` in
+/// `param` over `[min, max]` from Rust, with the defaults of `continuation` otherwise:
+/// the reference of the call-overhead bench (`python/bench/overhead.py`).
+#[pyfunction]
+pub fn _bench_engine(
+    py: Python<'_>,
+    model: Model,
+    param: &str,
+    min: f64,
+    max: f64,
+    repeat: usize,
+) -> PyResult<Vec<f64>> {
+    let info = model.info();
+    let free = parameter_index(info, param)?;
+    let params = info.default_parameters();
+    let settings = Steps {
+        min: Some(min),
+        max: Some(max),
+        direction: Direction::Forward,
+        ds: None,
+        ds_max: None,
+        ds_min: None,
+        max_steps: None,
+    }
+    .settings();
+    let problem = model.problem.as_ref();
+    py.detach(|| {
+        (0..repeat)
+            .map(|_| {
+                let started = std::time::Instant::now();
+                let branch = continue_branch(problem, &params, free, &info.start, &settings);
+                let seconds = started.elapsed().as_secs_f64();
+                branch.map(|_| seconds)
+            })
+            .collect::<Result<Vec<f64>, _>>()
+    })
+    .map_err(|e| errors::start("cannot run the bench", e))
+}
