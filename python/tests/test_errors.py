@@ -152,3 +152,18 @@ def test_family_values_are_checked_and_failed_members_are_named():
             "q", "p", [1.0, -1.0], start={"x": 1.0}, max_steps=2,
         )
     assert e.value.branches[1] is None and len(e.value.branches[0]) > 0
+
+
+def test_cycle_options_are_checked_by_the_engine(tmp_path):
+    model = bifurcar.Model.from_toml(str(MODELS / "brusselator.toml"))
+    br = bifurcar.continuation(model, "B", max=3)
+    with pytest.raises(bifurcar.InputError, match="ntst = 1 must be at least 2"):
+        bifurcar.continuation(br, "B", at="H1", cycles=True, ntst=1)
+    with pytest.raises(bifurcar.InputError, match="ncol = 9 must be between 1 and 7"):
+        bifurcar.continuation(br, "B", at="H1", cycles=True, ncol=9)
+    with pytest.raises(bifurcar.InputError, match="leave direction at its default"):
+        bifurcar.continuation(br, "B", at="H1", cycles=True, direction="both")
+    with pytest.raises(bifurcar.InputError, match=r"continued in that parameter \(param=B\), not A"):
+        bifurcar.continuation(br, "A", at="H1", cycles=True)
+    with pytest.raises(bifurcar.InputError, match="cycles and param2 exclude each other"):
+        bifurcar.continuation(br, "B", at="H1", cycles=True, param2="A")
