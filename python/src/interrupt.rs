@@ -1,14 +1,19 @@
 //! Long runs without the GIL, ended by Ctrl-C.
 //!
-//! A run goes on a worker thread while the calling thread, detached from the interpreter,
-//! checks for signals every [`POLL`]. On Ctrl-C the problem the engine evaluates starts
-//! returning NaN (see [`Cancellable`]), so every following Newton step fails and the
-//! engine ends the run the way it ends any run that cannot go on: with the branch
-//! computed so far. The engine has no cancellation hook of its own yet.
+//! A run of one branch goes on the calling thread, detached from the interpreter, and
+//! checks for signals from the problem's evaluations every [`POLL`] ([`run_inline`]); a
+//! family or an exploration goes on a thread pool while the calling thread waits and
+//! checks for signals every [`POLL`] ([`run`]). On Ctrl-C the problem the engine
+//! evaluates starts returning NaN (see [`Cancellable`]), so every following Newton step
+//! fails and the engine ends the run the way it ends any run that cannot go on: with the
+//! branch computed so far. The engine has no cancellation hook of its own yet.
 
+use std::cell::Cell;
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc;
-use std::time::Duration;
+use std::sync::{mpsc, Mutex, OnceLock};
+use std::thread::ThreadId;
+use std::time::{Duration, Instant};
 
 use continuation::problem::Dual5;
 use continuation::{Branch, DynProblem, Point, ProblemInfo, Scalar, SpecialPoint};
@@ -21,17 +26,65 @@ use crate::errors::BifurcarError;
 /// How often the waiting thread checks for Ctrl-C.
 const POLL: Duration = Duration::from_millis(50);
 
-/// Stack of the worker thread (the engine keeps small matrices on the stack).
+/// Stack of the run threads (the engine keeps small matrices on the stack).
 const STACK_BYTES: usize = 16 << 20;
 
-/// A problem whose evaluations become NaN once `cancel` is set.
+/// Evaluations between two looks at the clock of an inline run's signal check.
+const EVALUATIONS_PER_LOOK: u32 = 4096;
+
+thread_local! {
+    /// Evaluations made on this thread, for [`SignalCheck::tick`].
+    static EVALUATIONS: Cell<u32> = const { Cell::new(0) };
+}
+
+/// The signal check of a run on the calling thread: every [`EVALUATIONS_PER_LOOK`]
+/// evaluations on that thread it looks at the clock, and every [`POLL`] it attaches to
+/// the interpreter to run the signal handlers.
+struct SignalCheck {
+    owner: ThreadId,
+    last: Mutex<Instant>,
+    interrupted: Mutex<Option<PyErr>>,
+}
+
+impl SignalCheck {
+    fn tick(&self, cancel: &AtomicBool) {
+        let n = EVALUATIONS.with(|c| {
+            let n = c.get().wrapping_add(1);
+            c.set(n);
+            n
+        });
+        if n % EVALUATIONS_PER_LOOK != 0 || std::thread::current().id() != self.owner {
+            return;
+        }
+        let Ok(mut last) = self.last.lock() else {
+            return;
+        };
+        if last.elapsed() < POLL {
+            return;
+        }
+        *last = Instant::now();
+        if let Err(signal) = Python::attach(|py| py.check_signals()) {
+            cancel.store(true, Ordering::Relaxed);
+            if let Ok(mut interrupted) = self.interrupted.lock() {
+                interrupted.get_or_insert(signal);
+            }
+        }
+    }
+}
+
+/// A problem whose evaluations become NaN once `cancel` is set; on an inline run it also
+/// checks for signals.
 pub struct Cancellable<'a> {
     inner: &'a dyn DynProblem,
     cancel: &'a AtomicBool,
+    signals: Option<&'a SignalCheck>,
 }
 
 impl Cancellable<'_> {
     fn cancelled<S: Scalar>(&self, f: &mut [S]) {
+        if let Some(signals) = self.signals {
+            signals.tick(self.cancel);
+        }
         if self.cancel.load(Ordering::Relaxed) {
             f.fill(S::from(f64::NAN));
         }
@@ -84,34 +137,50 @@ pub struct Outcome<T> {
     pub interrupted: Option<PyErr>,
 }
 
-/// Runs `job` on `problem` without the GIL on a worker thread; Ctrl-C makes the problem
-/// return NaN so that the engine stops soon with what it has. A panic in the engine
-/// becomes a [`BifurcarError`].
+/// The threads runs go on: a rayon pool (one thread per core) with large stacks, made
+/// once, so that a call does not pay for a new thread. Families and explorations run
+/// their members in the same pool.
+fn pool() -> PyResult<&'static rayon::ThreadPool> {
+    static POOL: OnceLock<Result<rayon::ThreadPool, String>> = OnceLock::new();
+    POOL.get_or_init(|| {
+        rayon::ThreadPoolBuilder::new()
+            .thread_name(|i| format!("bifurcar-{i}"))
+            .stack_size(STACK_BYTES)
+            .build()
+            .map_err(|e| e.to_string())
+    })
+    .as_ref()
+    .map_err(|e| BifurcarError::new_err(format!("cannot start the run threads: {e}")))
+}
+
+/// Runs `job` on `problem` without the GIL on a thread of [`pool`]; Ctrl-C makes the
+/// problem return NaN so that the engine stops soon with what it has. A panic in the
+/// engine becomes a [`BifurcarError`].
 pub fn run<T: Send>(
     py: Python<'_>,
     problem: &dyn DynProblem,
     job: impl FnOnce(&dyn DynProblem) -> T + Send,
 ) -> PyResult<Outcome<T>> {
+    let pool = pool()?;
     let cancel = AtomicBool::new(false);
     let wrapped = Cancellable {
         inner: problem,
         cancel: &cancel,
+        signals: None,
     };
     py.detach(|| {
-        std::thread::scope(|scope| {
-            let (send, receive) = mpsc::channel();
-            let worker = std::thread::Builder::new()
-                .name("bifurcar-run".into())
-                .stack_size(STACK_BYTES)
-                .spawn_scoped(scope, move || {
-                    // The receiver outlives the worker; a failed send cannot happen.
-                    let _ = send.send(job(&wrapped));
-                })
-                .map_err(|e| BifurcarError::new_err(format!("cannot start a run thread: {e}")))?;
+        let (send, receive) = mpsc::channel();
+        pool.in_place_scope(|scope| {
+            scope.spawn(move |_| {
+                let result = catch_unwind(AssertUnwindSafe(|| job(&wrapped)));
+                // The receiver outlives the scope; a failed send cannot happen.
+                let _ = send.send(result);
+            });
             let mut interrupted = None;
             loop {
                 match receive.recv_timeout(POLL) {
-                    Ok(value) => return Ok(Outcome { value, interrupted }),
+                    Ok(Ok(value)) => return Ok(Outcome { value, interrupted }),
+                    Ok(Err(panic)) => return Err(internal_error(panic)),
                     Err(mpsc::RecvTimeoutError::Timeout) => {
                         if interrupted.is_none() {
                             if let Err(signal) = Python::attach(|py| py.check_signals()) {
@@ -121,22 +190,52 @@ pub fn run<T: Send>(
                         }
                     }
                     Err(mpsc::RecvTimeoutError::Disconnected) => {
-                        let message = match worker.join() {
-                            Err(panic) => panic
-                                .downcast_ref::<&str>()
-                                .map(|s| s.to_string())
-                                .or_else(|| panic.downcast_ref::<String>().cloned())
-                                .unwrap_or_else(|| "unknown panic".into()),
-                            Ok(()) => "the run thread ended without a result".into(),
-                        };
-                        return Err(BifurcarError::new_err(format!(
-                            "internal error in the engine: {message}"
-                        )));
+                        return Err(BifurcarError::new_err(
+                            "internal error: the run ended without a result",
+                        ))
                     }
                 }
             }
         })
     })
+}
+
+/// Runs `job` on `problem` on the calling thread without the GIL, checking for signals
+/// from the problem's evaluations; Ctrl-C makes the problem return NaN so that the
+/// engine stops soon with what it has. No thread hand-off: the call costs what the
+/// engine costs. For runs whose work stays on the calling thread (one branch); families
+/// and explorations, whose work goes to other threads, use [`run`].
+pub fn run_inline<T: Send>(
+    py: Python<'_>,
+    problem: &dyn DynProblem,
+    job: impl FnOnce(&dyn DynProblem) -> T + Send,
+) -> PyResult<Outcome<T>> {
+    let cancel = AtomicBool::new(false);
+    let signals = SignalCheck {
+        owner: std::thread::current().id(),
+        last: Mutex::new(Instant::now()),
+        interrupted: Mutex::new(None),
+    };
+    let wrapped = Cancellable {
+        inner: problem,
+        cancel: &cancel,
+        signals: Some(&signals),
+    };
+    let value = py
+        .detach(|| catch_unwind(AssertUnwindSafe(|| job(&wrapped))))
+        .map_err(internal_error)?;
+    let interrupted = signals.interrupted.into_inner().unwrap_or(None);
+    Ok(Outcome { value, interrupted })
+}
+
+/// The exception of a panic in the engine.
+fn internal_error(panic: Box<dyn std::any::Any + Send>) -> PyErr {
+    let message = panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into());
+    BifurcarError::new_err(format!("internal error in the engine: {message}"))
 }
 
 /// Whether every number of a point (other than its named values) is finite.

@@ -122,7 +122,7 @@ fn run_branch(
     what: &str,
     job: impl FnOnce(&dyn DynProblem) -> Result<EngineBranch, ContinuationError> + Send,
 ) -> PyResult<Branch> {
-    let outcome = interrupt::run(py, model.problem.as_ref(), job)?;
+    let outcome = interrupt::run_inline(py, model.problem.as_ref(), job)?;
     match (outcome.value, outcome.interrupted) {
         (Ok(branch), None) => Ok(Branch::new(branch, Some(model.clone()))),
         (Err(e), None) => Err(errors::start(what, e)),
