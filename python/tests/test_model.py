@@ -121,3 +121,15 @@ def test_ctrl_c_ends_a_run_and_keeps_what_was_computed():
     assert np.all(np.isfinite(partial["p"])) and np.all(np.diff(partial["sigma"]) > 0)
     # The interpreter goes on: a normal run still works.
     assert len(bifurcar.continuation(model, "sigma", min=-1, max=3)) > 10
+
+
+def test_ctrl_c_ends_a_family_and_keeps_the_members_computed_so_far():
+    model = bifurcar.problem("duffing")
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(bifurcar.Interrupted) as e:
+        bifurcar.family(model, "sigma", "k", [0.2, 0.3], min=-1, max=3, ds=1e-7, ds_max=1e-7, ds_min=1e-9, max_steps=10**9)
+    timer.join()
+    members = e.value.branch
+    assert len(members) == 2 and all(len(m) > 10 for m in members)
+    assert all(m.termination.startswith("interrupted by Ctrl-C") for m in members)
