@@ -16,9 +16,16 @@ use crate::settings::Settings;
 /// Extended state `y = (x, lambda)` of dimension `D`.
 pub type ExtVector<D> = OVector<f64, D>;
 
-/// Max-norm of a slice.
+/// Max-norm of a slice; NaN when an entry is NaN (so that a NaN residual never passes a
+/// tolerance test and is reported as what it is).
 pub fn max_norm(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+    v.iter().fold(0.0, |m: f64, x| {
+        if x.is_nan() || m.is_nan() {
+            f64::NAN
+        } else {
+            m.max(x.abs())
+        }
+    })
 }
 
 /// Newton's convergence test on the last correction `step` at a point of size `scale`:
@@ -70,6 +77,12 @@ pub fn solve_equilibrium<P: DynProblem + ?Sized>(
     Err((max_iterations, max_norm(&f)))
 }
 
+/// A pair of eigenvalues whose sum is below this, relative to `1 +` the spectral radius,
+/// sums to zero within rounding: the Hopf test is not trusted at that point. Eigenvalues
+/// of a well-conditioned matrix carry errors of about `1e-15` of its norm; a Hopf or
+/// neutral-saddle crossing between two steps of any usable size is far above this.
+pub const PAIR_SUM_NOISE: f64 = 1e-10;
+
 /// What the continuation needs to know about a converged point.
 #[derive(Clone, Debug)]
 pub struct Analysis<D: Dim>
@@ -95,16 +108,25 @@ where
 
     /// Hopf test: the bialternate-product determinant `prod_{i<j} (lambda_i + lambda_j)`,
     /// zero when a pair of eigenvalues sums to zero (Hopf pair `+-i omega` or neutral saddle
-    /// pair `+-mu`). `None` for `n < 2` or when the eigenvalues are unavailable.
+    /// pair `+-mu`). `None` for `n < 2`, when the eigenvalues are unavailable, or when a
+    /// pair sums to zero within the eigenvalues' rounding ([`PAIR_SUM_NOISE`] relative to
+    /// the spectral radius): the sign of the product is then noise (a conservative system
+    /// has every pair on the imaginary axis all along its branches).
     pub fn hopf_test(&self) -> Option<f64> {
         let ev = &self.eigenvalues;
         if ev.len() < 2 {
             return None;
         }
+        let radius = ev.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let noise = PAIR_SUM_NOISE * (1.0 + radius);
         let mut prod = Complex::new(1.0, 0.0);
         for i in 0..ev.len() {
             for j in i + 1..ev.len() {
-                prod *= ev[i] + ev[j];
+                let sum = ev[i] + ev[j];
+                if sum.norm() <= noise {
+                    return None;
+                }
+                prod *= sum;
             }
         }
         Some(prod.re)
@@ -364,6 +386,35 @@ mod tests {
         assert!((analysis.tangent[1] - y[0] / norm).abs() < 1e-14);
         assert!(analysis.fold_test() > 0.0);
         assert!((analysis.eigenvalues[0].re - 2.0 * y[0]).abs() < 1e-14);
+    }
+
+    #[test]
+    fn a_nan_is_not_hidden_by_the_max_norm() {
+        // Issue 16, defect 9: a NaN residual was printed as `residual 0.000e0`.
+        assert!(max_norm(&[1.0, f64::NAN, 3.0]).is_nan());
+        assert!(max_norm(&[f64::NAN]).is_nan());
+        assert_eq!(max_norm(&[-4.0, 3.0]), 4.0);
+        assert_eq!(max_norm(&[]), 0.0);
+    }
+
+    #[test]
+    fn the_hopf_test_is_not_trusted_where_a_pair_sums_to_zero_within_rounding() {
+        // Issue 16, defect 5: every eigenvalue of an undamped system lies on the imaginary
+        // axis; rounding gave the bialternate product random signs and spurious Hopf points.
+        let analysis = |ev: Vec<Complex<f64>>| Analysis::<Const<3>> {
+            tangent: ExtVector::<Const<3>>::zeros(),
+            bp_test: 1.0,
+            eigenvalues: ev,
+        };
+        let centre = analysis(vec![Complex::new(3e-16, 2.0), Complex::new(3e-16, -2.0)]);
+        assert_eq!(centre.hopf_test(), None);
+        let near = analysis(vec![Complex::new(1e-6, 2.0), Complex::new(1e-6, -2.0)]);
+        assert!((near.hopf_test().unwrap() - 2e-6).abs() < 1e-18);
+        let saddle = analysis(vec![
+            Complex::new(5.0, 0.0),
+            Complex::new(-5.0 + 1e-15, 0.0),
+        ]);
+        assert_eq!(saddle.hopf_test(), None);
     }
 
     #[test]

@@ -129,6 +129,15 @@ pub trait CurveSystem {
         -> Option<(Self::Point, usize)>;
     /// Cosine of the angle between the unit tangents of two points.
     fn tangent_cosine(&self, a: &Self::Point, b: &Self::Point) -> f64;
+    /// Distance between two points in the norm of the arclength (Euclidean by default).
+    fn distance(&self, a: &Self::Point, b: &Self::Point) -> f64 {
+        self.unknowns(a)
+            .iter()
+            .zip(self.unknowns(b))
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
     /// The same point, traversed the other way.
     fn reversed(&self, point: &Self::Point) -> Self::Point;
     /// The bounded unknowns.
@@ -319,12 +328,18 @@ pub fn trace_side<S: CurveSystem>(
             };
         }
         let prev = points.last().expect("a run has its start point");
-        // One step: retry smaller until Newton converges and the tangent turns little.
+        // One step: retry smaller until Newton converges and the curve turns little. The
+        // corrected point lies at arclength ds along the tangent, so the secant to it makes
+        // the angle acos(ds / |secant|) with the tangent: a point far from the predictor
+        // (a jump over a fold pair or onto another branch) is rejected like a sharp turn,
+        // whatever the tangent there.
         let accepted = loop {
             let ds = step.get();
             let failure = match sys.step(prev, ds, Detail::Full) {
                 Some((next, iterations)) => {
-                    let angle = sys.tangent_cosine(prev, &next).clamp(-1.0, 1.0).acos();
+                    let turn = sys.tangent_cosine(prev, &next).clamp(-1.0, 1.0).acos();
+                    let secant = (ds / sys.distance(prev, &next)).clamp(-1.0, 1.0).acos();
+                    let angle = turn.max(secant);
                     if step.accepts(angle) {
                         break Ok((next, iterations, angle));
                     }

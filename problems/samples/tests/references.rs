@@ -311,3 +311,32 @@ proptest! {
         }
     }
 }
+
+/// Issue 16, defect 7: a first step of 2 (`--ds 2 --ds-max 2`) converged on the far side of
+/// both Duffing folds with tangents nearly parallel, so neither the angle check nor the
+/// fold test saw them. The secant check rejects a point that far from its predictor.
+#[test]
+fn a_huge_first_step_does_not_jump_over_the_duffing_folds() {
+    let settings = Settings {
+        ds: 2.0,
+        ds_max: 2.0,
+        ..bounded(-1.0, 3.0)
+    };
+    let branch = run(&Duffing::default(), &[], "sigma", &[0.0, 0.0], settings);
+    assert_eq!(
+        kinds(&branch),
+        vec![SpecialKind::LP, SpecialKind::LP],
+        "{:?}",
+        branch.special_points
+    );
+    let reference = run(
+        &Duffing::default(),
+        &[],
+        "sigma",
+        &[0.0, 0.0],
+        bounded(-1.0, 3.0),
+    );
+    for (a, b) in branch.special_points.iter().zip(&reference.special_points) {
+        assert!((a.parameter - b.parameter).abs() < 1e-9, "{a:?} {b:?}");
+    }
+}

@@ -227,3 +227,56 @@ fn a_wrong_hopf_frequency_is_refused_and_max_steps_ends_the_run_with_its_reason(
         (81, 81, 21)
     );
 }
+
+/// `x' = p x - y`, `y' = x + p y`: at `p = 0` every orbit is a cycle of period `2 pi`, so
+/// the family from the Hopf point is vertical in `p` and its tangent's `p` component is
+/// rounding noise. Issue 16, defect 6: that noise changed sign and gave spurious LPC
+/// points at `p ~ 1e-15`.
+struct LinearCentre(ProblemInfo);
+impl Problem for LinearCentre {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        f[0] = p[0] * x[0] - x[1];
+        f[1] = x[0] + p[0] * x[1];
+    }
+}
+
+#[test]
+fn a_vertical_family_of_a_linear_centre_has_no_fold() {
+    let problem = LinearCentre(ProblemInfo {
+        name: "centre".into(),
+        description: String::new(),
+        variables: vec!["x".into(), "y".into()],
+        parameters: vec![Parameter::new("p", 0.0, "")],
+        derived: vec![],
+        start: vec![0.0, 0.0],
+    });
+    let settings = crate::settings::Settings {
+        max_steps: 300,
+        ds_max: 0.05,
+        param_min: -1.0,
+        param_max: 1.0,
+        ..crate::settings::Settings::default()
+    };
+    let hopf = crate::cycles::HopfPoint {
+        x: vec![0.0, 0.0],
+        parameter: 0.0,
+        frequency: 1.0,
+    };
+    let cycle = crate::cycles::CycleSettings::default();
+    let branch =
+        crate::cycles::continue_cycles(&problem, &[0.0], 0, &hopf, &settings, &cycle).unwrap();
+    assert!(branch.points.len() > 100, "{}", branch.points.len());
+    assert!(branch.points.iter().all(|p| p.parameter.abs() < 1e-9));
+    assert!(branch
+        .points
+        .iter()
+        .all(|p| (p.period.unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-9));
+    assert!(
+        branch.special_points.is_empty(),
+        "{:?}",
+        branch.special_points
+    );
+}

@@ -405,6 +405,11 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
         self.disc.dot(&self.weights, &a.tangent, &b.tangent)
     }
 
+    fn distance(&self, a: &Cycle, b: &Cycle) -> f64 {
+        let d: Vec<f64> = a.y.iter().zip(&b.y).map(|(x, y)| y - x).collect();
+        self.disc.dot(&self.weights, &d, &d).sqrt()
+    }
+
     fn reversed(&self, point: &Cycle) -> Cycle {
         Cycle {
             tangent: point.tangent.iter().map(|t| -t).collect(),
@@ -439,7 +444,11 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
     fn test_value(&self, test: usize, c: &Cycle) -> Option<f64> {
         let multipliers = c.multipliers.as_ref().filter(|_| trusted(c));
         match TESTS[test] {
-            SpecialKind::LPC => Some(c.tangent[self.disc.param_index()]),
+            // A family along which the parameter does not move (a linear centre) has a
+            // parameter component that is rounding noise: no fold is read from it.
+            SpecialKind::LPC => {
+                Some(c.tangent[self.disc.param_index()]).filter(|t| t.abs() > FOLD_TEST_NOISE)
+            }
             SpecialKind::PD => multipliers.map(|m| m.period_doubling_test()),
             _ => multipliers.and_then(|m| m.neimark_sacker_test()),
         }
@@ -561,6 +570,9 @@ fn trusted(c: &Cycle) -> bool {
         .as_ref()
         .is_some_and(|m| m.trivial_error() < MULTIPLIER_TRUST)
 }
+
+/// Below this the tangent's parameter component (of a unit tangent) is rounding noise.
+const FOLD_TEST_NOISE: f64 = 1e-10;
 
 /// A located PD (NS) point must have a multiplier within this of -1 (a complex pair this
 /// close to the unit circle); otherwise the test function changed sign some other way.
