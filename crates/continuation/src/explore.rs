@@ -30,7 +30,7 @@ use crate::equilibria::continue_branch;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
 use crate::linalg::AugDim;
-use crate::problem::DynProblem;
+use crate::problem::{DynProblem, ProblemInfo};
 use crate::settings::{Direction, Settings};
 
 /// Options of [`explore`].
@@ -238,48 +238,60 @@ pub fn on_curve(branch: &Branch, y: &[f64], tolerance: f64) -> bool {
     false
 }
 
-fn check(info_dim: usize, options: &ExploreOptions) -> Result<(), ContinuationError> {
-    let invalid = |m: String| Err(ContinuationError::InvalidInput(m));
+fn check(info: &ProblemInfo, options: &ExploreOptions) -> Result<(), ContinuationError> {
     let s = &options.settings;
-    if !(s.param_min.is_finite() && s.param_max.is_finite() && s.param_min < s.param_max) {
-        return invalid(format!(
-            "the explored range [{}, {}] must be finite and non-empty",
-            s.param_min, s.param_max
-        ));
-    }
-    if options.samples == 0 || options.guesses == 0 {
-        return invalid(format!(
-            "samples = {} and guesses = {} must be at least 1",
-            options.samples, options.guesses
-        ));
-    }
-    if options.bounds.len() != info_dim {
+    let finite = |name: String, value: f64| {
+        if value.is_finite() {
+            Ok(())
+        } else {
+            Err(ContinuationError::NonFinite { name, value })
+        }
+    };
+    let range = |what: String, min: f64, max: f64| {
+        finite(format!("the lower end of the {what}"), min)?;
+        finite(format!("the upper end of the {what}"), max)?;
+        if min < max {
+            Ok(())
+        } else {
+            Err(ContinuationError::EmptyRange { what, min, max })
+        }
+    };
+    let at_least_one = |name: &str, value: usize| {
+        if value >= 1 {
+            Ok(())
+        } else {
+            Err(ContinuationError::InvalidSetting {
+                name: name.into(),
+                value: value as f64,
+                requirement: "at least 1".into(),
+            })
+        }
+    };
+    range("explored range".into(), s.param_min, s.param_max)?;
+    at_least_one("samples", options.samples)?;
+    at_least_one("guesses", options.guesses)?;
+    if options.bounds.len() != info.dim() {
         return Err(ContinuationError::Dimension {
             what: "the guess box".into(),
-            expected: info_dim,
+            expected: info.dim(),
             found: options.bounds.len(),
         });
     }
-    for (i, &(lo, hi)) in options.bounds.iter().enumerate() {
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            return invalid(format!(
-                "the guess box of variable {i} is [{lo}, {hi}]; it must be finite and non-empty"
-            ));
-        }
+    for (name, &(lo, hi)) in info.variables.iter().zip(&options.bounds) {
+        range(format!("guess box of {name}"), lo, hi)?;
     }
     if options.merge_tolerance.is_nan() || options.merge_tolerance <= 0.0 {
-        return invalid(format!(
-            "merge tolerance {} must be positive",
-            options.merge_tolerance
-        ));
+        return Err(ContinuationError::InvalidSetting {
+            name: "merge_tolerance".into(),
+            value: options.merge_tolerance,
+            requirement: "positive".into(),
+        });
     }
-    if options.threads == Some(0) || options.batch == 0 {
-        return invalid(format!(
-            "threads ({:?}) and batch ({}) must be at least 1",
-            options.threads, options.batch
-        ));
+    if let Some(threads) = options.threads {
+        at_least_one("threads", threads)?;
     }
-    s.validate().map_err(ContinuationError::InvalidInput)
+    at_least_one("batch", options.batch)?;
+    s.check()
 }
 
 /// Finds the distinct curves of equilibria of `problem` in the parameter `free` over
@@ -293,7 +305,7 @@ pub fn explore<P: DynProblem + ?Sized>(
     options: &ExploreOptions,
 ) -> Result<Exploration, ContinuationError> {
     let info = problem.info();
-    check(info.dim(), options)?;
+    check(info, options)?;
     if params.len() != info.parameters.len() {
         return Err(ContinuationError::Dimension {
             what: "the parameter vector".into(),
@@ -302,21 +314,27 @@ pub fn explore<P: DynProblem + ?Sized>(
         });
     }
     if free >= params.len() {
-        return Err(ContinuationError::InvalidInput(format!(
-            "parameter index {free} is out of range (problem '{}' has {} parameters)",
-            info.name,
-            params.len()
-        )));
+        return Err(ContinuationError::ParameterIndex {
+            what: "continuation parameter".into(),
+            problem: info.name.clone(),
+            index: free,
+            count: params.len(),
+        });
     }
     problem
         .validate(params)
-        .map_err(ContinuationError::InvalidInput)?;
+        .map_err(|message| ContinuationError::ParametersRejected {
+            problem: info.name.clone(),
+            message,
+        })?;
     match options.threads {
         None => Ok(explore_in_pool(problem, params, free, options)),
         Some(threads) => rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
-            .map_err(|e| ContinuationError::InvalidInput(format!("thread pool: {e}")))
+            .map_err(|e| ContinuationError::ThreadPool {
+                message: e.to_string(),
+            })
             .map(|pool| pool.install(|| explore_in_pool(problem, params, free, options))),
     }
 }

@@ -27,17 +27,17 @@ pub fn continue_family<P: DynProblem + ?Sized>(
 ) -> Result<Vec<Result<Branch, ContinuationError>>, ContinuationError> {
     let info = problem.info();
     if member >= params.len() {
-        return Err(ContinuationError::InvalidInput(format!(
-            "family parameter index {member} is out of range (problem '{}' has {} parameters)",
-            info.name,
-            params.len()
-        )));
+        return Err(ContinuationError::ParameterIndex {
+            what: "family parameter".into(),
+            problem: info.name.clone(),
+            index: member,
+            count: params.len(),
+        });
     }
     if member == free {
-        return Err(ContinuationError::InvalidInput(format!(
-            "the family parameter {} is the continuation parameter",
-            info.parameters[member].name
-        )));
+        return Err(ContinuationError::SameParameter {
+            name: info.parameters[member].name.clone(),
+        });
     }
     Ok(values
         .par_iter()

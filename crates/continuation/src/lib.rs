@@ -5,7 +5,45 @@
 //! points (`codim2`), branch switching (`switching`), parallel families (`family`), the
 //! search for every branch by deflated Newton (`deflation`, `explore`) and periodic orbits
 //! by orthogonal collocation (`cycles`). It knows nothing about any particular system.
+//!
+//! The library API ([`api`]) sets runs up by name. A problem written in Rust, continued
+//! in one parameter, with its folds printed:
+//!
+//! ```
+//! use continuation::{Direction, Equilibria, Problem, ProblemInfo, Scalar, SpecialKind};
+//!
+//! /// `x' = mu + lambda x - x^3`, the cusp normal form.
+//! struct Cusp(ProblemInfo);
+//!
+//! impl Problem for Cusp {
+//!     fn info(&self) -> &ProblemInfo {
+//!         &self.0
+//!     }
+//!     fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+//!         f[0] = p[0] + p[1] * x[0] - x[0] * x[0] * x[0];
+//!     }
+//! }
+//!
+//! let cusp = Cusp(
+//!     ProblemInfo::builder("cusp")
+//!         .variable("x", 0.0)
+//!         .parameter("mu", 0.0, "unfolding")
+//!         .parameter("lambda", 1.0, "unfolding")
+//!         .build()?,
+//! );
+//! let branch = Equilibria::new(&cusp, "mu")
+//!     .bounds(-1.0, 1.0)
+//!     .direction(Direction::Both)
+//!     .run()?;
+//! for fold in branch.special_points_of(SpecialKind::LP) {
+//!     println!("{} at mu = {:.10}, x = {:.10}", fold.label, fold.parameter, fold.x[0]);
+//!     // x^2 = lambda / 3 at a fold.
+//!     assert!((fold.x[0].powi(2) - 1.0 / 3.0).abs() < 1e-9);
+//! }
+//! # Ok::<(), continuation::ContinuationError>(())
+//! ```
 
+pub mod api;
 pub mod branch;
 pub mod codim2;
 pub mod corrector;
@@ -27,6 +65,7 @@ pub mod switching;
 pub mod termination;
 pub mod tracer;
 
+pub use api::{Equilibria, Explore, FromPoint, ProblemInfoBuilder};
 pub use branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination};
 pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use cycles::{

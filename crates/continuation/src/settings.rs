@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::ContinuationError;
+
 /// Which way the continuation parameter moves at the start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -92,8 +94,14 @@ impl Default for Settings {
 }
 
 impl Settings {
-    /// Checks that every number is usable; the message names the setting and its value.
+    /// Checks that every number is usable; the message names the setting and its value
+    /// (the text of [`Settings::check`]'s error).
     pub fn validate(&self) -> Result<(), String> {
+        self.check().map_err(|e| e.to_string())
+    }
+
+    /// Checks that every number is usable; the error names the setting and its value.
+    pub fn check(&self) -> Result<(), ContinuationError> {
         let positive = [
             ("ds", self.ds.abs()),
             ("ds_min", self.ds_min),
@@ -106,23 +114,41 @@ impl Settings {
         ];
         for (name, value) in positive {
             if value.is_nan() || value <= 0.0 {
-                return Err(format!("setting {name} = {value} must be positive"));
+                return Err(ContinuationError::InvalidSetting {
+                    name: name.into(),
+                    value,
+                    requirement: "positive".into(),
+                });
+            }
+        }
+        for (name, value) in [("ds", self.ds), ("ds_max", self.ds_max)] {
+            if value.is_infinite() {
+                return Err(ContinuationError::NonFinite {
+                    name: format!("setting {name}"),
+                    value,
+                });
             }
         }
         if self.ds_min > self.ds_max {
-            return Err(format!(
-                "ds_min = {} is larger than ds_max = {}",
-                self.ds_min, self.ds_max
-            ));
+            return Err(ContinuationError::InvalidSetting {
+                name: "ds_min".into(),
+                value: self.ds_min,
+                requirement: format!("at most ds_max = {}", self.ds_max),
+            });
         }
         if self.param_min.is_nan() || self.param_max.is_nan() || self.param_min >= self.param_max {
-            return Err(format!(
-                "parameter bounds [{}, {}] are empty",
-                self.param_min, self.param_max
-            ));
+            return Err(ContinuationError::EmptyRange {
+                what: "parameter bounds".into(),
+                min: self.param_min,
+                max: self.param_max,
+            });
         }
         if self.max_newton_iterations == 0 {
-            return Err("max_newton_iterations must be at least 1".into());
+            return Err(ContinuationError::InvalidSetting {
+                name: "max_newton_iterations".into(),
+                value: 0.0,
+                requirement: "at least 1".into(),
+            });
         }
         Ok(())
     }
@@ -174,6 +200,18 @@ mod tests {
             ..Settings::default()
         };
         assert!(bad.validate().unwrap_err().contains("bounds"));
+        let bad = Settings {
+            ds_min: 1.0,
+            ..Settings::default()
+        };
+        assert_eq!(
+            bad.check(),
+            Err(ContinuationError::InvalidSetting {
+                name: "ds_min".into(),
+                value: 1.0,
+                requirement: "at most ds_max = 0.5".into()
+            })
+        );
     }
 
     #[test]

@@ -243,6 +243,13 @@ pub fn refine_branch_point<P: DynProblem + ?Sized>(
     None
 }
 
+/// The error of a failed singular value decomposition of `F_y`.
+fn svd_failed() -> ContinuationError {
+    ContinuationError::DecompositionFailed {
+        what: "singular value decomposition of F_y at the branch point".into(),
+    }
+}
+
 /// The switching data at the branch point estimate `y_bp` of the branch with approximate
 /// tangent `known_tangent` (`n + 1` entries each; the tangent only decides which root of the
 /// bifurcation equation is the known branch). With `refine`, the point is first refined
@@ -266,10 +273,11 @@ pub fn switch_data<P: DynProblem + ?Sized>(
                 found: v.len(),
             });
         }
-        if v.iter().any(|x| !x.is_finite()) {
-            return Err(ContinuationError::InvalidInput(format!(
-                "{what} {v:?} is not finite"
-            )));
+        if let Some((i, &value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(ContinuationError::NonFinite {
+                name: format!("entry {i} of {what}"),
+                value,
+            });
         }
     }
     let refined = refine
@@ -287,36 +295,24 @@ pub fn switch_data<P: DynProblem + ?Sized>(
         Some(bp) => (bp.y, DVector::from_vec(bp.psi), Some(bp.residual)),
         None => {
             let (_, fy) = jacobian(eval, y_bp);
-            let psi = left_null_vector(&fy).ok_or_else(|| {
-                ContinuationError::InvalidInput(
-                    "the singular value decomposition of F_y failed at the branch point".into(),
-                )
-            })?;
+            let psi = left_null_vector(&fy).ok_or_else(svd_failed)?;
             (y_bp.to_vec(), psi, None)
         }
     };
     let (f, fy) = jacobian(eval, &y);
-    let ([v1, v2], sigma) = null_space(&fy).ok_or_else(|| {
-        ContinuationError::InvalidInput(
-            "the singular value decomposition of F_y failed at the branch point".into(),
-        )
-    })?;
+    let ([v1, v2], sigma) = null_space(&fy).ok_or_else(svd_failed)?;
     if sigma > RANK_TOLERANCE * (1.0 + fy.amax()) {
-        return Err(ContinuationError::InvalidInput(format!(
-            "not a simple branch point: F_y has full rank at {y:?} (its smallest singular \
-             value is {sigma:.3e})"
-        )));
+        return Err(ContinuationError::BranchPointFullRank { y, sigma });
     }
     // phi1: the known tangent projected onto the null space; phi2 completes the basis.
     let t = DVector::from_column_slice(known_tangent);
     let (a1, a2) = (v1.dot(&t), v2.dot(&t));
     let norm = a1.hypot(a2);
     if norm < 0.5 * t.norm() {
-        return Err(ContinuationError::InvalidInput(format!(
-            "the known branch's tangent lies mostly outside the null space of F_y at the \
-             branch point (projection {norm:.3e} of {:.3e}): not a branch point of this branch",
-            t.norm()
-        )));
+        return Err(ContinuationError::TangentOffBranch {
+            projection: norm,
+            norm: t.norm(),
+        });
     }
     let phi1 = (&v1 * a1 + &v2 * a2) / norm;
     let phi2 = (&v2 * a1 - &v1 * a2) / norm;
@@ -335,10 +331,9 @@ pub fn switch_data<P: DynProblem + ?Sized>(
     let (l1, l2) = (eig.eigenvalues[i_pos], eig.eigenvalues[i_neg]);
     let scale = l1.abs().max(l2.abs());
     if !(l1 > 1e-10 * scale && l2 < -1e-10 * scale) {
-        return Err(ContinuationError::InvalidInput(format!(
-            "not a simple branch point: the bifurcation equation c11 a^2 + 2 c12 a b + c22 b^2 = 0 \
-             has no two distinct real roots (c11 = {c11:.3e}, c12 = {c12:.3e}, c22 = {c22:.3e})"
-        )));
+        return Err(ContinuationError::BranchPointDegenerate {
+            coefficients: [c11, c12, c22],
+        });
     }
     let (e1, e2) = (
         eig.eigenvectors.column(i_pos).into_owned(),
@@ -396,15 +391,14 @@ pub fn switch_branch<P: DynProblem + ?Sized>(
     known_tangent: &[f64],
     settings: &Settings,
 ) -> Result<Branch, ContinuationError> {
-    settings
-        .validate()
-        .map_err(ContinuationError::InvalidInput)?;
+    settings.check()?;
     if free >= params.len() {
-        return Err(ContinuationError::InvalidInput(format!(
-            "continuation parameter index {free} is out of range (problem '{}' has {} parameters)",
-            problem.info().name,
-            params.len()
-        )));
+        return Err(ContinuationError::ParameterIndex {
+            what: "continuation parameter".into(),
+            problem: problem.info().name.clone(),
+            index: free,
+            count: params.len(),
+        });
     }
     let mut eval = Evaluator::new(problem, params, free);
     let switch = switch_data(&mut eval, y_bp, known_tangent, settings.tolerance, true)?;

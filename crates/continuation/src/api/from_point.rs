@@ -1,0 +1,378 @@
+//! Runs that start at a special point of a branch, named by its label: the fold or Hopf
+//! curve in a second parameter (from `LP` or `H`), the other branch at a branch point
+//! (`BP`), the cycles born at a Hopf point (`H`) and the period-doubled cycles of a
+//! period-doubling point (`PD`).
+
+use crate::branch::{Branch, SpecialKind, SpecialPoint};
+use crate::codim2::{continue_fold_curve, continue_hopf_curve};
+use crate::cycles::{
+    continue_cycles, continue_period_doubled, CycleSettings, HopfPoint, PeriodDoublingPoint,
+};
+use crate::error::ContinuationError;
+use crate::problem::DynProblem;
+use crate::switching::{secant_tangent, switch_branch};
+
+use super::names::parameter_index;
+use super::options::{finite_bound, RunOptions};
+
+/// A run from the special point `label` of a branch of `problem`. The parameters are the
+/// branch's, with the point's own values; the continuation parameter is the branch's
+/// unless [`parameter`](Self::parameter) names another (only a fold or Hopf curve may).
+///
+/// From the fold `LP1` of the cusp normal form `x' = mu + lambda x - x^3` the fold curve
+/// `27 mu^2 = 4 lambda^3` in `(mu, lambda)` passes through the cusp at the origin:
+///
+/// ```
+/// use continuation::{Direction, Equilibria, FromPoint, Problem, ProblemInfo, Scalar, SpecialKind};
+/// # struct Cusp(ProblemInfo);
+/// # impl Problem for Cusp {
+/// #     fn info(&self) -> &ProblemInfo { &self.0 }
+/// #     fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+/// #         f[0] = p[0] + p[1] * x[0] - x[0] * x[0] * x[0];
+/// #     }
+/// # }
+/// # let cusp = Cusp(ProblemInfo::builder("cusp").variable("x", -1.3)
+/// #     .parameter("mu", -1.0, "").parameter("lambda", 1.0, "").build()?);
+/// let branch = Equilibria::new(&cusp, "mu").bounds(-1.0, 1.0).run()?;
+/// let curve = FromPoint::new(&cusp, &branch, "LP1")
+///     .bounds(-1.0, 1.0)
+///     .bounds2(-1.0, 2.0)
+///     .direction(Direction::Both)
+///     .curve("lambda")?;
+/// let cusp_point = curve.special_point("CP1")?;
+/// assert_eq!(cusp_point.kind, SpecialKind::CP);
+/// assert!(cusp_point.parameter.abs() < 1e-8);
+/// assert!(curve.special_value(cusp_point, "lambda").unwrap().abs() < 1e-8);
+/// # Ok::<(), continuation::ContinuationError>(())
+/// ```
+pub struct FromPoint<'a, P: ?Sized> {
+    problem: &'a P,
+    branch: &'a Branch,
+    label: String,
+    parameter: Option<String>,
+    min2: Option<f64>,
+    max2: Option<f64>,
+    cycle: CycleSettings,
+    options: RunOptions,
+}
+
+/// The special point with every parameter value at it, checked against the problem.
+struct Start<'b> {
+    point: &'b SpecialPoint,
+    params: Vec<f64>,
+    free: usize,
+    free_name: &'b str,
+}
+
+impl<'a, P: DynProblem + ?Sized> FromPoint<'a, P> {
+    /// A run from the special point `label` (`LP1`, `H2`, `BP1`, `PD1`, ...) of `branch`,
+    /// a branch of `problem`, with default settings.
+    pub fn new(problem: &'a P, branch: &'a Branch, label: &str) -> Self {
+        FromPoint {
+            problem,
+            branch,
+            label: label.to_owned(),
+            parameter: None,
+            min2: None,
+            max2: None,
+            cycle: CycleSettings::default(),
+            options: RunOptions::default(),
+        }
+    }
+
+    /// The (first) continuation parameter (default: the branch's). Branch switching and
+    /// cycles continue in the branch's own parameter; naming another is an error there.
+    pub fn parameter(mut self, name: &str) -> Self {
+        self.parameter = Some(name.to_owned());
+        self
+    }
+
+    /// Bounds of the second parameter of a fold or Hopf curve; finite (default: none).
+    pub fn bounds2(mut self, min: f64, max: f64) -> Self {
+        self.min2 = Some(min);
+        self.max2 = Some(max);
+        self
+    }
+
+    /// Options of a cycle run (mesh, period bound, profiles), replacing the defaults.
+    pub fn cycle_settings(mut self, cycle: CycleSettings) -> Self {
+        self.cycle = cycle;
+        self
+    }
+
+    /// Mesh intervals of a cycle from a Hopf point ([`CycleSettings::ntst`]); a
+    /// period-doubled family takes twice the PD cycle's.
+    pub fn ntst(mut self, ntst: usize) -> Self {
+        self.cycle.ntst = ntst;
+        self
+    }
+
+    /// Collocation points per mesh interval of a cycle from a Hopf point
+    /// ([`CycleSettings::ncol`]); a period-doubled family takes the PD cycle's.
+    pub fn ncol(mut self, ncol: usize) -> Self {
+        self.cycle.ncol = ncol;
+        self
+    }
+
+    /// A cycle family stops when its period exceeds this ([`CycleSettings::max_period`]).
+    pub fn max_period(mut self, max_period: f64) -> Self {
+        self.cycle.max_period = max_period;
+        self
+    }
+
+    /// The orbit profile is stored at every k-th cycle ([`CycleSettings::profile_every`]).
+    pub fn profile_every(mut self, k: usize) -> Self {
+        self.cycle.profile_every = k;
+        self
+    }
+
+    run_setters!();
+    step_setters!();
+
+    /// Continues the fold curve (from an `LP`) or the Hopf curve (from an `H`) in the
+    /// continuation parameter and `parameter2`, the first bounded by
+    /// [`bounds`](Self::bounds), the second by [`bounds2`](Self::bounds2). The curve's
+    /// codim-2 points (CP, BT, ZH, GH, HH) are located with their coefficients.
+    pub fn curve(&self, parameter2: &str) -> Result<Branch, ContinuationError> {
+        let start = self.start()?;
+        let free2 = parameter_index(self.problem.info(), parameter2)?;
+        let settings = self.options.settings()?;
+        let bounds2 = (
+            finite_bound("param2_min", self.min2)?.unwrap_or(f64::NEG_INFINITY),
+            finite_bound("param2_max", self.max2)?.unwrap_or(f64::INFINITY),
+        );
+        let (point, params) = (start.point, &start.params);
+        match point.kind {
+            SpecialKind::LP => continue_fold_curve(
+                self.problem,
+                params,
+                start.free,
+                free2,
+                &point.x,
+                &settings,
+                bounds2,
+            ),
+            SpecialKind::H => continue_hopf_curve(
+                self.problem,
+                params,
+                start.free,
+                free2,
+                &point.x,
+                self.frequency(point)?,
+                &settings,
+                bounds2,
+            ),
+            kind => Err(self.wrong_kind(kind, &[SpecialKind::LP, SpecialKind::H])),
+        }
+    }
+
+    /// Traces the other branch of equilibria through a branch point (`BP`), in the
+    /// branch's parameter; [`Direction::Forward`](crate::Direction::Forward) is the way
+    /// the parameter increases along the new branch.
+    ///
+    /// ```
+    /// use continuation::{Direction, Equilibria, FromPoint, Problem, ProblemInfo, Scalar};
+    ///
+    /// /// Transcritical normal form `x' = mu x - x^2`: branches `x = 0` and `x = mu`.
+    /// struct Transcritical(ProblemInfo);
+    /// impl Problem for Transcritical {
+    ///     fn info(&self) -> &ProblemInfo { &self.0 }
+    ///     fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+    ///         f[0] = p[0] * x[0] - x[0] * x[0];
+    ///     }
+    /// }
+    /// let problem = Transcritical(
+    ///     ProblemInfo::builder("transcritical").variable("x", 0.0).parameter("mu", -1.0, "").build()?,
+    /// );
+    /// let trivial = Equilibria::new(&problem, "mu").bounds(-1.0, 1.0).run()?;
+    /// let other = FromPoint::new(&problem, &trivial, "BP1")
+    ///     .bounds(-1.0, 1.0)
+    ///     .direction(Direction::Both)
+    ///     .switch()?;
+    /// for (x, mu) in other.values("x")?.iter().zip(other.values("mu")?) {
+    ///     assert!((x - mu).abs() < 1e-9);
+    /// }
+    /// # Ok::<(), continuation::ContinuationError>(())
+    /// ```
+    pub fn switch(&self) -> Result<Branch, ContinuationError> {
+        let start = self.start()?;
+        let point = start.point;
+        if point.kind != SpecialKind::BP {
+            return Err(self.wrong_kind(point.kind, &[SpecialKind::BP]));
+        }
+        self.own_parameter(&start)?;
+        let y: Vec<f64> = point.x.iter().copied().chain([point.parameter]).collect();
+        let known = secant_tangent(self.branch, point.index).ok_or_else(|| {
+            ContinuationError::TooFewPoints {
+                label: self.label.clone(),
+                points: self.branch.points.len(),
+            }
+        })?;
+        let settings = self.options.settings()?;
+        switch_branch(
+            self.problem,
+            &start.params,
+            start.free,
+            &y,
+            &known,
+            &settings,
+        )
+    }
+
+    /// Continues the periodic orbits born at a Hopf point (`H`), or the period-doubled
+    /// orbits born at a period-doubling point (`PD`) of a cycle branch, in the branch's
+    /// parameter. A cycle family leaves its start one way: the direction must be forward.
+    ///
+    /// The Hopf normal form `x' = beta x - y - x r^2`, `y' = x + beta y - y r^2`
+    /// (`r^2 = x^2 + y^2`) has the cycles `r = sqrt(beta)` of period `2 pi`:
+    ///
+    /// ```
+    /// use continuation::{Equilibria, FromPoint, Problem, ProblemInfo, Scalar};
+    ///
+    /// struct Hopf(ProblemInfo);
+    /// impl Problem for Hopf {
+    ///     fn info(&self) -> &ProblemInfo { &self.0 }
+    ///     fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+    ///         let r2 = x[0] * x[0] + x[1] * x[1];
+    ///         f[0] = p[0] * x[0] - x[1] - x[0] * r2;
+    ///         f[1] = x[0] + p[0] * x[1] - x[1] * r2;
+    ///     }
+    /// }
+    /// let hopf = Hopf(
+    ///     ProblemInfo::builder("hopf")
+    ///         .variable("x", 0.0)
+    ///         .variable("y", 0.0)
+    ///         .parameter("beta", -0.5, "")
+    ///         .build()?,
+    /// );
+    /// let equilibria = Equilibria::new(&hopf, "beta").bounds(-0.5, 0.5).run()?;
+    /// let cycles = FromPoint::new(&hopf, &equilibria, "H1").bounds(-0.5, 0.5).cycles()?;
+    /// let last = cycles.points.last().unwrap();
+    /// assert!((last.parameter - 0.5).abs() < 1e-12);
+    /// assert!((last.period.unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-6);
+    /// # Ok::<(), continuation::ContinuationError>(())
+    /// ```
+    pub fn cycles(&self) -> Result<Branch, ContinuationError> {
+        let start = self.start()?;
+        let point = start.point;
+        if point.parameters.is_none() {
+            self.own_parameter(&start)?;
+        }
+        let settings = self.options.settings()?;
+        let parameter = start.params[start.free];
+        match point.kind {
+            SpecialKind::H => {
+                let hopf = HopfPoint {
+                    x: point.x.clone(),
+                    parameter,
+                    frequency: self.frequency(point)?,
+                };
+                continue_cycles(
+                    self.problem,
+                    &start.params,
+                    start.free,
+                    &hopf,
+                    &settings,
+                    &self.cycle,
+                )
+            }
+            SpecialKind::PD => {
+                let pd = PeriodDoublingPoint {
+                    profile: point.profile.clone().ok_or_else(|| {
+                        ContinuationError::MissingProfile {
+                            label: self.label.clone(),
+                        }
+                    })?,
+                    period: point
+                        .period
+                        .ok_or_else(|| ContinuationError::MissingPeriod {
+                            label: self.label.clone(),
+                        })?,
+                    parameter,
+                };
+                continue_period_doubled(
+                    self.problem,
+                    &start.params,
+                    start.free,
+                    &pd,
+                    &settings,
+                    &self.cycle,
+                )
+            }
+            kind => Err(self.wrong_kind(kind, &[SpecialKind::H, SpecialKind::PD])),
+        }
+    }
+
+    /// Finds the point, checks the branch against the problem and gathers the parameter
+    /// values at the point: the problem's defaults, the branch's values, the point's own.
+    fn start(&self) -> Result<Start<'a>, ContinuationError> {
+        let (info, branch) = (self.problem.info(), self.branch);
+        let point = branch.special_point(&self.label)?;
+        if branch.problem != info.name {
+            return Err(ContinuationError::ProblemMismatch {
+                branch: branch.problem.clone(),
+                problem: info.name.clone(),
+            });
+        }
+        if branch.variables != info.variables {
+            return Err(ContinuationError::VariablesMismatch {
+                branch: branch.variables.clone(),
+                problem: info.variables.clone(),
+            });
+        }
+        let mut params = info.default_parameters();
+        for (name, value) in branch
+            .parameters
+            .0
+            .iter()
+            .chain(point.parameters.iter().flat_map(|p| p.0.iter()))
+        {
+            params[parameter_index(info, name)?] = *value;
+        }
+        if point.parameters.is_none() {
+            params[parameter_index(info, &branch.continuation_parameter)?] = point.parameter;
+        }
+        let free_name = self
+            .parameter
+            .as_deref()
+            .unwrap_or(&branch.continuation_parameter);
+        let free = parameter_index(info, free_name)?;
+        let free_name = &info.parameters[free].name;
+        Ok(Start {
+            point,
+            params,
+            free,
+            free_name,
+        })
+    }
+
+    /// Checks that the run continues in the branch's own parameter.
+    fn own_parameter(&self, start: &Start) -> Result<(), ContinuationError> {
+        let required = &self.branch.continuation_parameter;
+        if start.free_name == required {
+            Ok(())
+        } else {
+            Err(ContinuationError::WrongParameter {
+                label: self.label.clone(),
+                required: required.clone(),
+                given: start.free_name.to_owned(),
+            })
+        }
+    }
+
+    fn frequency(&self, point: &SpecialPoint) -> Result<f64, ContinuationError> {
+        point
+            .frequency
+            .ok_or_else(|| ContinuationError::MissingFrequency {
+                label: self.label.clone(),
+            })
+    }
+
+    fn wrong_kind(&self, kind: SpecialKind, expected: &[SpecialKind]) -> ContinuationError {
+        ContinuationError::WrongPointKind {
+            label: self.label.clone(),
+            kind,
+            expected: expected.to_vec(),
+        }
+    }
+}
