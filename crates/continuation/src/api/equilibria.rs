@@ -12,7 +12,8 @@ use super::options::RunOptions;
 
 /// The continuation of the equilibria of a problem in one parameter, set up by name:
 /// parameter values with [`set`](Self::set), the start guess with [`start`](Self::start),
-/// bounds, direction, step control and detection. Names are checked when the run starts.
+/// bounds, direction, step control and detection. Names are checked when the run starts;
+/// a clone keeps the setup, so one base serves several runs.
 ///
 /// The folds of the cusp normal form `x' = mu + lambda x - x^3` at `lambda = 1` lie at
 /// `mu = +-2 / (3 sqrt 3)`:
@@ -58,6 +59,18 @@ pub struct Equilibria<'a, P: ?Sized> {
     sets: Vec<(String, f64)>,
     starts: Vec<(String, f64)>,
     options: RunOptions,
+}
+
+impl<P: ?Sized> Clone for Equilibria<'_, P> {
+    fn clone(&self) -> Self {
+        Equilibria {
+            problem: self.problem,
+            parameter: self.parameter.clone(),
+            sets: self.sets.clone(),
+            starts: self.starts.clone(),
+            options: self.options.clone(),
+        }
+    }
 }
 
 impl<'a, P: DynProblem + ?Sized> Equilibria<'a, P> {
@@ -161,5 +174,109 @@ impl<'a, P: DynProblem + ?Sized> Equilibria<'a, P> {
             &start,
             &settings,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::test_problems::cusp;
+    use crate::settings::{Direction, Settings};
+
+    #[test]
+    fn names_become_the_indices_and_values_of_the_engine_call() {
+        let problem = cusp();
+        let branch = Equilibria::new(&problem, "mu")
+            .set("lambda", 2.0)
+            .start("x", -1.7)
+            .bounds(-1.5, 1.5)
+            .direction(Direction::Both)
+            .ds(0.02)
+            .max_steps(500)
+            .run()
+            .unwrap();
+        let settings = Settings {
+            param_min: -1.5,
+            param_max: 1.5,
+            direction: Direction::Both,
+            ds: 0.02,
+            max_steps: 500,
+            ..Settings::default()
+        };
+        let direct = continue_branch(&problem, &[-1.0, 2.0], 0, &[-1.7], &settings).unwrap();
+        assert_eq!(branch, direct);
+        // Folds of x^3 - 2 x = mu at x^2 = 2/3: mu = +-2 (2/3)^(3/2).
+        let mu = 2.0 * (2.0f64 / 3.0).powf(1.5);
+        for fold in &branch.special_points {
+            assert!((fold.parameter.abs() - mu).abs() < 1e-10, "{fold:?}");
+        }
+        assert_eq!(branch.special_points.len(), 2);
+    }
+
+    #[test]
+    fn bad_names_and_bounds_are_typed_errors() {
+        let problem = cusp();
+        let run = |e: Equilibria<_>| e.run().unwrap_err();
+        assert!(matches!(
+            run(Equilibria::new(&problem, "nu")),
+            ContinuationError::UnknownParameter { name, known, .. }
+                if name == "nu" && known == ["mu", "lambda"]
+        ));
+        assert!(matches!(
+            run(Equilibria::new(&problem, "mu").set("k", 1.0)),
+            ContinuationError::UnknownParameter { name, .. } if name == "k"
+        ));
+        assert!(matches!(
+            run(Equilibria::new(&problem, "mu").start("y", 1.0)),
+            ContinuationError::UnknownVariable { name, known, .. } if name == "y" && known == ["x"]
+        ));
+        assert_eq!(
+            run(Equilibria::new(&problem, "mu").min(f64::NEG_INFINITY)),
+            ContinuationError::NonFinite {
+                name: "param_min".into(),
+                value: f64::NEG_INFINITY
+            }
+        );
+        // The driver still reports the settings check as text (InvalidInput).
+        assert_eq!(
+            run(Equilibria::new(&problem, "mu").ds(f64::INFINITY)).to_string(),
+            "setting ds = inf is not a finite number"
+        );
+    }
+
+    #[test]
+    fn a_family_member_is_the_single_run_at_its_value() {
+        let problem = cusp();
+        let setup = Equilibria::new(&problem, "mu").bounds(-1.0, 1.0);
+        let family = setup.family("lambda", &[0.5, 1.5]).unwrap();
+        assert_eq!(family.len(), 2);
+        let single = setup.clone().set("lambda", 1.5).run().unwrap();
+        assert_eq!(family[1].as_ref().unwrap(), &single);
+        assert_ne!(family[0].as_ref().unwrap(), &single);
+    }
+
+    #[test]
+    fn a_family_parameter_must_be_another_unset_parameter() {
+        let problem = cusp();
+        let setup = Equilibria::new(&problem, "mu");
+        assert_eq!(
+            setup.family("mu", &[1.0]).unwrap_err(),
+            ContinuationError::SameParameter { name: "mu".into() }
+        );
+        assert_eq!(
+            setup
+                .set("lambda", 2.0)
+                .family("lambda", &[1.0])
+                .unwrap_err(),
+            ContinuationError::SetAndVaried {
+                name: "lambda".into()
+            }
+        );
+        assert!(matches!(
+            Equilibria::new(&problem, "mu")
+                .family("nope", &[1.0])
+                .unwrap_err(),
+            ContinuationError::UnknownParameter { .. }
+        ));
     }
 }

@@ -45,6 +45,20 @@ pub struct Explore<'a, P: ?Sized> {
     options: ExploreOptions,
 }
 
+impl<P: ?Sized> Clone for Explore<'_, P> {
+    fn clone(&self) -> Self {
+        Explore {
+            problem: self.problem,
+            parameter: self.parameter.clone(),
+            sets: self.sets.clone(),
+            starts: self.starts.clone(),
+            boxes: self.boxes.clone(),
+            scale: self.scale,
+            options: self.options.clone(),
+        }
+    }
+}
+
 impl<'a, P: DynProblem + ?Sized> Explore<'a, P> {
     /// The exploration of `problem` in the parameter `parameter` over `[min, max]` (both
     /// finite), with the default options of [`ExploreOptions`].
@@ -179,5 +193,70 @@ impl<'a, P: DynProblem + ?Sized> Explore<'a, P> {
             ..self.options.clone()
         };
         explore(self.problem, &params, free, &options)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::test_problems::cusp;
+
+    #[test]
+    fn the_default_box_surrounds_the_start_and_a_named_box_replaces_it() {
+        let problem = cusp();
+        let setup = Explore::new(&problem, "mu", -1.0, 1.0)
+            .set("lambda", 1.0)
+            .start("x", 0.5)
+            .scale(2.0)
+            .samples(4)
+            .guesses(6)
+            .threads(1);
+        let found = setup.run().unwrap();
+        // start 0.5 +- 2 max(1, 0.5): the box [-1.5, 2.5].
+        let mut options = ExploreOptions::new(vec![(-1.5, 2.5)], -1.0, 1.0);
+        options.samples = 4;
+        options.guesses = 6;
+        options.threads = Some(1);
+        let direct = explore(&problem, &[-1.0, 1.0], 0, &options).unwrap();
+        assert_eq!(found.stats, direct.stats);
+        assert_eq!(found.curves.len(), direct.curves.len());
+        for (a, b) in found.curves.iter().zip(&direct.curves) {
+            assert_eq!(a.branch, b.branch);
+        }
+        // The S-shaped branch of the cusp at lambda = 1 is one curve.
+        assert_eq!(found.curves.len(), 1);
+        let boxed = setup
+            .clone()
+            .guess_box("x", -1.5, 2.5)
+            .scale(7.0)
+            .run()
+            .unwrap();
+        assert_eq!(boxed.stats, direct.stats);
+    }
+
+    #[test]
+    fn bad_names_and_options_are_typed_errors() {
+        let problem = cusp();
+        let setup = Explore::new(&problem, "mu", -1.0, 1.0);
+        assert!(matches!(
+            setup.clone().scale(0.0).run().unwrap_err(),
+            ContinuationError::InvalidSetting { name, .. } if name == "scale"
+        ));
+        assert!(matches!(
+            setup.clone().guess_box("y", 0.0, 1.0).run().unwrap_err(),
+            ContinuationError::UnknownVariable { name, .. } if name == "y"
+        ));
+        assert!(matches!(
+            setup.clone().guess_box("x", 1.0, 0.0).run().unwrap_err(),
+            ContinuationError::EmptyRange { what, .. } if what == "guess box of x"
+        ));
+        assert!(matches!(
+            Explore::new(&problem, "mu", 1.0, -1.0).run().unwrap_err(),
+            ContinuationError::EmptyRange { what, .. } if what == "explored range"
+        ));
+        assert!(matches!(
+            setup.samples(0).run().unwrap_err(),
+            ContinuationError::InvalidSetting { name, .. } if name == "samples"
+        ));
     }
 }

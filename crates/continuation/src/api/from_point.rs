@@ -64,6 +64,21 @@ struct Start<'b> {
     free_name: &'b str,
 }
 
+impl<P: ?Sized> Clone for FromPoint<'_, P> {
+    fn clone(&self) -> Self {
+        FromPoint {
+            problem: self.problem,
+            branch: self.branch,
+            label: self.label.clone(),
+            parameter: self.parameter.clone(),
+            min2: self.min2,
+            max2: self.max2,
+            cycle: self.cycle.clone(),
+            options: self.options.clone(),
+        }
+    }
+}
+
 impl<'a, P: DynProblem + ?Sized> FromPoint<'a, P> {
     /// A run from the special point `label` (`LP1`, `H2`, `BP1`, `PD1`, ...) of `branch`,
     /// a branch of `problem`, with default settings.
@@ -374,5 +389,216 @@ impl<'a, P: DynProblem + ?Sized> FromPoint<'a, P> {
             kind,
             expected: expected.to_vec(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::test_problems::{cusp, hopf, transcritical};
+    use crate::api::Equilibria;
+    use crate::settings::{Direction, Settings};
+
+    fn bounded(min: f64, max: f64) -> Settings {
+        Settings {
+            param_min: min,
+            param_max: max,
+            ..Settings::default()
+        }
+    }
+
+    #[test]
+    fn a_fold_curve_is_the_engine_call_with_the_points_values() {
+        let problem = cusp();
+        let branch = Equilibria::new(&problem, "mu")
+            .bounds(-1.0, 1.0)
+            .run()
+            .unwrap();
+        let lp = branch.special_point("LP1").unwrap();
+        let curve = FromPoint::new(&problem, &branch, "LP1")
+            .bounds(-1.0, 1.0)
+            .bounds2(0.5, 2.0)
+            .curve("lambda")
+            .unwrap();
+        let direct = continue_fold_curve(
+            &problem,
+            &[lp.parameter, 1.0],
+            0,
+            1,
+            &lp.x,
+            &bounded(-1.0, 1.0),
+            (0.5, 2.0),
+        )
+        .unwrap();
+        assert_eq!(curve, direct);
+        // Every point on 27 mu^2 = 4 lambda^3.
+        let (mu, lambda) = (curve.values("mu").unwrap(), curve.values("lambda").unwrap());
+        for (m, l) in mu.iter().zip(&lambda) {
+            assert!((27.0 * m * m - 4.0 * l.powi(3)).abs() < 1e-8, "{m} {l}");
+        }
+    }
+
+    #[test]
+    fn a_hopf_curve_and_the_cycles_start_at_h_with_its_frequency() {
+        let problem = hopf();
+        let branch = Equilibria::new(&problem, "beta")
+            .bounds(-0.5, 0.5)
+            .run()
+            .unwrap();
+        let h = branch.special_point("H1").unwrap();
+        assert!((h.frequency.unwrap() - 2.0).abs() < 1e-9);
+        // The Hopf curve in (beta, omega) is beta = 0.
+        let curve = FromPoint::new(&problem, &branch, "H1")
+            .bounds(-0.5, 0.5)
+            .bounds2(1.0, 3.0)
+            .direction(Direction::Both)
+            .curve("omega")
+            .unwrap();
+        let omega = curve.values("omega").unwrap();
+        assert!(omega.iter().any(|w| (w - 1.0).abs() < 1e-9), "{omega:?}");
+        assert!(omega.iter().any(|w| (w - 3.0).abs() < 1e-9), "{omega:?}");
+        for beta in curve.values("beta").unwrap() {
+            assert!(beta.abs() < 1e-9, "{beta}");
+        }
+        // The cycles r = sqrt(beta / -a) of period 2 pi / omega.
+        let cycles = FromPoint::new(&problem, &branch, "H1")
+            .bounds(-0.5, 0.25)
+            .ntst(10)
+            .cycles()
+            .unwrap();
+        let last = cycles.points.last().unwrap();
+        assert!((last.parameter - 0.25).abs() < 1e-9);
+        assert!((last.period.unwrap() - std::f64::consts::PI).abs() < 1e-6);
+    }
+
+    #[test]
+    fn branch_switching_uses_the_branchs_parameter_and_secant() {
+        let problem = transcritical();
+        let branch = Equilibria::new(&problem, "mu")
+            .bounds(-1.0, 1.0)
+            .run()
+            .unwrap();
+        let bp = branch.special_point("BP1").unwrap();
+        let other = FromPoint::new(&problem, &branch, "BP1")
+            .bounds(-1.0, 1.0)
+            .switch()
+            .unwrap();
+        let y: Vec<f64> = bp.x.iter().copied().chain([bp.parameter]).collect();
+        let known = secant_tangent(&branch, bp.index).unwrap();
+        let direct =
+            switch_branch(&problem, &[-1.0, 0.0], 0, &y, &known, &bounded(-1.0, 1.0)).unwrap();
+        assert_eq!(other, direct);
+        let err = FromPoint::new(&problem, &branch, "BP1")
+            .parameter("k")
+            .switch()
+            .unwrap_err();
+        assert_eq!(
+            err,
+            ContinuationError::WrongParameter {
+                label: "BP1".into(),
+                required: "mu".into(),
+                given: "k".into()
+            }
+        );
+        let mut short = branch.clone();
+        short.points.truncate(1);
+        assert_eq!(
+            FromPoint::new(&problem, &short, "BP1")
+                .switch()
+                .unwrap_err(),
+            ContinuationError::TooFewPoints {
+                label: "BP1".into(),
+                points: 1
+            }
+        );
+    }
+
+    #[test]
+    fn the_wrong_point_or_a_missing_field_is_a_typed_error() {
+        let problem = transcritical();
+        let branch = Equilibria::new(&problem, "mu")
+            .bounds(-1.0, 1.0)
+            .run()
+            .unwrap();
+        let from = FromPoint::new(&problem, &branch, "BP1");
+        assert_eq!(
+            from.curve("k").unwrap_err(),
+            ContinuationError::WrongPointKind {
+                label: "BP1".into(),
+                kind: SpecialKind::BP,
+                expected: vec![SpecialKind::LP, SpecialKind::H],
+            }
+        );
+        assert!(matches!(
+            from.cycles().unwrap_err(),
+            ContinuationError::WrongPointKind { expected, .. }
+                if expected == [SpecialKind::H, SpecialKind::PD]
+        ));
+        assert_eq!(
+            FromPoint::new(&problem, &branch, "H3")
+                .switch()
+                .unwrap_err(),
+            ContinuationError::UnknownLabel {
+                label: "H3".into(),
+                known: vec!["BP1".into()]
+            }
+        );
+        assert!(matches!(
+            from.curve("nope").unwrap_err(),
+            ContinuationError::UnknownParameter { name, .. } if name == "nope"
+        ));
+
+        let mut pd = branch.clone();
+        pd.special_points[0].kind = SpecialKind::PD;
+        let from = FromPoint::new(&problem, &pd, "BP1");
+        assert_eq!(
+            from.cycles().unwrap_err(),
+            ContinuationError::MissingProfile {
+                label: "BP1".into()
+            }
+        );
+
+        let problem = hopf();
+        let mut branch = Equilibria::new(&problem, "beta")
+            .bounds(-0.5, 0.5)
+            .run()
+            .unwrap();
+        branch.special_points[0].frequency = None;
+        let from = FromPoint::new(&problem, &branch, "H1").bounds2(1.0, f64::NAN);
+        assert_eq!(
+            from.cycles().unwrap_err(),
+            ContinuationError::MissingFrequency { label: "H1".into() }
+        );
+        assert!(matches!(
+            from.curve("omega").unwrap_err(),
+            ContinuationError::NonFinite { name, .. } if name == "param2_max"
+        ));
+    }
+
+    #[test]
+    fn a_branch_of_another_problem_is_refused() {
+        let problem = cusp();
+        let mut branch = Equilibria::new(&problem, "mu")
+            .bounds(-1.0, 1.0)
+            .run()
+            .unwrap();
+        branch.problem = "other".into();
+        assert_eq!(
+            FromPoint::new(&problem, &branch, "LP1")
+                .curve("lambda")
+                .unwrap_err(),
+            ContinuationError::ProblemMismatch {
+                branch: "other".into(),
+                problem: "cusp".into()
+            }
+        );
+        branch.problem = "cusp".into();
+        branch.variables = vec!["z".into()];
+        assert!(matches!(
+            FromPoint::new(&problem, &branch, "LP1")
+                .curve("lambda")
+                .unwrap_err(),
+            ContinuationError::VariablesMismatch { .. }
+        ));
     }
 }

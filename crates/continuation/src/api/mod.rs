@@ -24,6 +24,8 @@ mod explore;
 mod from_point;
 mod info;
 mod names;
+#[cfg(test)]
+mod test_problems;
 
 pub use equilibria::Equilibria;
 pub use explore::Explore;

@@ -1,0 +1,81 @@
+//! Small problems with closed-form branches for the API's unit tests.
+
+use crate::problem::{Problem, ProblemInfo, Scalar};
+
+/// `x' = mu + lambda x - x^3`; folds at `27 mu^2 = 4 lambda^3`.
+pub(crate) struct Cusp(pub(crate) ProblemInfo);
+
+impl Problem for Cusp {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        f[0] = p[0] + p[1] * x[0] - x[0] * x[0] * x[0];
+    }
+}
+
+/// The cusp at `mu = -1`, `lambda = 1`, from `x = -1.3`.
+pub(crate) fn cusp() -> Cusp {
+    Cusp(
+        ProblemInfo::builder("cusp")
+            .variable("x", -1.3)
+            .parameter("mu", -1.0, "")
+            .parameter("lambda", 1.0, "")
+            .build()
+            .unwrap(),
+    )
+}
+
+/// `x' = mu x - x^2`: branches `x = 0` and `x = mu`, crossing at the BP `mu = 0`.
+pub(crate) struct Transcritical(pub(crate) ProblemInfo);
+
+impl Problem for Transcritical {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        f[0] = p[0] * x[0] - x[0] * x[0];
+    }
+}
+
+/// The transcritical normal form at `mu = -1` from `x = 0`, with an unused parameter `k`.
+pub(crate) fn transcritical() -> Transcritical {
+    Transcritical(
+        ProblemInfo::builder("transcritical")
+            .variable("x", 0.0)
+            .parameter("mu", -1.0, "")
+            .parameter("k", 0.0, "")
+            .build()
+            .unwrap(),
+    )
+}
+
+/// Hopf normal form `x' = beta x - omega y + a x r^2`, `y' = omega x + beta y + a y r^2`:
+/// Hopf points at `beta = 0` for every `omega > 0`.
+pub(crate) struct HopfNormalForm(pub(crate) ProblemInfo);
+
+impl Problem for HopfNormalForm {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (beta, omega, a) = (p[0], p[1], p[2]);
+        let r2 = x[0] * x[0] + x[1] * x[1];
+        f[0] = beta * x[0] - omega * x[1] + a * x[0] * r2;
+        f[1] = omega * x[0] + beta * x[1] + a * x[1] * r2;
+    }
+}
+
+/// The Hopf normal form at `beta = -0.5`, `omega = 2`, `a = -1` from the origin.
+pub(crate) fn hopf() -> HopfNormalForm {
+    HopfNormalForm(
+        ProblemInfo::builder("hopf")
+            .variable("x", 0.0)
+            .variable("y", 0.0)
+            .parameter("beta", -0.5, "")
+            .parameter("omega", 2.0, "")
+            .parameter("a", -1.0, "")
+            .build()
+            .unwrap(),
+    )
+}
