@@ -207,7 +207,7 @@ pub enum ContinuationError {
         value: f64,
     },
     /// An interval with its lower end not below its upper end.
-    #[error("empty {what}: [{min}, {max}]")]
+    #[error("empty interval: {what} [{min}, {max}]")]
     EmptyRange {
         /// What the interval is, e.g. `parameter bounds`.
         what: String,

@@ -395,7 +395,7 @@ impl<'a, P: DynProblem + ?Sized> FromPoint<'a, P> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::api::test_problems::{cusp, hopf, transcritical};
+    use crate::api::test_problems::{cusp, hopf, transcritical, twisted};
     use crate::api::Equilibria;
     use crate::settings::{Direction, Settings};
 
@@ -469,6 +469,40 @@ mod tests {
         let last = cycles.points.last().unwrap();
         assert!((last.parameter - 0.25).abs() < 1e-9);
         assert!((last.period.unwrap() - std::f64::consts::PI).abs() < 1e-6);
+    }
+
+    #[test]
+    fn period_doubled_cycles_start_at_pd_with_its_profile_and_period() {
+        let problem = twisted();
+        let equilibria = Equilibria::new(&problem, "mu").max(0.1).run().unwrap();
+        let cycles = FromPoint::new(&problem, &equilibria, "H1")
+            .max(0.1)
+            .cycles()
+            .unwrap();
+        let pd = cycles.special_point("PD1").unwrap();
+        let mu_pd = ((1.8f64.sqrt() - 1.0) / 2.0).powi(2);
+        assert!((pd.parameter - mu_pd).abs() < 1e-8, "{}", pd.parameter);
+        let doubled = FromPoint::new(&problem, &cycles, "PD1")
+            .max(0.1)
+            .cycles()
+            .unwrap();
+        let last = doubled.points.last().unwrap();
+        assert!((last.parameter - 0.1).abs() < 1e-9);
+        assert!((last.period.unwrap() - 4.0 * std::f64::consts::PI).abs() < 1e-7);
+        let mut no_period = cycles.clone();
+        let index = no_period
+            .special_points
+            .iter()
+            .position(|s| s.label == "PD1");
+        no_period.special_points[index.unwrap()].period = None;
+        assert_eq!(
+            FromPoint::new(&problem, &no_period, "PD1")
+                .cycles()
+                .unwrap_err(),
+            ContinuationError::MissingPeriod {
+                label: "PD1".into()
+            }
+        );
     }
 
     #[test]

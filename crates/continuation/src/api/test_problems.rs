@@ -79,3 +79,37 @@ pub(crate) fn hopf() -> HopfNormalForm {
             .unwrap(),
     )
 }
+
+/// The twisted bundle: the Hopf normal form in `(p, q)` (cycles of period `2 pi` for
+/// `mu > 0`) driving `z`, whose cycles double their period at
+/// `sqrt(mu) = (sqrt(1.8) - 1) / 2`; the doubled cycles have period `4 pi`.
+pub(crate) struct Twisted(pub(crate) ProblemInfo);
+
+impl Problem for Twisted {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (u, v, z1, z2) = (x[0], x[1], x[2], x[3]);
+        let mu = p[0];
+        let (r2, z2sq) = (u * u + v * v, z1 * z1 + z2 * z2);
+        f[0] = mu * u - v - u * r2;
+        f[1] = u + mu * v - v * r2;
+        f[2] = (mu - 0.2) * z1 + (u * z1 + v * z2) - z2 * 0.5 - z2sq * z1;
+        f[3] = (mu - 0.2) * z2 + (v * z1 - u * z2) + z1 * 0.5 - z2sq * z2;
+    }
+}
+
+/// The twisted bundle at `mu = -0.05` from the origin.
+pub(crate) fn twisted() -> Twisted {
+    Twisted(
+        ProblemInfo::builder("twisted")
+            .variable("p", 0.0)
+            .variable("q", 0.0)
+            .variable("z1", 0.0)
+            .variable("z2", 0.0)
+            .parameter("mu", -0.05, "")
+            .build()
+            .unwrap(),
+    )
+}
