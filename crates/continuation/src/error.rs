@@ -188,6 +188,14 @@ pub enum ContinuationError {
         /// The parameter.
         name: String,
     },
+    /// A setting name that does not exist.
+    #[error("there is no setting '{name}'; the settings are: {}", list(known))]
+    UnknownSetting {
+        /// The name asked for.
+        name: String,
+        /// The settings' names.
+        known: Vec<String>,
+    },
     /// A setting has an unusable value.
     #[error("setting {name} = {value} must be {requirement}")]
     InvalidSetting {

@@ -1,6 +1,6 @@
 //! The run options the builders share: the parameter bounds, given separately so that
-//! their finiteness can be checked, over a [`Settings`] value; and the macros that give
-//! every builder the same setters.
+//! their finiteness can be checked, over a [`Settings`] value; the numeric settings by
+//! name; and the macros that give every builder the same setters.
 
 use crate::error::ContinuationError;
 use crate::settings::Settings;
@@ -28,6 +28,76 @@ impl RunOptions {
             settings.param_max = max;
         }
         Ok(settings)
+    }
+}
+
+/// The names [`Settings::set`] accepts: every numeric field of [`Settings`].
+const SETTING_NAMES: [&str; 12] = [
+    "ds",
+    "ds_min",
+    "ds_max",
+    "max_steps",
+    "tolerance",
+    "residual_tolerance",
+    "max_newton_iterations",
+    "max_angle",
+    "param_min",
+    "param_max",
+    "state_bound",
+    "event_tolerance",
+];
+
+impl Settings {
+    /// Sets the numeric setting called `name` (the field's name: `ds`, `max_steps`, ...)
+    /// to `value`; a count (`max_steps`, `max_newton_iterations`) must be a whole number.
+    /// The value itself is checked when a run starts ([`Settings::check`]).
+    ///
+    /// ```
+    /// use continuation::{ContinuationError, Settings};
+    ///
+    /// let mut settings = Settings::default();
+    /// settings.set("ds_max", 0.05)?;
+    /// settings.set("max_steps", 200.0)?;
+    /// assert_eq!((settings.ds_max, settings.max_steps), (0.05, 200));
+    /// assert!(matches!(
+    ///     settings.set("dsmax", 0.05),
+    ///     Err(ContinuationError::UnknownSetting { name, .. }) if name == "dsmax"
+    /// ));
+    /// # Ok::<(), ContinuationError>(())
+    /// ```
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ContinuationError> {
+        let count = |value: f64| {
+            if value >= 0.0 && value.fract() == 0.0 && value <= u32::MAX as f64 {
+                Ok(value as usize)
+            } else {
+                Err(ContinuationError::InvalidSetting {
+                    name: name.to_owned(),
+                    value,
+                    requirement: "a whole number".into(),
+                })
+            }
+        };
+        match name {
+            "ds" => self.ds = value,
+            "ds_min" => self.ds_min = value,
+            "ds_max" => self.ds_max = value,
+            "max_steps" => self.max_steps = count(value)?,
+            "tolerance" => self.tolerance = value,
+            "residual_tolerance" => self.residual_tolerance = value,
+            "max_newton_iterations" => self.max_newton_iterations = count(value)?,
+            "max_angle" => self.max_angle = value,
+            "param_min" => self.param_min = value,
+            "param_max" => self.param_max = value,
+            "state_bound" => self.state_bound = value,
+            "event_tolerance" => self.event_tolerance = value,
+            _ => {
+                return Err(ContinuationError::UnknownSetting {
+                    name: name.to_owned(),
+                    known: SETTING_NAMES.iter().map(|n| n.to_string()).collect(),
+                })
+            }
+        }
+        Ok(())
     }
 }
 
@@ -118,4 +188,31 @@ macro_rules! run_setters {
             self
         }
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_named_setting_is_set_and_others_are_refused() {
+        for (k, name) in SETTING_NAMES.iter().enumerate() {
+            let mut settings = Settings::default();
+            let value = 100.0 + k as f64;
+            settings.set(name, value).unwrap();
+            assert_eq!(settings.to_json()[name], value, "{name}");
+        }
+        let mut settings = Settings::default();
+        assert_eq!(
+            settings.set("max_steps", 2.5),
+            Err(ContinuationError::InvalidSetting {
+                name: "max_steps".into(),
+                value: 2.5,
+                requirement: "a whole number".into()
+            })
+        );
+        let e = settings.set("direction", 1.0).unwrap_err().to_string();
+        assert!(e.starts_with("there is no setting 'direction'; the settings are: ds, ds_min"));
+        assert_eq!(settings, Settings::default());
+    }
 }
