@@ -2,7 +2,7 @@
 //! ([`Equilibria::run`]) or a family over a second parameter ([`Equilibria::family`]).
 
 use crate::branch::Branch;
-use crate::driver::continue_branch;
+use crate::equilibria::continue_branch;
 use crate::error::ContinuationError;
 use crate::family::continue_family;
 use crate::problem::DynProblem;
@@ -237,7 +237,7 @@ mod tests {
                 value: f64::NEG_INFINITY
             }
         );
-        // The driver still reports the settings check as text (InvalidInput).
+        // The equilibria entry point still reports the settings check as text (InvalidInput).
         assert_eq!(
             run(Equilibria::new(&problem, "mu").ds(f64::INFINITY)).to_string(),
             "setting ds = inf is not a finite number"
