@@ -8,10 +8,11 @@ use anyhow::{bail, Result};
 use halfcar::{SimulationOptions, SweepOptions, SweepStep};
 use serde_json::json;
 
-use super::simulate::{
-    amplitude_object, halfcar_problem, ode_options, parameter_object, write_output,
-};
 use crate::assign::{parameters, parse_assignment};
+use crate::numbers::shown;
+use crate::simulation::{
+    amplitude_object, halfcar_problem, ode_options, parameter_object, write_json,
+};
 
 /// Options of `bifurcar sweep`.
 #[derive(clap::Args)]
@@ -96,8 +97,8 @@ pub fn run(args: &Args) -> Result<()> {
     if !(args.min.is_finite() && args.max.is_finite()) || args.min >= args.max {
         bail!(
             "--min {} and --max {} must be finite numbers with min < max",
-            args.min,
-            args.max
+            shown(args.min),
+            shown(args.max)
         );
     }
     if args.steps < 2 {
@@ -191,5 +192,5 @@ pub fn run(args: &Args) -> Result<()> {
         "points": points,
         "largest_change": {"up": jump_up, "down": jump_down},
     });
-    write_output(args.out.as_deref(), &serde_json::to_string_pretty(&value)?)
+    write_json(args.out.as_deref(), &value)
 }
