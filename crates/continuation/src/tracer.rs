@@ -5,7 +5,7 @@
 //! itself (tangent, stability, test functions), which unknowns are bounded, what a zero of
 //! a test function is, what happens after a point is accepted (border updates, mesh
 //! adaptation), and what a point records in the branch file. The tracer owns everything
-//! else: the step control ([`crate::stepsize`]), the location of bounds and of the zeros
+//! else: the step control (`stepsize`), the location of bounds and of the zeros
 //! of test functions by Brent's method on corrected points, the stop criteria (step limit,
 //! bounds, state bound, closed curve), the runs in both directions and their join, and the
 //! assembly of the [`Branch`]. A new curve kind is a new implementation, never a new loop.
