@@ -108,28 +108,30 @@ where
 
     /// Hopf test: the bialternate-product determinant `prod_{i<j} (lambda_i + lambda_j)`,
     /// zero when a pair of eigenvalues sums to zero (Hopf pair `+-i omega` or neutral saddle
-    /// pair `+-mu`). `None` for `n < 2`, when the eigenvalues are unavailable, or when a
-    /// pair sums to zero within the eigenvalues' rounding ([`PAIR_SUM_NOISE`] relative to
-    /// the spectral radius): the sign of the product is then noise (a conservative system
-    /// has every pair on the imaginary axis all along its branches).
+    /// pair `+-mu`). `None` for `n < 2` or when the eigenvalues are unavailable.
     pub fn hopf_test(&self) -> Option<f64> {
         let ev = &self.eigenvalues;
         if ev.len() < 2 {
             return None;
         }
-        let radius = ev.iter().map(|z| z.norm()).fold(0.0, f64::max);
-        let noise = PAIR_SUM_NOISE * (1.0 + radius);
         let mut prod = Complex::new(1.0, 0.0);
         for i in 0..ev.len() {
             for j in i + 1..ev.len() {
-                let sum = ev[i] + ev[j];
-                if sum.norm() <= noise {
-                    return None;
-                }
-                prod *= sum;
+                prod *= ev[i] + ev[j];
             }
         }
         Some(prod.re)
+    }
+
+    /// Whether the sign of [`Analysis::hopf_test`] means something here: no pair sums to
+    /// zero within the eigenvalues' rounding ([`PAIR_SUM_NOISE`] relative to the spectral
+    /// radius). A conservative system has every pair on the imaginary axis all along its
+    /// branches, and its product's sign is noise.
+    pub fn hopf_test_trusted(&self) -> bool {
+        let ev = &self.eigenvalues;
+        let radius = ev.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let noise = PAIR_SUM_NOISE * (1.0 + radius);
+        (0..ev.len()).all(|i| (i + 1..ev.len()).all(|j| (ev[i] + ev[j]).norm() > noise))
     }
 }
 
@@ -407,14 +409,15 @@ mod tests {
             eigenvalues: ev,
         };
         let centre = analysis(vec![Complex::new(3e-16, 2.0), Complex::new(3e-16, -2.0)]);
-        assert_eq!(centre.hopf_test(), None);
+        assert!(!centre.hopf_test_trusted());
         let near = analysis(vec![Complex::new(1e-6, 2.0), Complex::new(1e-6, -2.0)]);
+        assert!(near.hopf_test_trusted());
         assert!((near.hopf_test().unwrap() - 2e-6).abs() < 1e-18);
         let saddle = analysis(vec![
             Complex::new(5.0, 0.0),
             Complex::new(-5.0 + 1e-15, 0.0),
         ]);
-        assert_eq!(saddle.hopf_test(), None);
+        assert!(!saddle.hopf_test_trusted());
     }
 
     #[test]

@@ -664,6 +664,10 @@ where
         point.tests[test]
     }
 
+    fn test_trusted(&self, test: usize, point: &Self::Point) -> bool {
+        test != HOPF || point.analysis.hopf_test_trusted()
+    }
+
     fn special(&mut self, crossing: Crossing<Self::Point>) -> Option<Self::Special> {
         // A zero that Brent's method could not pin down is reported at the end of the
         // step nearer to it.

@@ -24,8 +24,9 @@ const LOCATION_ITERATIONS: usize = 100;
 /// How much of a point's analysis the tracer needs from a step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Detail {
-    /// The point and its tangent (locating a bound).
-    Tangent,
+    /// The corrected point alone (a trial while locating a bound): its tangent and
+    /// analysis may be left as the predictor's where computing them costs.
+    Position,
     /// What test function `k` needs (locating its zero).
     Test(usize),
     /// Everything a point records: stability and every test function.
@@ -144,9 +145,15 @@ pub trait CurveSystem {
     fn limits(&self) -> Vec<Limit>;
     /// Number of test functions.
     fn test_count(&self) -> usize;
-    /// Test function `test` at a point: `None` where it is undefined, disabled, or its
-    /// inputs are not to be trusted.
+    /// Test function `test` at a point: `None` where it is undefined or disabled.
     fn test_value(&self, test: usize, point: &Self::Point) -> Option<f64>;
+    /// Whether a sign change of test `test` may be read at this accepted point: `false`
+    /// where the test's inputs are not to be trusted (a value at rounding level, inaccurate
+    /// multipliers). Used at the ends of a step only; the location trials between them
+    /// approach the zero, where the value is small by design.
+    fn test_trusted(&self, _test: usize, _point: &Self::Point) -> bool {
+        true
+    }
     /// The special point at a sign change of a test function, or `None` when it is no
     /// bifurcation (a pole, a neutral saddle, an unlocated zero the kind does not report).
     fn special(&mut self, crossing: Crossing<Self::Point>) -> Option<Self::Special>;
@@ -378,7 +385,7 @@ pub fn trace_side<S: CurveSystem>(
                 prev,
                 ds_taken,
                 crossing,
-                Detail::Tangent,
+                Detail::Position,
                 settings,
                 on_bound,
             );
@@ -399,7 +406,7 @@ pub fn trace_side<S: CurveSystem>(
                 continue;
             };
             let changes_sign = before * after < 0.0;
-            if !changes_sign {
+            if !(changes_sign && sys.test_trusted(test, prev) && sys.test_trusted(test, &next)) {
                 continue;
             }
             let value = |sys: &S, p: &S::Point| sys.test_value(test, p);

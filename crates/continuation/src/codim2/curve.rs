@@ -174,12 +174,16 @@ where
             ds,
             &self.settings,
         )?;
-        let (tangent, _) = self
-            .kernel
-            .tangent_system(&mut *self.sys, &z, &from.tangent)?;
-        let (eigenvalues, tests) = match detail {
-            Detail::Tangent => (Vec::new(), Vec::new()),
-            Detail::Test(_) | Detail::Full => self.sys.analyze(z.as_slice()),
+        // The tangent costs a Jacobian with second derivatives: not for bound trials.
+        let (tangent, eigenvalues, tests) = match detail {
+            Detail::Position => (from.tangent.clone(), Vec::new(), Vec::new()),
+            Detail::Test(_) | Detail::Full => {
+                let (tangent, _) = self
+                    .kernel
+                    .tangent_system(&mut *self.sys, &z, &from.tangent)?;
+                let (eigenvalues, tests) = self.sys.analyze(z.as_slice());
+                (tangent, eigenvalues, tests)
+            }
         };
         let point = CurvePoint {
             z,

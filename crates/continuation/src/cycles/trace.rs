@@ -442,15 +442,19 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
     }
 
     fn test_value(&self, test: usize, c: &Cycle) -> Option<f64> {
-        let multipliers = c.multipliers.as_ref().filter(|_| trusted(c));
+        match TESTS[test] {
+            SpecialKind::LPC => Some(c.tangent[self.disc.param_index()]),
+            SpecialKind::PD => c.multipliers.as_ref().map(|m| m.period_doubling_test()),
+            _ => c.multipliers.as_ref().and_then(|m| m.neimark_sacker_test()),
+        }
+    }
+
+    fn test_trusted(&self, test: usize, c: &Cycle) -> bool {
         match TESTS[test] {
             // A family along which the parameter does not move (a linear centre) has a
             // parameter component that is rounding noise: no fold is read from it.
-            SpecialKind::LPC => {
-                Some(c.tangent[self.disc.param_index()]).filter(|t| t.abs() > FOLD_TEST_NOISE)
-            }
-            SpecialKind::PD => multipliers.map(|m| m.period_doubling_test()),
-            _ => multipliers.and_then(|m| m.neimark_sacker_test()),
+            SpecialKind::LPC => c.tangent[self.disc.param_index()].abs() > FOLD_TEST_NOISE,
+            _ => trusted(c),
         }
     }
 
