@@ -46,7 +46,7 @@ def test_a_start_that_does_not_converge_is_a_start_error_with_the_cli_message(cl
         ({"start": {"p": -math.inf}}, "p = -inf is not a finite number"),
         ({"ds_max": math.nan}, "ds_max = NaN must be positive"),
         ({"direction": "sideways"}, "direction must be 'forward', 'backward' or 'both'"),
-        ({"min": 2.0, "max": 1.0}, "parameter bounds [2, 1] are empty"),
+        ({"min": 2.0, "max": 1.0}, "parameter bounds [2, 1]: the lower end is not below the upper end"),
     ],
 )
 def test_unusable_values_are_input_errors(kwargs, message):

@@ -215,7 +215,7 @@ pub enum ContinuationError {
         value: f64,
     },
     /// An interval with its lower end not below its upper end.
-    #[error("empty interval: {what} [{min}, {max}]")]
+    #[error("{what} [{min}, {max}]: the lower end is not below the upper end")]
     EmptyRange {
         /// What the interval is, e.g. `parameter bounds`.
         what: String,
