@@ -29,6 +29,7 @@ use crate::deflation::{find_roots, RootSearch};
 use crate::equilibria::continue_branch;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
+use crate::interrupt;
 use crate::linalg::AugDim;
 use crate::problem::{DynProblem, ProblemInfo};
 use crate::settings::{Direction, Settings};
@@ -140,6 +141,9 @@ pub struct ExploreStats {
     pub duplicates: usize,
     /// Roots from which the continuation could not start.
     pub start_failures: usize,
+    /// Whether an interrupt ([`crate::interrupt`]) ended the search early; the curves
+    /// found until then are kept.
+    pub interrupted: bool,
 }
 
 /// Result of [`explore`].
@@ -471,6 +475,10 @@ fn explore_in_pool<P: DynProblem + ?Sized>(
     let batch = options.batch;
     let mut curves: Vec<ExploredCurve> = Vec::new();
     for sample in seeds {
+        if interrupt::requested() {
+            stats.interrupted = true;
+            break;
+        }
         stats.attempts += sample.attempts;
         stats.roots += sample.fixed.len();
         stats.free_roots += sample.free.len();
@@ -486,7 +494,7 @@ fn explore_in_pool<P: DynProblem + ?Sized>(
         // accepted exactly when it is not on a curve accepted before it, so the curves do
         // not depend on `batch` (nor on the thread count); only the work does.
         let mut next = 0;
-        while next < pending.len() {
+        while next < pending.len() && !interrupt::requested() {
             let mut round: Vec<&Vec<f64>> = Vec::new();
             while next < pending.len() && round.len() < batch {
                 let y = &pending[next];

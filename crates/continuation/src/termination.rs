@@ -54,6 +54,9 @@ pub enum Stop {
         /// What went wrong.
         cause: String,
     },
+    /// The run was interrupted ([`crate::interrupt::request`], e.g. by Ctrl-C); the points
+    /// computed until then are kept.
+    Interrupted,
 }
 
 /// What failed at the minimum step size.
@@ -104,6 +107,7 @@ impl fmt::Display for Stop {
             Stop::StateBound { bound } => write!(f, "state bound exceeded (|x| > {bound})"),
             Stop::SingularBorders => f.write_str("the bordered system became singular"),
             Stop::MeshAdaptation { cause } => write!(f, "mesh adaptation failed: {cause}"),
+            Stop::Interrupted => f.write_str("interrupted"),
         }
     }
 }
@@ -162,6 +166,11 @@ impl Termination {
             steps: ends.iter().map(|e| e.steps).sum(),
             ends,
         }
+    }
+
+    /// Whether the run was interrupted before either end stopped by itself.
+    pub fn is_interrupted(&self) -> bool {
+        self.ends.iter().any(|e| e.stop == Stop::Interrupted)
     }
 
     /// Whether an end of the run returned to its start (the branch is a closed curve).

@@ -13,6 +13,7 @@
 use crate::branch::{Branch, Labeler, NamedValues, Point, SpecialPoint, BRANCH_SCHEMA};
 use crate::corrector::max_norm;
 use crate::events::brent;
+use crate::interrupt;
 use crate::problem::ProblemInfo;
 use crate::settings::{Direction, Settings};
 use crate::stepsize::StepSize;
@@ -333,6 +334,9 @@ pub fn trace_side<S: CurveSystem>(
             break Stop::StepLimit {
                 max_steps: settings.max_steps,
             };
+        }
+        if interrupt::requested() {
+            break Stop::Interrupted;
         }
         let prev = points.last().expect("a run has its start point");
         // One step: retry smaller until Newton converges and the curve turns little. The
