@@ -12,6 +12,7 @@ use crate::corrector::{max_norm, solve_equilibrium, Analysis, ExtVector, Kernel}
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
 use crate::fold::refine_fold;
+use crate::input::{self, RunInputs};
 use crate::linalg::{count_unstable, real_null_vectors, smallest_singular_value, AugDim, Storage};
 use crate::normal_form::{first_lyapunov_coefficient, fold_coefficient};
 use crate::problem::DynProblem;
@@ -83,17 +84,19 @@ fn point_and_tangent<P: DynProblem + ?Sized>(
         }
     }
     if free >= params.len() {
-        return Err(ContinuationError::InvalidInput(format!(
-            "continuation parameter index {free} is out of range (problem '{}' has {} parameters)",
-            info.name,
-            params.len()
-        )));
+        return Err(ContinuationError::ParameterIndex {
+            what: "continuation parameter".into(),
+            problem: info.name.clone(),
+            index: free,
+            count: params.len(),
+        });
     }
     let norm = tangent.iter().map(|v| v * v).sum::<f64>().sqrt();
     if !(norm.is_finite() && norm > 0.0) {
-        return Err(ContinuationError::InvalidInput(format!(
-            "the tangent {tangent:?} has no direction"
-        )));
+        return Err(ContinuationError::NoDirection {
+            what: "the tangent".into(),
+            vector: tangent.to_vec(),
+        });
     }
     let mut params = params.to_vec();
     params[free] = point[n];
@@ -148,9 +151,11 @@ pub fn continue_branch_through<P: DynProblem + ?Sized>(
     settings: &Settings,
 ) -> Result<Branch, ContinuationError> {
     if !(offset.is_finite() && offset > 0.0) {
-        return Err(ContinuationError::InvalidInput(format!(
-            "the offset {offset} from the centre point must be positive"
-        )));
+        return Err(ContinuationError::InvalidValue {
+            name: "the offset from the centre point".into(),
+            value: offset,
+            requirement: "positive".into(),
+        });
     }
     let point = ("the centre point (x, lambda)", center);
     let (tangent, params) = point_and_tangent(problem, params, free, point, tangent, settings)?;
@@ -187,61 +192,23 @@ fn check_inputs<P: DynProblem + ?Sized>(
     start: &[f64],
     settings: &Settings,
 ) -> Result<(), ContinuationError> {
-    let info = problem.info();
-    let dimension = |what: &str, expected: usize, found: usize| {
-        if expected == found {
-            Ok(())
-        } else {
-            Err(ContinuationError::Dimension {
-                what: what.into(),
-                expected,
-                found,
-            })
-        }
+    let inputs = RunInputs {
+        params,
+        free: &[free],
+        state: Some(("the start vector", start)),
+        settings,
     };
-    dimension("the parameter vector", info.parameters.len(), params.len())?;
-    dimension("the start vector", info.dim(), start.len())?;
-    if info.dim() == 0 {
-        return Err(ContinuationError::InvalidInput(format!(
-            "problem '{}' has no state variables",
-            info.name
-        )));
-    }
-    if free >= params.len() {
-        return Err(ContinuationError::InvalidInput(format!(
-            "continuation parameter index {free} is out of range (problem '{}' has {} parameters)",
-            info.name,
-            params.len()
-        )));
-    }
-    for (p, v) in info.parameters.iter().zip(params) {
-        if !v.is_finite() {
-            return Err(ContinuationError::InvalidInput(format!(
-                "parameter {} = {v} is not finite",
-                p.name
-            )));
-        }
-    }
-    for (name, v) in info.variables.iter().zip(start) {
-        if !v.is_finite() {
-            return Err(ContinuationError::InvalidInput(format!(
-                "start value {name} = {v} is not finite"
-            )));
-        }
-    }
-    settings
-        .validate()
-        .map_err(ContinuationError::InvalidInput)?;
+    input::check(problem, &inputs)?;
     let lambda = params[free];
     if lambda < settings.param_min || lambda > settings.param_max {
-        return Err(ContinuationError::InvalidInput(format!(
-            "start value {} = {lambda} lies outside the bounds [{}, {}]",
-            info.parameters[free].name, settings.param_min, settings.param_max
-        )));
+        return Err(ContinuationError::StartOutsideBounds {
+            name: problem.info().parameters[free].name.clone(),
+            value: lambda,
+            min: settings.param_min,
+            max: settings.param_max,
+        });
     }
-    problem
-        .validate(params)
-        .map_err(ContinuationError::InvalidInput)
+    Ok(())
 }
 
 /// Test functions of equilibria, in the order of [`Equilibria::test_value`].

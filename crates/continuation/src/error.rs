@@ -21,10 +21,6 @@ pub enum ContinuationError {
         /// Actual length.
         found: usize,
     },
-    /// A parameter, start value or setting is not usable (a check not yet given its own
-    /// variant).
-    #[error("{0}")]
-    InvalidInput(String),
     /// Newton's method did not reach an equilibrium from the start guess.
     #[error(
         "Newton's method did not converge to an equilibrium from the start guess \
@@ -223,6 +219,81 @@ pub enum ContinuationError {
         min: f64,
         /// Upper end.
         max: f64,
+    },
+    /// A number given to a run (not a setting) outside its admissible range.
+    #[error("{name} = {value} must be {requirement}")]
+    InvalidValue {
+        /// What the number is, e.g. `Hopf frequency omega`.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// What the value must be, e.g. `positive`.
+        requirement: String,
+    },
+    /// The start value of the continuation parameter lies outside its bounds.
+    #[error("start value {name} = {value} lies outside the bounds [{min}, {max}]")]
+    StartOutsideBounds {
+        /// The continuation parameter.
+        name: String,
+        /// Its start value.
+        value: f64,
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+    },
+    /// A direction vector (a tangent) of zero or non-finite length.
+    #[error("{what} {vector:?} has no direction")]
+    NoDirection {
+        /// Which vector.
+        what: String,
+        /// Its entries.
+        vector: Vec<f64>,
+    },
+    /// A Hopf curve or a cycle family asked of a problem with one state variable.
+    #[error("problem '{problem}' has one state variable: it has no Hopf points")]
+    NoHopfPoints {
+        /// The problem.
+        problem: String,
+    },
+    /// A run that leaves its start in one direction only was asked to go both ways or
+    /// backward (a cycle family from its Hopf or period-doubling point).
+    #[error("{what} leaves its start point in one direction only; use direction forward")]
+    OneDirectionOnly {
+        /// What the run is.
+        what: String,
+    },
+    /// `i omega` is not an eigenvalue of `f_x` at a supposed Hopf point.
+    #[error(
+        "i omega = {omega}i is not an eigenvalue of f_x at the point (relative defect {defect:.1e})"
+    )]
+    NotHopf {
+        /// The frequency given.
+        omega: f64,
+        /// `|(f_x - i omega) q| / (|f_x| + omega)` for the best null vector `q`.
+        defect: f64,
+    },
+    /// A cycle without a Floquet multiplier -1 given as a period-doubling point.
+    #[error(
+        "the cycle has no Floquet multiplier -1 (closest at distance {distance:.2e}): not a          period-doubling point"
+    )]
+    NotPeriodDoubling {
+        /// Distance of the closest multiplier to -1.
+        distance: f64,
+    },
+    /// A stored cycle profile whose mesh, collocation degree and nodes do not fit together.
+    #[error(
+        "the cycle profile is inconsistent: {mesh} mesh points, {ncol} collocation points,          {nodes} nodes of a {dim}-dimensional state"
+    )]
+    InconsistentProfile {
+        /// Mesh points.
+        mesh: usize,
+        /// Collocation points per interval.
+        ncol: usize,
+        /// Nodes stored.
+        nodes: usize,
+        /// The problem's state dimension.
+        dim: usize,
     },
     /// A problem without state variables.
     #[error("problem '{problem}' has no state variables")]

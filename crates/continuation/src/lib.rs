@@ -56,6 +56,7 @@ pub mod events;
 pub mod explore;
 pub mod family;
 pub mod fold;
+mod input;
 pub mod interrupt;
 pub mod linalg;
 pub mod normal_form;

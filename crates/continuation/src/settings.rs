@@ -94,12 +94,6 @@ impl Default for Settings {
 }
 
 impl Settings {
-    /// Checks that every number is usable; the message names the setting and its value
-    /// (the text of [`Settings::check`]'s error).
-    pub fn validate(&self) -> Result<(), String> {
-        self.check().map_err(|e| e.to_string())
-    }
-
     /// Checks that every number is usable; the error names the setting and its value.
     pub fn check(&self) -> Result<(), ContinuationError> {
         let positive = [
@@ -188,18 +182,18 @@ mod tests {
 
     #[test]
     fn defaults_are_valid_and_bad_values_are_named() {
-        assert!(Settings::default().validate().is_ok());
+        assert!(Settings::default().check().is_ok());
         let bad = Settings {
             ds_max: f64::NAN,
             ..Settings::default()
         };
-        assert!(bad.validate().unwrap_err().contains("ds_max"));
+        assert!(bad.check().unwrap_err().to_string().contains("ds_max"));
         let bad = Settings {
             param_min: 2.0,
             param_max: 1.0,
             ..Settings::default()
         };
-        assert!(bad.validate().unwrap_err().contains("bounds"));
+        assert!(bad.check().unwrap_err().to_string().contains("bounds"));
         let bad = Settings {
             ds_min: 1.0,
             ..Settings::default()

@@ -237,7 +237,7 @@ mod tests {
                 value: f64::NEG_INFINITY
             }
         );
-        // The equilibria entry point still reports the settings check as text (InvalidInput).
+        // The settings check names the setting and its value.
         assert_eq!(
             run(Equilibria::new(&problem, "mu").ds(f64::INFINITY)).to_string(),
             "setting ds = inf is not a finite number"

@@ -174,10 +174,15 @@ where
             ds,
             &self.settings,
         )?;
-        // The tangent costs a Jacobian with second derivatives: not for bound trials.
+        // The tangent costs a Jacobian with second derivatives and no test function reads
+        // it: only points that are kept get one, not the trials of a location.
         let (tangent, eigenvalues, tests) = match detail {
             Detail::Position => (from.tangent.clone(), Vec::new(), Vec::new()),
-            Detail::Test(_) | Detail::Full => {
+            Detail::Test(_) => {
+                let (eigenvalues, tests) = self.sys.analyze(z.as_slice());
+                (from.tangent.clone(), eigenvalues, tests)
+            }
+            Detail::Full => {
                 let (tangent, _) = self
                     .kernel
                     .tangent_system(&mut *self.sys, &z, &from.tangent)?;

@@ -369,15 +369,16 @@ pub fn continue_hopf_curve<P: DynProblem + ?Sized>(
 ) -> Result<Branch, ContinuationError> {
     super::check_inputs(problem, params, free1, free2, start_x, settings, bounds2)?;
     if problem.info().dim() < 2 {
-        return Err(ContinuationError::InvalidInput(format!(
-            "problem '{}' has one state variable: it has no Hopf points",
-            problem.info().name
-        )));
+        return Err(ContinuationError::NoHopfPoints {
+            problem: problem.info().name.clone(),
+        });
     }
     if !omega.is_finite() || omega <= 0.0 {
-        return Err(ContinuationError::InvalidInput(format!(
-            "Hopf frequency omega = {omega} must be positive"
-        )));
+        return Err(ContinuationError::InvalidValue {
+            name: "Hopf frequency omega".into(),
+            value: omega,
+            requirement: "positive".into(),
+        });
     }
     let eval = Eval2::new(problem, params, free1, free2);
     let z: Vec<f64> = start_x

@@ -57,6 +57,7 @@ use nalgebra::{Const, DefaultAllocator, Dyn};
 
 use crate::branch::Branch;
 use crate::error::ContinuationError;
+use crate::input::{self, RunInputs};
 use crate::linalg::{AugDim, Storage};
 use crate::problem::DynProblem;
 use crate::settings::Settings;
@@ -73,60 +74,25 @@ fn check_inputs<P: DynProblem + ?Sized>(
     settings: &Settings,
     bounds2: (f64, f64),
 ) -> Result<(), ContinuationError> {
-    let info = problem.info();
-    if params.len() != info.parameters.len() {
-        return Err(ContinuationError::Dimension {
-            what: "parameter vector".into(),
-            expected: info.parameters.len(),
-            found: params.len(),
-        });
-    }
-    if start_x.len() != info.dim() {
-        return Err(ContinuationError::Dimension {
-            what: "start state".into(),
-            expected: info.dim(),
-            found: start_x.len(),
-        });
-    }
-    for (what, index) in [("first", free1), ("second", free2)] {
-        if index >= params.len() {
-            return Err(ContinuationError::InvalidInput(format!(
-                "{what} continuation parameter index {index} is out of range (the problem has {} parameters)",
-                params.len()
-            )));
-        }
-    }
-    if free1 == free2 {
-        return Err(ContinuationError::InvalidInput(format!(
-            "the two continuation parameters must differ (both are '{}')",
-            info.parameters[free1].name
-        )));
-    }
-    if let Some((i, v)) = params.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(ContinuationError::InvalidInput(format!(
-            "parameter {} = {v} is not finite",
-            info.parameters[i].name
-        )));
-    }
-    if let Some((i, v)) = start_x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(ContinuationError::InvalidInput(format!(
-            "start value of {} = {v} is not finite",
-            info.variables[i]
-        )));
-    }
-    settings
-        .validate()
-        .map_err(ContinuationError::InvalidInput)?;
+    let inputs = RunInputs {
+        params,
+        free: &[free1, free2],
+        state: Some(("start state", start_x)),
+        settings,
+    };
+    input::check(problem, &inputs)?;
     let (lo, hi) = bounds2;
     if lo.is_nan() || hi.is_nan() || lo >= hi {
-        return Err(ContinuationError::InvalidInput(format!(
-            "bounds [{lo}, {hi}] of the second parameter {} are empty",
-            info.parameters[free2].name
-        )));
+        return Err(ContinuationError::EmptyRange {
+            what: format!(
+                "bounds of the second parameter {}",
+                problem.info().parameters[free2].name
+            ),
+            min: lo,
+            max: hi,
+        });
     }
-    problem
-        .validate(params)
-        .map_err(ContinuationError::InvalidInput)
+    Ok(())
 }
 
 /// The common part of both curve runs: onto the curve, both directions as asked,

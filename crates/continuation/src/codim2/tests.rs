@@ -427,7 +427,10 @@ fn bad_inputs_are_named() {
     let s = Settings::default();
     let err =
         continue_fold_curve(&problem, &[0.0, 1.0], 0, 0, &[0.0], &s, (-1.0, 1.0)).unwrap_err();
-    assert!(err.to_string().contains("'mu'"), "{err}");
+    assert!(
+        err.to_string().contains("mu is the continuation parameter"),
+        "{err}"
+    );
     let err =
         continue_fold_curve(&problem, &[0.0, 1.0], 0, 1, &[0.0], &s, (1.0, -1.0)).unwrap_err();
     assert!(err.to_string().contains("lambda"), "{err}");

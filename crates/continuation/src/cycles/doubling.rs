@@ -10,6 +10,7 @@
 
 use nalgebra::DMatrix;
 
+use crate::error::ContinuationError;
 use crate::eval::Evaluator;
 use crate::linalg::real_null_vectors;
 use crate::problem::DynProblem;
@@ -27,7 +28,8 @@ pub fn period_doubled_start<P: DynProblem + ?Sized>(
     eval: &mut Evaluator<P>,
     disc: &Discretisation,
     y: &[f64],
-) -> Result<(Discretisation, Vec<f64>, Vec<f64>), String> {
+) -> Result<(Discretisation, Vec<f64>, Vec<f64>), ContinuationError> {
+    let failed = |what: &str| ContinuationError::DecompositionFailed { what: what.into() };
     let n = disc.n;
     let border = Border {
         coefficients: disc.phase_coefficients(y),
@@ -37,24 +39,24 @@ pub fn period_doubled_start<P: DynProblem + ?Sized>(
     let monodromy = system
         .clone()
         .monodromy()
-        .ok_or("the monodromy matrix at the period-doubling point is singular")?;
+        .ok_or_else(|| failed("monodromy matrix at the period-doubling point (singular)"))?;
     let multipliers = Multipliers::from_monodromy(&monodromy)
-        .ok_or("no Floquet multipliers at the period-doubling point")?;
+        .ok_or_else(|| failed("Floquet multiplier computation at the period-doubling point"))?;
     let distance = multipliers
         .values
         .iter()
         .map(|mu| (mu + 1.0).norm())
         .fold(f64::INFINITY, f64::min);
     if distance > PD_TOLERANCE {
-        return Err(format!(
-            "the cycle has no Floquet multiplier -1 (closest at distance {distance:.2e}): not a period-doubling point"
-        ));
+        return Err(ContinuationError::NotPeriodDoubling { distance });
     }
     let m = monodromy.matrix() + DMatrix::identity(n, n);
-    let (v0, _) = real_null_vectors(&m).ok_or("no eigenvector for the multiplier -1")?;
+    let (v0, _) = real_null_vectors(&m).ok_or_else(|| {
+        failed("singular value decomposition of M + I at the period-doubling point")
+    })?;
     let v = system
         .propagate(v0.as_slice())
-        .ok_or("the eigenfunction of the multiplier -1 could not be computed")?;
+        .ok_or_else(|| failed("propagation of the eigenfunction of the multiplier -1"))?;
     let ntst = disc.ntst();
     let mesh: Vec<f64> = disc
         .mesh
@@ -83,7 +85,9 @@ pub fn period_doubled_start<P: DynProblem + ?Sized>(
     let weights = doubled.node_weights();
     let norm = doubled.dot(&weights, &t2, &t2).sqrt();
     if !(norm.is_finite() && norm > 0.0) {
-        return Err("the eigenfunction of the multiplier -1 vanishes".into());
+        return Err(failed(
+            "normalisation of the eigenfunction of the multiplier -1 (it vanishes)",
+        ));
     }
     for t in &mut t2 {
         *t /= norm;

@@ -27,6 +27,8 @@ pub use trace::{continue_cycles, continue_period_doubled, MULTIPLIER_TRUST};
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::ContinuationError;
+
 /// Options of a cycle continuation beyond [`crate::Settings`], with their defaults
 /// (defined once, here).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -58,19 +60,26 @@ impl Default for CycleSettings {
 }
 
 impl CycleSettings {
-    /// Checks the options; the message names the option and its value.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks the options; the error names the option and its value.
+    pub fn check(&self) -> Result<(), ContinuationError> {
+        let invalid = |name: &str, value: f64, requirement: &str| {
+            Err(ContinuationError::InvalidSetting {
+                name: name.into(),
+                value,
+                requirement: requirement.into(),
+            })
+        };
         if self.ntst < 2 {
-            return Err(format!("ntst = {} must be at least 2", self.ntst));
+            return invalid("ntst", self.ntst as f64, "at least 2");
         }
         if !(1..=7).contains(&self.ncol) {
-            return Err(format!("ncol = {} must be between 1 and 7", self.ncol));
+            return invalid("ncol", self.ncol as f64, "between 1 and 7");
         }
         if self.max_period.is_nan() || self.max_period <= 0.0 {
-            return Err(format!("max_period = {} must be positive", self.max_period));
+            return invalid("max_period", self.max_period, "positive");
         }
         if self.profile_every == 0 {
-            return Err("profile_every must be at least 1".into());
+            return invalid("profile_every", 0.0, "at least 1");
         }
         Ok(())
     }

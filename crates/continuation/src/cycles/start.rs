@@ -10,6 +10,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
+use crate::error::ContinuationError;
 use crate::eval::Evaluator;
 use crate::linalg::complex_null_vectors;
 use crate::problem::DynProblem;
@@ -31,10 +32,14 @@ pub fn hopf_start<P: DynProblem + ?Sized>(
     x: &[f64],
     lambda: f64,
     omega: f64,
-) -> Result<HopfStart, String> {
+) -> Result<HopfStart, ContinuationError> {
     let n = disc.n;
     if !(omega.is_finite() && omega > 0.0) {
-        return Err(format!("Hopf frequency omega = {omega} must be positive"));
+        return Err(ContinuationError::InvalidValue {
+            name: "Hopf frequency omega".into(),
+            value: omega,
+            requirement: "positive".into(),
+        });
     }
     let ext: Vec<f64> = x.iter().copied().chain([lambda]).collect();
     let mut f = vec![0.0; n];
@@ -42,13 +47,13 @@ pub fn hopf_start<P: DynProblem + ?Sized>(
     eval.jacobian(&ext, &mut f, &mut fx, n, n);
     let a = DMatrix::from_column_slice(n, n, &fx).map(Complex::from);
     let shifted = &a - DMatrix::<Complex<f64>>::identity(n, n) * Complex::new(0.0, omega);
-    let (q, _) = complex_null_vectors(&shifted)
-        .ok_or_else(|| "no eigenvector for the Hopf frequency".to_string())?;
+    let (q, _) =
+        complex_null_vectors(&shifted).ok_or_else(|| ContinuationError::DecompositionFailed {
+            what: "singular value decomposition of f_x - i omega I at the Hopf point".into(),
+        })?;
     let defect = (&shifted * &q).norm() / (a.norm() + omega);
     if defect > 1e-6 {
-        return Err(format!(
-            "i omega = {omega}i is not an eigenvalue of f_x at the point (relative defect {defect:.1e})"
-        ));
+        return Err(ContinuationError::NotHopf { omega, defect });
     }
     let mut y = vec![0.0; disc.unknowns()];
     let mut tangent = vec![0.0; disc.unknowns()];

@@ -16,6 +16,7 @@ use crate::branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoi
 use crate::corrector::max_norm;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
+use crate::input::{self, RunInputs};
 use crate::problem::DynProblem;
 use crate::settings::{Direction, Settings};
 use crate::termination::Stop;
@@ -55,8 +56,7 @@ pub fn continue_cycles<P: DynProblem + ?Sized>(
         &hopf.x,
         hopf.parameter,
         hopf.frequency,
-    )
-    .map_err(ContinuationError::InvalidInput)?;
+    )?;
     let start = tracer.start(start.y, start.tangent);
     let run = trace(&mut tracer, start, settings);
     Ok(assemble(&mut tracer, run))
@@ -83,12 +83,12 @@ pub fn continue_period_doubled<P: DynProblem + ?Sized>(
         || profile.x.len() != nodes
         || profile.x.iter().any(|x| x.len() != n)
     {
-        return Err(ContinuationError::InvalidInput(format!(
-            "the period-doubling profile is inconsistent: {} mesh points, {} collocation points, {} nodes of a {n}-dimensional state",
-            profile.mesh.len(),
-            profile.ncol,
-            profile.x.len()
-        )));
+        return Err(ContinuationError::InconsistentProfile {
+            mesh: profile.mesh.len(),
+            ncol: profile.ncol,
+            nodes: profile.x.len(),
+            dim: n,
+        });
     }
     let disc = Discretisation {
         n,
@@ -115,8 +115,7 @@ pub fn continue_period_doubled<P: DynProblem + ?Sized>(
     }
     y[tracer.disc.period_index()] = pd.period;
     y[tracer.disc.param_index()] = pd.parameter;
-    let (doubled, y2, tangent) = period_doubled_start(&mut tracer.eval, &tracer.disc, &y)
-        .map_err(ContinuationError::InvalidInput)?;
+    let (doubled, y2, tangent) = period_doubled_start(&mut tracer.eval, &tracer.disc, &y)?;
     tracer.weights = doubled.node_weights();
     tracer.disc = doubled;
     let start = tracer.start(y2, tangent);
@@ -167,34 +166,23 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         settings: &'a Settings,
         cycle: &'a CycleSettings,
     ) -> Result<Self, ContinuationError> {
-        let info = problem.info();
-        if params.len() != info.parameters.len() {
-            return Err(ContinuationError::Dimension {
-                what: "parameter vector".into(),
-                expected: info.parameters.len(),
-                found: params.len(),
+        let mut p = params.to_vec();
+        if let Some(value) = p.get_mut(free) {
+            *value = parameter;
+        }
+        let inputs = RunInputs {
+            params: &p,
+            free: &[free],
+            state: None,
+            settings,
+        };
+        input::check(problem, &inputs)?;
+        cycle.check()?;
+        if settings.direction != Direction::Forward {
+            return Err(ContinuationError::OneDirectionOnly {
+                what: "a cycle family".into(),
             });
         }
-        if free >= params.len() {
-            return Err(ContinuationError::InvalidInput(format!(
-                "free parameter index {free} is out of range"
-            )));
-        }
-        settings
-            .validate()
-            .and_then(|_| cycle.validate())
-            .map_err(ContinuationError::InvalidInput)?;
-        if settings.direction != Direction::Forward {
-            return Err(ContinuationError::InvalidInput(
-                "a cycle family leaves its start point in one direction only; use direction forward"
-                    .into(),
-            ));
-        }
-        let mut p = params.to_vec();
-        p[free] = parameter;
-        problem
-            .validate(&p)
-            .map_err(ContinuationError::InvalidInput)?;
         let weights = disc.node_weights();
         Ok(Tracer {
             eval: Evaluator::new(problem, &p, free),

@@ -1,0 +1,180 @@
+//! The one check of a run's inputs, shared by every curve kind: vector lengths, the
+//! continuation parameters, finite numbers, the settings and the problem's own check.
+
+use crate::error::ContinuationError;
+use crate::problem::DynProblem;
+use crate::settings::Settings;
+
+/// What a run is given, by index (the [`crate::api`] builders resolve names first).
+pub(crate) struct RunInputs<'a> {
+    /// Every parameter's value.
+    pub params: &'a [f64],
+    /// The continuation parameters: one, or two for a codim-2 curve.
+    pub free: &'a [usize],
+    /// The start state, with what it is called in an error.
+    pub state: Option<(&'a str, &'a [f64])>,
+    /// The run's settings.
+    pub settings: &'a Settings,
+}
+
+/// Checks `inputs` against `problem`; the error names the first offending item.
+pub(crate) fn check<P: DynProblem + ?Sized>(
+    problem: &P,
+    inputs: &RunInputs,
+) -> Result<(), ContinuationError> {
+    let info = problem.info();
+    let length = |what: &str, expected: usize, found: usize| {
+        if expected == found {
+            Ok(())
+        } else {
+            Err(ContinuationError::Dimension {
+                what: what.into(),
+                expected,
+                found,
+            })
+        }
+    };
+    length(
+        "the parameter vector",
+        info.parameters.len(),
+        inputs.params.len(),
+    )?;
+    if let Some((what, x)) = inputs.state {
+        length(what, info.dim(), x.len())?;
+    }
+    if info.dim() == 0 {
+        return Err(ContinuationError::NoStateVariables {
+            problem: info.name.clone(),
+        });
+    }
+    let two = inputs.free.len() == 2;
+    for (k, &index) in inputs.free.iter().enumerate() {
+        if index >= inputs.params.len() {
+            let what = match (two, k) {
+                (false, _) => "continuation parameter",
+                (true, 0) => "first continuation parameter",
+                (true, _) => "second continuation parameter",
+            };
+            return Err(ContinuationError::ParameterIndex {
+                what: what.into(),
+                problem: info.name.clone(),
+                index,
+                count: inputs.params.len(),
+            });
+        }
+    }
+    if two && inputs.free[0] == inputs.free[1] {
+        return Err(ContinuationError::SameParameter {
+            name: info.parameters[inputs.free[0]].name.clone(),
+        });
+    }
+    let finite = |name: &str, value: f64| {
+        if value.is_finite() {
+            Ok(())
+        } else {
+            Err(ContinuationError::NonFinite {
+                name: name.into(),
+                value,
+            })
+        }
+    };
+    for (p, &v) in info.parameters.iter().zip(inputs.params) {
+        finite(&p.name, v)?;
+    }
+    if let Some((_, x)) = inputs.state {
+        for (name, &v) in info.variables.iter().zip(x) {
+            finite(name, v)?;
+        }
+    }
+    inputs.settings.check()?;
+    problem
+        .validate(inputs.params)
+        .map_err(|message| ContinuationError::ParametersRejected {
+            problem: info.name.clone(),
+            message,
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::{Problem, ProblemInfo, Scalar};
+
+    struct Two(ProblemInfo);
+    impl Problem for Two {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            f[0] = p[0] + p[1] * x[0];
+        }
+        fn validate(&self, p: &[f64]) -> Result<(), String> {
+            if p[1] == 0.0 {
+                Err("b = 0 makes the problem degenerate".into())
+            } else {
+                Ok(())
+            }
+        }
+    }
+
+    fn two() -> Two {
+        Two(ProblemInfo::builder("two")
+            .variable("x", 0.0)
+            .parameter("a", 0.0, "")
+            .parameter("b", 1.0, "")
+            .build()
+            .unwrap())
+    }
+
+    fn checked(params: &[f64], free: &[usize], x: &[f64]) -> Result<(), ContinuationError> {
+        let settings = Settings::default();
+        let inputs = RunInputs {
+            params,
+            free,
+            state: Some(("the start vector", x)),
+            settings: &settings,
+        };
+        check(&two(), &inputs)
+    }
+
+    #[test]
+    fn each_bad_input_is_named_by_its_own_variant() {
+        assert_eq!(checked(&[0.0, 1.0], &[0], &[0.0]), Ok(()));
+        assert_eq!(checked(&[0.0, 1.0], &[0, 1], &[0.0]), Ok(()));
+        assert!(matches!(
+            checked(&[0.0], &[0], &[0.0]),
+            Err(ContinuationError::Dimension {
+                expected: 2,
+                found: 1,
+                ..
+            })
+        ));
+        assert!(matches!(
+            checked(&[0.0, 1.0], &[0], &[0.0, 0.0]),
+            Err(ContinuationError::Dimension {
+                expected: 1,
+                found: 2,
+                ..
+            })
+        ));
+        assert!(matches!(
+            checked(&[0.0, 1.0], &[0, 2], &[0.0]),
+            Err(ContinuationError::ParameterIndex { index: 2, count: 2, ref what, .. })
+                if what == "second continuation parameter"
+        ));
+        assert_eq!(
+            checked(&[0.0, 1.0], &[1, 1], &[0.0]),
+            Err(ContinuationError::SameParameter { name: "b".into() })
+        );
+        assert!(matches!(
+            checked(&[f64::NAN, 1.0], &[0], &[0.0]),
+            Err(ContinuationError::NonFinite { ref name, .. }) if name == "a"
+        ));
+        assert!(matches!(
+            checked(&[0.0, 1.0], &[0], &[f64::INFINITY]),
+            Err(ContinuationError::NonFinite { ref name, .. }) if name == "x"
+        ));
+        let rejected = checked(&[0.0, 0.0], &[0], &[0.0]).unwrap_err();
+        assert_eq!(rejected.to_string(), "b = 0 makes the problem degenerate");
+    }
+}
