@@ -8,8 +8,8 @@ evaluation); results are branches with numpy arrays by name::
     br["sigma"], br["a1"], br.stable, br.special_points
     br.to_json("duffing-sigma.json")      # the same file as `bifurcar continue`
 
-Runs release the GIL; Ctrl-C ends a run and raises `Interrupted`, whose `branch` holds
-what was computed before it.
+Runs release the GIL; Ctrl-C ends a run at its next point and raises `Interrupted` (a
+KeyboardInterrupt), whose `branch` holds what was computed before it.
 """
 
 from ._bifurcar import (

@@ -30,8 +30,9 @@ class BranchFileError(BifurcarError):
     """A branch file could not be read or written."""
 
 class Interrupted(KeyboardInterrupt):
-    """Ctrl-C ended a run; `branch` holds what was computed before it: a Branch, a list of
-    branches (family, explore) or None."""
+    """Ctrl-C ended a run at its next accepted point; `branch` holds what was computed
+    before it: a Branch (its termination starts with "interrupted by Ctrl-C"), a list of
+    branches (family, explore) or None (Ctrl-C came before the run's first point)."""
 
     branch: Branch | list[Branch] | None
 

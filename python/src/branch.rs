@@ -367,7 +367,7 @@ fn extras(py: Python<'_>) -> PyResult<Bound<'_, PyModule>> {
 }
 
 /// The labels of a branch's special points, or `none`.
-pub fn labels(branch: &EngineBranch) -> String {
+fn labels(branch: &EngineBranch) -> String {
     if branch.special_points.is_empty() {
         "none".into()
     } else {

@@ -47,14 +47,57 @@ pub fn input(message: impl Into<String>) -> PyErr {
     InputError::new_err(message.into())
 }
 
-/// The Python exception of an engine error that stopped a run from starting; `what` is
-/// the command line's context (`cannot start the continuation of 'duffing' in sigma`).
-pub fn start(what: &str, error: continuation::ContinuationError) -> PyErr {
+/// The Python exception of an engine error that stopped a run from starting, with the
+/// command line's message. `what` is the command line's context of a run that the engine
+/// refused (`cannot start the continuation of 'duffing' in sigma`); a name that does not
+/// resolve is reported without it, as the command line resolves names before the run.
+///
+/// Unusable input (names, values, settings, a special point that cannot start the run) is
+/// an [`InputError`]; a start the numerics could not make (Newton did not converge, a
+/// singular start, a branch point that is none) a [`StartError`]; anything else (the
+/// thread pool, variants added to the engine later) a [`BifurcarError`].
+pub fn engine(what: &str, error: continuation::ContinuationError) -> PyErr {
     use continuation::ContinuationError as E;
-    let message = format!("{what}: {error}");
+    let message = match &error {
+        E::UnknownParameter { .. }
+        | E::UnknownVariable { .. }
+        | E::UnknownQuantity { .. }
+        | E::UnknownLabel { .. }
+        | E::UnknownSetting { .. } => error.to_string(),
+        _ => format!("{what}: {error}"),
+    };
     match error {
-        E::Dimension { .. } | E::InvalidInput(_) => InputError::new_err(message),
-        _ => StartError::new_err(message),
+        E::Dimension { .. }
+        | E::InvalidInput(_)
+        | E::UnknownParameter { .. }
+        | E::ParameterIndex { .. }
+        | E::ParametersRejected { .. }
+        | E::UnknownVariable { .. }
+        | E::UnknownQuantity { .. }
+        | E::UnknownLabel { .. }
+        | E::WrongPointKind { .. }
+        | E::MissingFrequency { .. }
+        | E::MissingPeriod { .. }
+        | E::MissingProfile { .. }
+        | E::WrongParameter { .. }
+        | E::ProblemMismatch { .. }
+        | E::VariablesMismatch { .. }
+        | E::TooFewPoints { .. }
+        | E::SameParameter { .. }
+        | E::SetAndVaried { .. }
+        | E::UnknownSetting { .. }
+        | E::InvalidSetting { .. }
+        | E::NonFinite { .. }
+        | E::EmptyRange { .. }
+        | E::NoStateVariables { .. }
+        | E::DuplicateName { .. } => InputError::new_err(message),
+        E::StartNotConverged { .. }
+        | E::SingularStart
+        | E::BranchPointFullRank { .. }
+        | E::BranchPointDegenerate { .. }
+        | E::TangentOffBranch { .. }
+        | E::DecompositionFailed { .. } => StartError::new_err(message),
+        _ => BifurcarError::new_err(message),
     }
 }
 

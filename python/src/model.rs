@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use continuation::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
+use continuation::{ContinuationError, DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 use model::{compile, is_identifier, is_reserved, ModelProblem, Program};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -115,6 +115,23 @@ fn compile_all(
             entries[i].0, e.message
         ))
     })
+}
+
+/// The problem's default parameters with `sets` applied (finite values only).
+fn parameters(info: &ProblemInfo, sets: &[(String, f64)]) -> PyResult<Vec<f64>> {
+    let mut params = info.default_parameters();
+    for (name, value) in sets {
+        let Some(i) = info.parameter_index(name) else {
+            let unknown = ContinuationError::UnknownParameter {
+                problem: info.name.clone(),
+                name: name.clone(),
+                known: info.parameters.iter().map(|p| p.name.clone()).collect(),
+            };
+            return Err(errors::engine("", unknown));
+        };
+        params[i] = finite(*value, name)?;
+    }
+    Ok(params)
 }
 
 /// A finite number, or an error naming it.
@@ -374,7 +391,7 @@ impl Model {
                 info.variables.join(", ")
             )));
         }
-        let p = crate::runs::parameters(info, &args::numbers(set, "set")?)?;
+        let p = parameters(info, &args::numbers(set, "set")?)?;
         let mut f = vec![0.0; info.dim()];
         self.problem.rhs_f64(&x, &p, &mut f);
         Ok(f)

@@ -1,70 +1,24 @@
-//! The runs: keyword arguments mapped onto the engine's entry points, with the command
-//! line's checks and messages (`bifurcar continue` and `bifurcar explore`; keyword names
-//! in place of flags).
+//! The runs: keyword arguments mapped onto the engine's name-keyed builders
+//! ([`Equilibria`], [`FromPoint`], [`Explore`]), with the command line's messages
+//! (`bifurcar continue` and `bifurcar explore`; keyword names in place of flags). The
+//! checks here are the ones only the Python call has: which run a keyword combination
+//! asks for, and numbers named by their keyword.
 
-use std::sync::Arc;
-
-use continuation::explore::{explore, ExploreOptions};
-use continuation::switching::secant_tangent;
+use continuation::termination::Stop;
 use continuation::{
-    continue_branch, continue_cycles, continue_family, continue_fold_curve, continue_hopf_curve,
-    continue_period_doubled, switch_branch, Branch as EngineBranch, ContinuationError,
-    CycleSettings, Direction, DynProblem, HopfPoint, PeriodDoublingPoint, ProblemInfo, Settings,
-    SpecialKind, SpecialPoint,
+    Branch as EngineBranch, ContinuationError, Direction, Equilibria, Explore, FromPoint,
+    SpecialKind,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::args;
-use crate::branch::{labels, Branch};
+use crate::branch::Branch;
 use crate::errors::{self, input, Interrupted, StartError};
-use crate::interrupt::{self, computed_part};
+use crate::interrupt;
 use crate::model::{finite, Model};
 
-/// Index of the parameter `name`, or an error naming the problem and listing its
-/// parameters.
-pub fn parameter_index(info: &ProblemInfo, name: &str) -> PyResult<usize> {
-    info.parameter_index(name).ok_or_else(|| {
-        input(format!(
-            "problem '{}' has no parameter '{name}'; its parameters are: {}",
-            info.name,
-            info.parameters
-                .iter()
-                .map(|p| p.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ))
-    })
-}
-
-/// The problem's default parameters with `sets` applied (finite values only).
-pub fn parameters(info: &ProblemInfo, sets: &[(String, f64)]) -> PyResult<Vec<f64>> {
-    let mut params = info.default_parameters();
-    for (name, value) in sets {
-        params[parameter_index(info, name)?] = finite(*value, name)?;
-    }
-    Ok(params)
-}
-
-/// The problem's default start state with `starts` applied (finite values only).
-fn start_state(info: &ProblemInfo, starts: &[(String, f64)]) -> PyResult<Vec<f64>> {
-    let mut x = info.start.clone();
-    for (name, value) in starts {
-        match info.variable_index(name) {
-            Some(i) => x[i] = finite(*value, name)?,
-            None => {
-                return Err(input(format!(
-                    "problem '{}' has no state variable '{name}'; its variables are: {}",
-                    info.name,
-                    info.variables.join(", ")
-                )))
-            }
-        }
-    }
-    Ok(x)
-}
-
-/// Errors unless every given bound or step is a finite number.
+/// Errors unless every given number is finite; the error names its keyword.
 fn check_finite(values: &[(&str, Option<f64>)]) -> PyResult<()> {
     for (name, value) in values {
         if let Some(v) = value {
@@ -74,7 +28,15 @@ fn check_finite(values: &[(&str, Option<f64>)]) -> PyResult<()> {
     Ok(())
 }
 
-/// The step options shared by every run, as the command line's `Args::settings`.
+/// Errors unless every named value (`set=`, `start=`) is finite.
+fn check_finite_entries(entries: &[(String, f64)]) -> PyResult<()> {
+    for (name, value) in entries {
+        finite(*value, name)?;
+    }
+    Ok(())
+}
+
+/// The step options shared by every run (`bifurcar continue`'s step flags).
 #[derive(Clone, Copy)]
 struct Steps {
     min: Option<f64>,
@@ -86,20 +48,41 @@ struct Steps {
     max_steps: Option<usize>,
 }
 
-impl Steps {
-    fn settings(&self) -> Settings {
-        let defaults = Settings::default();
-        Settings {
-            ds: self.ds.unwrap_or(defaults.ds),
-            ds_max: self.ds_max.unwrap_or(defaults.ds_max),
-            ds_min: self.ds_min.unwrap_or(defaults.ds_min),
-            max_steps: self.max_steps.unwrap_or(defaults.max_steps),
-            param_min: self.min.unwrap_or(defaults.param_min),
-            param_max: self.max.unwrap_or(defaults.param_max),
-            direction: self.direction,
-            ..defaults
+/// `$run` (a builder) with the step control of `$steps` that was given; the others keep
+/// the builder's defaults.
+macro_rules! with_step_control {
+    ($run:expr, $steps:expr) => {{
+        let (steps, mut run): (Steps, _) = ($steps, $run);
+        if let Some(ds) = steps.ds {
+            run = run.ds(ds);
         }
-    }
+        if let Some(ds_min) = steps.ds_min {
+            run = run.ds_min(ds_min);
+        }
+        if let Some(ds_max) = steps.ds_max {
+            run = run.ds_max(ds_max);
+        }
+        if let Some(max_steps) = steps.max_steps {
+            run = run.max_steps(max_steps);
+        }
+        run
+    }};
+}
+
+/// `$run` (an [`Equilibria`] or [`FromPoint`]) with every option of `$steps`: bounds,
+/// direction and step control.
+macro_rules! with_steps {
+    ($run:expr, $steps:expr) => {{
+        let steps: Steps = $steps;
+        let mut run = with_step_control!($run.direction(steps.direction), steps);
+        if let Some(min) = steps.min {
+            run = run.min(min);
+        }
+        if let Some(max) = steps.max {
+            run = run.max(max);
+        }
+        run
+    }};
 }
 
 /// `direction=` as the engine's direction.
@@ -114,25 +97,42 @@ fn direction(text: &str) -> PyResult<Direction> {
     }
 }
 
-/// Runs `job` without the GIL; the branch it returns, or on Ctrl-C an [`Interrupted`]
-/// carrying the part computed before it.
+/// A branch of a run that Ctrl-C ended, saying so in its termination's reason (the
+/// typed ends keep `interrupted` as their kind); other branches as they are.
+fn after_ctrl_c(mut branch: EngineBranch) -> EngineBranch {
+    let termination = &mut branch.termination;
+    if !termination.is_interrupted() {
+        return branch;
+    }
+    termination.reason = if termination.ends.iter().all(|e| e.stop == Stop::Interrupted) {
+        "interrupted by Ctrl-C".to_owned()
+    } else {
+        format!("interrupted by Ctrl-C ({})", termination.reason)
+    };
+    branch
+}
+
+/// Runs `job` without the GIL (see [`interrupt::run`]); the branch it returns, or on
+/// Ctrl-C an [`Interrupted`] carrying the part computed before it. `what` is the
+/// command line's context of an error.
 fn run_branch(
     py: Python<'_>,
     model: &Model,
     what: &str,
-    job: impl FnOnce(&dyn DynProblem) -> Result<EngineBranch, ContinuationError> + Send,
+    job: impl FnOnce() -> Result<EngineBranch, ContinuationError> + Send,
 ) -> PyResult<Branch> {
-    let outcome = interrupt::run_inline(py, model.problem.as_ref(), job)?;
+    let outcome = interrupt::run(py, job)?;
     match (outcome.value, outcome.interrupted) {
         (Ok(branch), None) => Ok(Branch::new(branch, Some(model.clone()))),
-        (Err(e), None) => Err(errors::start(what, e)),
+        (Err(e), None) => Err(errors::engine(what, e)),
         (value, Some(signal)) => {
-            let partial = value
-                .ok()
-                .map(|b| Branch::new(computed_part(b), Some(model.clone())));
-            let partial = match partial {
-                Some(b) => Some(b.into_pyobject(py)?.into_any()),
-                None => None,
+            let partial = match value {
+                Ok(b) => Some(
+                    Branch::new(after_ctrl_c(b), Some(model.clone()))
+                        .into_pyobject(py)?
+                        .into_any(),
+                ),
+                Err(_) => None,
             };
             Err(interrupted(py, signal, partial))
         }
@@ -142,7 +142,7 @@ fn run_branch(
 /// The exception for a run that `signal` ended: [`Interrupted`] with `partial` as its
 /// `branch` for Ctrl-C, the handler's own exception otherwise.
 fn interrupted<'py>(py: Python<'py>, signal: PyErr, partial: Option<Bound<'py, PyAny>>) -> PyErr {
-    if !interrupt::is_keyboard_interrupt(py, &signal) {
+    if !signal.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) {
         return signal;
     }
     let error = Interrupted::new_err("interrupted by Ctrl-C");
@@ -207,35 +207,20 @@ pub fn continue_run(
         if !sets.is_empty() || !starts.is_empty() {
             return Err(input("set and start cannot be combined with at: the special point fixes the parameters and the state"));
         }
-        let from = FromPoint::new(branch.get(), label, model, param)?;
+        let from = Start {
+            branch: branch.get(),
+            label,
+            model,
+            param,
+            steps,
+        };
         let cycle = CycleOptions {
             ntst,
             ncol,
             max_period,
             profile_every,
         };
-        return match (from.point.kind, cycles, param2) {
-            (SpecialKind::H | SpecialKind::PD, true, None) => from.cycles(py, param, steps, cycle),
-            (_, true, Some(_)) => Err(input("cycles and param2 exclude each other")),
-            (kind, true, None) => Err(input(format!(
-                "cycles start at a Hopf point (H) or a period doubling (PD); {label} is a {kind}"
-            ))),
-            (SpecialKind::LP | SpecialKind::H, false, Some(p2)) => {
-                from.codim2(py, param, p2, steps, (min2, max2))
-            }
-            (SpecialKind::BP, false, None) => from.switch(py, param, steps),
-            (kind @ (SpecialKind::LP | SpecialKind::H), false, None) => Err(input(format!(
-                "{label} is a {kind}: give param2=NAME to continue it in two parameters{}",
-                if kind == SpecialKind::H {
-                    ", or cycles=True for the periodic orbits"
-                } else {
-                    ""
-                }
-            ))),
-            (kind, false, _) => Err(input(format!(
-                "cannot start from {label}, a {kind}: fold (LP) and Hopf (H) curves need param2, branch switching needs a BP, cycles need an H with cycles=True"
-            ))),
-        };
+        return from.run(py, cycles, param2, (min2, max2), cycle);
     }
     for (name, given) in [
         ("param2", param2.is_some()),
@@ -249,19 +234,33 @@ pub fn continue_run(
         }
     }
     let model = model_of(source)?;
-    let info = model.info();
-    let free = parameter_index(info, param)?;
     check_finite(&[("min", min), ("max", max), ("ds", ds)])?;
-    let params = parameters(info, &sets)?;
-    let x0 = start_state(info, &starts)?;
-    let settings = steps.settings();
+    check_finite_entries(&sets)?;
+    check_finite_entries(&starts)?;
     let what = format!(
         "cannot start the continuation of '{}' in {param}",
-        info.name
+        model.info().name
     );
-    run_branch(py, &model, &what, move |problem| {
-        continue_branch(problem, &params, free, &x0, &settings)
-    })
+    let run = equilibria(&model, param, steps, &sets, &starts);
+    run_branch(py, &model, &what, move || run.run())
+}
+
+/// The continuation of `model`'s equilibria in `param` with the given options.
+fn equilibria<'m>(
+    model: &'m Model,
+    param: &str,
+    steps: Steps,
+    sets: &[(String, f64)],
+    starts: &[(String, f64)],
+) -> Equilibria<'m, dyn continuation::DynProblem> {
+    let mut run = with_steps!(Equilibria::new(model.problem.as_ref(), param), steps);
+    for (name, value) in sets {
+        run = run.set(name, *value);
+    }
+    for (name, value) in starts {
+        run = run.start(name, *value);
+    }
+    run
 }
 
 /// `source` as a model, or a type error naming what was given.
@@ -284,61 +283,40 @@ struct CycleOptions {
     profile_every: Option<usize>,
 }
 
-impl CycleOptions {
-    fn settings(&self) -> CycleSettings {
-        let defaults = CycleSettings::default();
-        CycleSettings {
-            ntst: self.ntst.unwrap_or(defaults.ntst),
-            ncol: self.ncol.unwrap_or(defaults.ncol),
-            max_period: self.max_period.unwrap_or(defaults.max_period),
-            profile_every: self.profile_every.unwrap_or(defaults.profile_every),
-            ..defaults
-        }
-    }
+/// A run from the special point `label` of a branch, as `bifurcar continue BRANCH.json
+/// --from LABEL`.
+struct Start<'b> {
+    branch: &'b Branch,
+    label: &'b str,
+    /// The model given with `model=`, if any.
+    model: Option<Model>,
+    param: &'b str,
+    steps: Steps,
 }
 
-/// A special point of a branch with the problem it belongs to, as
-/// `bifurcar continue BRANCH.json --from LABEL`.
-struct FromPoint {
-    model: Model,
-    source: Arc<EngineBranch>,
-    point: SpecialPoint,
-    /// Every parameter at the point, in the problem's order.
-    params: Vec<f64>,
-    /// Index of `param`.
-    free: usize,
-}
-
-impl FromPoint {
-    fn new(branch: &Branch, label: &str, model: Option<Model>, param: &str) -> PyResult<Self> {
-        let source = branch.branch.clone();
+impl Start<'_> {
+    /// The run that the point's kind and the keywords ask for: the fold or Hopf curve
+    /// with `param2`, the cycles with `cycles`, branch switching at a BP.
+    fn run(
+        self,
+        py: Python<'_>,
+        cycles: bool,
+        param2: Option<&str>,
+        bounds2: (Option<f64>, Option<f64>),
+        cycle: CycleOptions,
+    ) -> PyResult<Branch> {
+        let label = self.label;
+        let source = &self.branch.branch;
         let origin = format!(
             "the branch of '{}' in {}",
             source.problem, source.continuation_parameter
         );
-        let point = source
-            .special_points
-            .iter()
-            .find(|sp| sp.label == label)
-            .cloned()
-            .ok_or_else(|| {
-                input(format!(
-                    "{origin}: no special point '{label}'; the branch has: {}",
-                    labels(&source)
-                ))
-            })?;
-        let model = match (model, &branch.model) {
-            (Some(model), _) => {
-                if model.info().name != source.problem {
-                    return Err(input(format!(
-                        "{origin}: the branch comes from problem '{}', but the model is '{}'",
-                        source.problem,
-                        model.info().name
-                    )));
-                }
-                model
-            }
-            (None, Some(model)) => model.clone(),
+        let kind = source
+            .special_point(label)
+            .map_err(|e| errors::engine(&origin, e))?
+            .kind;
+        let model = match (&self.model, &self.branch.model) {
+            (Some(model), _) | (None, Some(model)) => model.clone(),
             (None, None) => {
                 return Err(input(format!(
                     "{origin}: problem '{}' is not built in; pass its model with model=bifurcar.Model.from_toml(...)",
@@ -346,55 +324,47 @@ impl FromPoint {
                 )))
             }
         };
-        let info = model.info();
-        if info.variables != source.variables {
-            return Err(input(format!(
-                "{origin}: the branch has variables [{}], problem '{}' has [{}]",
-                source.variables.join(", "),
-                info.name,
-                info.variables.join(", ")
-            )));
-        }
-        let mut params = info.default_parameters();
-        for (name, value) in source
-            .parameters
-            .0
-            .iter()
-            .chain(point.parameters.iter().flat_map(|p| p.0.iter()))
-        {
-            match info.parameter_index(name) {
-                Some(i) => params[i] = *value,
-                None => {
-                    return Err(input(format!(
-                        "{origin}: parameter '{name}' is not a parameter of problem '{}'",
-                        info.name
-                    )))
-                }
+        match (kind, cycles, param2) {
+            (SpecialKind::H | SpecialKind::PD, true, None) => self.cycles(py, &model, cycle),
+            (_, true, Some(_)) => Err(input("cycles and param2 exclude each other")),
+            (kind, true, None) => Err(input(format!(
+                "cycles start at a Hopf point (H) or a period doubling (PD); {label} is a {kind}"
+            ))),
+            (SpecialKind::LP | SpecialKind::H, false, Some(p2)) => {
+                self.curve(py, &model, kind, p2, bounds2)
             }
+            (SpecialKind::BP, false, None) => self.switch(py, &model),
+            (kind @ (SpecialKind::LP | SpecialKind::H), false, None) => Err(input(format!(
+                "{label} is a {kind}: give param2=NAME to continue it in two parameters{}",
+                if kind == SpecialKind::H {
+                    ", or cycles=True for the periodic orbits"
+                } else {
+                    ""
+                }
+            ))),
+            (kind, false, _) => Err(input(format!(
+                "cannot start from {label}, a {kind}: fold (LP) and Hopf (H) curves need param2, branch switching needs a BP, cycles need an H with cycles=True"
+            ))),
         }
-        if point.parameters.is_none() {
-            params[parameter_index(info, &source.continuation_parameter)?] = point.parameter;
-        }
-        let free = parameter_index(info, param)?;
-        Ok(FromPoint {
-            model,
-            source,
-            point,
-            params,
-            free,
-        })
+    }
+
+    /// The builder of a run of `model` from the point, with the step options.
+    fn builder<'m>(&'m self, model: &'m Model) -> FromPoint<'m, dyn continuation::DynProblem> {
+        let from = FromPoint::new(model.problem.as_ref(), &self.branch.branch, self.label)
+            .parameter(self.param);
+        with_steps!(from, self.steps)
     }
 
     /// The fold curve (from an LP) or Hopf curve (from an H) in `param` and `param2`.
-    fn codim2(
+    fn curve(
         &self,
         py: Python<'_>,
-        param: &str,
+        model: &Model,
+        kind: SpecialKind,
         param2: &str,
-        steps: Steps,
         (min2, max2): (Option<f64>, Option<f64>),
     ) -> PyResult<Branch> {
-        let free2 = parameter_index(self.model.info(), param2)?;
+        let steps = self.steps;
         check_finite(&[
             ("min", steps.min),
             ("max", steps.max),
@@ -402,128 +372,69 @@ impl FromPoint {
             ("max2", max2),
             ("ds", steps.ds),
         ])?;
-        let settings = steps.settings();
-        let bounds2 = (
-            min2.unwrap_or(f64::NEG_INFINITY),
-            max2.unwrap_or(f64::INFINITY),
-        );
-        let point = &self.point;
-        let hopf = point.kind == SpecialKind::H;
         let what = format!(
-            "cannot start the {} curve of '{}' at {} in ({param}, {param2})",
-            if hopf { "Hopf" } else { "fold" },
-            self.model.info().name,
-            point.label
+            "cannot start the {} curve of '{}' at {} in ({}, {param2})",
+            if kind == SpecialKind::H {
+                "Hopf"
+            } else {
+                "fold"
+            },
+            model.info().name,
+            self.label,
+            self.param
         );
-        let omega = if hopf {
-            Some(point.frequency.ok_or_else(|| {
-                input(format!(
-                    "Hopf point {} has no frequency in the branch file",
-                    point.label
-                ))
-            })?)
-        } else {
-            None
-        };
-        let (params, free) = (&self.params, self.free);
-        run_branch(py, &self.model, &what, move |problem| match omega {
-            Some(omega) => continue_hopf_curve(
-                problem, params, free, free2, &point.x, omega, &settings, bounds2,
-            ),
-            None => continue_fold_curve(problem, params, free, free2, &point.x, &settings, bounds2),
-        })
+        let mut run = self.builder(model);
+        if let Some(min2) = min2 {
+            run = run.min2(min2);
+        }
+        if let Some(max2) = max2 {
+            run = run.max2(max2);
+        }
+        run_branch(py, model, &what, move || run.curve(param2))
     }
 
     /// The other branch through the branch point, in the branch's own parameter.
-    fn switch(&self, py: Python<'_>, param: &str, steps: Steps) -> PyResult<Branch> {
-        let label = &self.point.label;
-        if self.model.info().parameters[self.free].name != self.source.continuation_parameter {
-            return Err(input(format!(
-                "param {param}: branch switching at {label} continues in the branch's own parameter, \
-                 {}; a branch point is not a point of a curve in another parameter",
-                self.source.continuation_parameter
-            )));
-        }
-        let y: Vec<f64> = self
-            .point
-            .x
-            .iter()
-            .copied()
-            .chain([self.point.parameter])
-            .collect();
-        let known = secant_tangent(&self.source, self.point.index).ok_or_else(|| {
-            input(format!(
-                "{label}: the branch has fewer than two points, so its tangent is unknown"
-            ))
-        })?;
-        let settings = steps.settings();
-        let what = format!("cannot switch branches at {label}");
-        let (params, free) = (&self.params, self.free);
-        run_branch(py, &self.model, &what, move |problem| {
-            switch_branch(problem, params, free, &y, &known, &settings)
-        })
+    fn switch(&self, py: Python<'_>, model: &Model) -> PyResult<Branch> {
+        let what = format!("cannot switch branches at {}", self.label);
+        let run = self.builder(model);
+        run_branch(py, model, &what, move || run.switch())
     }
 
     /// The cycles born at a Hopf point, or the doubled cycles at a period doubling.
-    fn cycles(
-        &self,
-        py: Python<'_>,
-        param: &str,
-        steps: Steps,
-        options: CycleOptions,
-    ) -> PyResult<Branch> {
-        let point = &self.point;
-        if steps.direction != Direction::Forward {
-            return Err(input(format!("direction: the cycles born at {} form one family that leaves the Hopf point one way; leave direction at its default", point.label)));
+    fn cycles(&self, py: Python<'_>, model: &Model, options: CycleOptions) -> PyResult<Branch> {
+        let label = self.label;
+        if self.steps.direction != Direction::Forward {
+            return Err(input(format!("direction: the cycles born at {label} form one family that leaves the Hopf point one way; leave direction at its default")));
         }
-        let source_param = &self.source.continuation_parameter;
-        if point.parameters.is_none() && param != source_param {
+        let source = &self.branch.branch;
+        let source_param = &source.continuation_parameter;
+        let point_in_source_param = source
+            .special_point(label)
+            .is_ok_and(|p| p.parameters.is_none());
+        if point_in_source_param && self.param != source_param {
             return Err(input(format!(
-                "{} was located in {source_param}; the cycles from it are continued in that parameter (param={source_param}), not {param}",
-                point.label
+                "{label} was located in {source_param}; the cycles from it are continued in that parameter (param={source_param}), not {}",
+                self.param
             )));
         }
-        let cycle = options.settings();
-        let settings = steps.settings();
         let what = format!(
-            "cannot start the cycles of '{}' at {}",
-            self.model.info().name,
-            point.label
+            "cannot start the cycles of '{}' at {label}",
+            model.info().name
         );
-        let (params, free) = (&self.params, self.free);
-        if point.kind == SpecialKind::PD {
-            let profile = point.profile.clone().ok_or_else(|| {
-                input(format!(
-                    "{} has no orbit profile: it does not come from a cycle branch",
-                    point.label
-                ))
-            })?;
-            let period = point
-                .period
-                .ok_or_else(|| input(format!("{} has no period", point.label)))?;
-            let pd = PeriodDoublingPoint {
-                profile,
-                period,
-                parameter: params[free],
-            };
-            return run_branch(py, &self.model, &what, move |problem| {
-                continue_period_doubled(problem, params, free, &pd, &settings, &cycle)
-            });
+        let mut run = self.builder(model);
+        if let Some(ntst) = options.ntst {
+            run = run.ntst(ntst);
         }
-        let frequency = point.frequency.ok_or_else(|| {
-            input(format!(
-                "{} has no frequency: the branch file does not record the Hopf frequency omega",
-                point.label
-            ))
-        })?;
-        let hopf = HopfPoint {
-            x: point.x.clone(),
-            parameter: params[free],
-            frequency,
-        };
-        run_branch(py, &self.model, &what, move |problem| {
-            continue_cycles(problem, params, free, &hopf, &settings, &cycle)
-        })
+        if let Some(ncol) = options.ncol {
+            run = run.ncol(ncol);
+        }
+        if let Some(max_period) = options.max_period {
+            run = run.max_period(max_period);
+        }
+        if let Some(k) = options.profile_every {
+            run = run.profile_every(k);
+        }
+        run_branch(py, model, &what, move || run.cycles())
     }
 }
 
@@ -553,7 +464,6 @@ pub fn continue_family_run(
     max_steps: Option<usize>,
 ) -> PyResult<Vec<Branch>> {
     let model = model_of(model)?;
-    let info = model.info();
     let steps = Steps {
         min,
         max,
@@ -565,17 +475,12 @@ pub fn continue_family_run(
     };
     let sets = args::numbers(set, "set")?;
     let starts = args::numbers(start, "start")?;
-    let free = parameter_index(info, param)?;
     check_finite(&[("min", min), ("max", max), ("ds", ds)])?;
-    let member_index = parameter_index(info, member)?;
-    if member_index == free {
+    check_finite_entries(&sets)?;
+    check_finite_entries(&starts)?;
+    if member == param {
         return Err(input(format!(
             "family {member}: the family parameter must differ from the continuation parameter {param}"
-        )));
-    }
-    if sets.iter().any(|(name, _)| name == member) {
-        return Err(input(format!(
-            "family {member} and set={{'{member}': ...}} both give {member}; use one of them"
         )));
     }
     for (i, v) in values.iter().enumerate() {
@@ -587,34 +492,19 @@ pub fn continue_family_run(
     if values.is_empty() {
         return Err(input(format!("family {member}: values is empty")));
     }
-    let params = parameters(info, &sets)?;
-    let x0 = start_state(info, &starts)?;
-    let settings = steps.settings();
-    let outcome = interrupt::run(py, model.problem.as_ref(), |problem| {
-        continue_family(
-            problem,
-            &params,
-            free,
-            member_index,
-            &values,
-            &x0,
-            &settings,
-        )
-    })?;
     let what = format!(
         "cannot start the continuation of '{}' in {param}",
-        info.name
+        model.info().name
     );
-    let results = match outcome.value {
-        Ok(results) => results,
-        Err(e) => return Err(errors::start(&what, e)),
-    };
+    let run = equilibria(&model, param, steps, &sets, &starts);
+    let outcome = interrupt::run(py, || run.family(member, &values))?;
+    let results = outcome.value.map_err(|e| errors::engine(&what, e))?;
     let branch = |b| Branch::new(b, Some(model.clone()));
     if let Some(signal) = outcome.interrupted {
         let partial: Vec<Branch> = results
             .into_iter()
             .filter_map(Result::ok)
-            .map(|b| branch(computed_part(b)))
+            .map(|b| branch(after_ctrl_c(b)))
             .collect();
         return Err(interrupted(
             py,
@@ -677,77 +567,66 @@ pub fn explore_range(
     max_steps: Option<usize>,
 ) -> PyResult<Vec<Branch>> {
     let model = model_of(model)?;
-    let info = model.info();
-    let free = parameter_index(info, param)?;
-    let params = parameters(info, &args::numbers(set, "set")?)?;
+    let sets = args::numbers(set, "set")?;
+    let starts = args::numbers(start, "start")?;
     check_finite(&[("min", Some(min)), ("max", Some(max))])?;
-    if min >= max {
-        return Err(input(format!(
-            "min {min} must be below max {max} (the explored range is empty)"
-        )));
+    check_finite_entries(&sets)?;
+    check_finite_entries(&starts)?;
+    let mut run = Explore::new(model.problem.as_ref(), param, min, max)
+        .scale(scale)
+        .samples(samples)
+        .guesses(guesses)
+        .seed(seed)
+        .merge_tolerance(merge_tolerance)
+        .free_parameter(free_newton)
+        .batch(batch);
+    for (name, value) in &sets {
+        run = run.set(name, *value);
     }
-    if !(scale.is_finite() && scale > 0.0) {
-        return Err(input(format!("scale {scale} must be a positive number")));
+    for (name, value) in &starts {
+        run = run.start(name, *value);
     }
-    let centre = start_state(info, &args::numbers(start, "start")?)?;
-    let mut bounds: Vec<(f64, f64)> = centre
-        .iter()
-        .map(|&s| {
-            let h = scale * s.abs().max(1.0);
-            (s - h, s + h)
-        })
-        .collect();
-    for (name, (lo, hi)) in r#box.unwrap_or_default() {
-        let Some(i) = info.variable_index(&name) else {
-            return Err(input(format!(
-                "box {name}: problem '{}' has no state variable '{name}'; its variables are: {}",
-                info.name,
-                info.variables.join(", ")
-            )));
-        };
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            return Err(input(format!(
-                "the box {name} = ({lo}, {hi}) is empty or not finite (low must be below high)"
-            )));
-        }
-        bounds[i] = (lo, hi);
+    for (name, (low, high)) in r#box.unwrap_or_default() {
+        check_finite(&[
+            (&format!("box {name} low"), Some(low)),
+            (&format!("box {name} high"), Some(high)),
+        ])?;
+        run = run.guess_box(&name, low, high);
     }
-    let mut options = ExploreOptions::new(bounds, min, max);
-    options.samples = samples;
-    options.guesses = guesses;
-    options.seed = seed;
-    options.merge_tolerance = merge_tolerance;
-    options.threads = threads;
-    options.free_parameter = free_newton;
-    options.batch = batch;
-    let s = &mut options.settings;
-    s.ds = ds.unwrap_or(s.ds);
-    s.ds_max = ds_max.unwrap_or(s.ds_max);
-    s.ds_min = ds_min.unwrap_or(s.ds_min);
-    s.max_steps = max_steps.unwrap_or(s.max_steps);
-    let outcome = interrupt::run(py, model.problem.as_ref(), |problem| {
-        explore(problem, &params, free, &options)
-    })?;
-    let what = format!("cannot explore '{}' in {param}", info.name);
-    let exploration = outcome.value.map_err(|e| errors::start(&what, e))?;
-    let curves: Vec<Branch> = exploration
+    if let Some(threads) = threads {
+        run = run.threads(threads);
+    }
+    let steps = Steps {
+        min: None,
+        max: None,
+        direction: Direction::Both,
+        ds,
+        ds_max,
+        ds_min,
+        max_steps,
+    };
+    let run = with_step_control!(run, steps);
+    let outcome = interrupt::run(py, || run.run())?;
+    let what = format!("cannot explore '{}' in {param}", model.info().name);
+    let exploration = outcome.value.map_err(|e| errors::engine(&what, e))?;
+    let curves = exploration
         .curves
         .into_iter()
-        .map(|c| Branch::new(c.branch, Some(model.clone())))
-        .collect();
+        .map(|c| Branch::new(after_ctrl_c(c.branch), Some(model.clone())));
     match outcome.interrupted {
         Some(signal) => Err(interrupted(
             py,
             signal,
-            Some(curves.into_pyobject(py)?.into_any()),
+            Some(curves.collect::<Vec<_>>().into_pyobject(py)?.into_any()),
         )),
-        None => Ok(curves),
+        None => Ok(curves.collect()),
     }
 }
 
-/// Seconds of each of `repeat` calls of the engine's `continue_branch` on `model` in
-/// `param` over `[min, max]` from Rust, with the defaults of `continuation` otherwise:
-/// the reference of the call-overhead bench (`python/bench/overhead.py`).
+/// Seconds of each of `repeat` runs of the engine's [`Equilibria`] builder on `model` in
+/// `param` over `[min, max]` from Rust, with the defaults of `continuation` otherwise,
+/// on the calling thread: the reference of the call-overhead bench
+/// (`python/bench/overhead.py`).
 #[pyfunction]
 pub fn _bench_engine(
     py: Python<'_>,
@@ -757,29 +636,16 @@ pub fn _bench_engine(
     max: f64,
     repeat: usize,
 ) -> PyResult<Vec<f64>> {
-    let info = model.info();
-    let free = parameter_index(info, param)?;
-    let params = info.default_parameters();
-    let settings = Steps {
-        min: Some(min),
-        max: Some(max),
-        direction: Direction::Forward,
-        ds: None,
-        ds_max: None,
-        ds_min: None,
-        max_steps: None,
-    }
-    .settings();
-    let problem = model.problem.as_ref();
+    let run = Equilibria::new(model.problem.as_ref(), param).bounds(min, max);
     py.detach(|| {
         (0..repeat)
             .map(|_| {
                 let started = std::time::Instant::now();
-                let branch = continue_branch(problem, &params, free, &info.start, &settings);
+                let branch = run.run();
                 let seconds = started.elapsed().as_secs_f64();
                 branch.map(|_| seconds)
             })
             .collect::<Result<Vec<f64>, _>>()
     })
-    .map_err(|e| errors::start("cannot run the bench", e))
+    .map_err(|e| errors::engine("cannot run the bench", e))
 }

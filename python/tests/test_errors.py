@@ -3,6 +3,7 @@ one), never a crash of the interpreter."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import pytest
@@ -167,3 +168,53 @@ def test_cycle_options_are_checked_by_the_engine(tmp_path):
         bifurcar.continuation(br, "A", at="H1", cycles=True)
     with pytest.raises(bifurcar.InputError, match="cycles and param2 exclude each other"):
         bifurcar.continuation(br, "B", at="H1", cycles=True, param2="A")
+
+
+def test_engine_errors_of_runs_from_special_points_are_input_errors(tmp_path):
+    # x' = mu x - x^2: the branch x = 0 has the branch point BP1 at mu = 0.
+    model = bifurcar.Model(equations={"x": "mu*x - x^2"}, parameters={"mu": -1.0, "k": 0.0}, start={"x": 0.0})
+    br = bifurcar.continuation(model, "mu", max=1)
+    with pytest.raises(bifurcar.InputError) as e:
+        bifurcar.continuation(br, "k", at="BP1", max=1)
+    assert str(e.value) == (
+        "cannot switch branches at BP1: BP1 was located in the branch's own parameter, mu; "
+        "a run from it continues in that parameter, not in k"
+    )
+    short = json.loads(br.to_json())
+    short["points"] = short["points"][:1]
+    with pytest.raises(bifurcar.InputError, match="BP1: the branch has 1 point"):
+        bifurcar.continuation(bifurcar.loads(json.dumps(short), model=model), "mu", at="BP1", max=1)
+    other = bifurcar.Model(equations={"x": "mu*x - x^2"}, parameters={"mu": -1.0, "k": 0.0}, name="other")
+    with pytest.raises(bifurcar.InputError, match="the branch comes from problem 'model', not from 'other'"):
+        bifurcar.continuation(br, "mu", at="BP1", model=other, max=1)
+    brusselator = bifurcar.Model.from_toml(str(MODELS / "brusselator.toml"))
+    no_frequency = json.loads(bifurcar.continuation(brusselator, "B", max=3).to_json())
+    for point in no_frequency["special_points"]:
+        del point["frequency"]
+    with pytest.raises(bifurcar.InputError, match="^cannot start the cycles of .* at H1: H1 has no frequency"):
+        bifurcar.continuation(bifurcar.loads(json.dumps(no_frequency), model=brusselator), "B", at="H1", cycles=True)
+
+
+def test_engine_errors_of_families_and_explorations_are_input_errors():
+    duffing = bifurcar.problem("duffing")
+    with pytest.raises(bifurcar.InputError, match="k is both set to a value and varied by the family"):
+        bifurcar.family(duffing, "sigma", "k", [0.1, 0.2], set={"k": 0.3})
+    with pytest.raises(bifurcar.InputError) as e:
+        bifurcar.explore(duffing, "sigma", min=1, max=-1)
+    assert str(e.value) == (
+        "cannot explore 'duffing' in sigma: explored range [1, -1]: the lower end is not below the upper end"
+    )
+    with pytest.raises(bifurcar.InputError, match="guess box of p \\[1, 0\\]"):
+        bifurcar.explore(duffing, "sigma", min=-1, max=1, box={"p": (1.0, 0.0)})
+    with pytest.raises(bifurcar.InputError, match="box p high = inf is not a finite number"):
+        bifurcar.explore(duffing, "sigma", min=-1, max=1, box={"p": (0.0, math.inf)})
+    with pytest.raises(bifurcar.InputError, match="setting scale = 0 must be positive and finite"):
+        bifurcar.explore(duffing, "sigma", min=-1, max=1, scale=0.0)
+    with pytest.raises(bifurcar.InputError, match="^problem 'duffing' has no state variable 'z'"):
+        bifurcar.explore(duffing, "sigma", min=-1, max=1, box={"z": (0.0, 1.0)})
+
+
+def test_a_start_the_numerics_cannot_make_is_a_start_error():
+    # x' = x^2 + 1 has no equilibrium: Newton cannot start.
+    with pytest.raises(bifurcar.StartError, match="^cannot start the continuation of 'model' in a: Newton"):
+        bifurcar.continuation(bifurcar.Model(equations={"x": "x^2 + 1 + 0*a"}, parameters={"a": 1.0}), "a")

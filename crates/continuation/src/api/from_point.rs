@@ -109,6 +109,18 @@ impl<'a, P: DynProblem + ?Sized> FromPoint<'a, P> {
         self
     }
 
+    /// Lower bound of the second parameter of a fold or Hopf curve; finite (default: none).
+    pub fn min2(mut self, min: f64) -> Self {
+        self.min2 = Some(min);
+        self
+    }
+
+    /// Upper bound of the second parameter of a fold or Hopf curve; finite (default: none).
+    pub fn max2(mut self, max: f64) -> Self {
+        self.max2 = Some(max);
+        self
+    }
+
     /// Options of a cycle run (mesh, period bound, profiles), replacing the defaults.
     pub fn cycle_settings(mut self, cycle: CycleSettings) -> Self {
         self.cycle = cycle;
@@ -436,6 +448,35 @@ mod tests {
         for (m, l) in mu.iter().zip(&lambda) {
             assert!((27.0 * m * m - 4.0 * l.powi(3)).abs() < 1e-8, "{m} {l}");
         }
+    }
+
+    #[test]
+    fn one_bound_of_the_second_parameter_leaves_the_other_open() {
+        let problem = cusp();
+        let branch = Equilibria::new(&problem, "mu")
+            .bounds(-1.0, 1.0)
+            .run()
+            .unwrap();
+        let lp = branch.special_point("LP1").unwrap();
+        let from = FromPoint::new(&problem, &branch, "LP1").bounds(-1.0, 1.0);
+        let curve = from.clone().max2(1.5).curve("lambda").unwrap();
+        let direct = continue_fold_curve(
+            &problem,
+            &[lp.parameter, 1.0],
+            0,
+            1,
+            &lp.x,
+            &bounded(-1.0, 1.0),
+            (f64::NEG_INFINITY, 1.5),
+        )
+        .unwrap();
+        assert_eq!(curve, direct);
+        let lambda = curve.values("lambda").unwrap();
+        assert!(lambda.iter().any(|l| (l - 1.5).abs() < 1e-9), "{lambda:?}");
+        assert!(matches!(
+            from.min2(f64::NAN).curve("lambda").unwrap_err(),
+            ContinuationError::NonFinite { name, .. } if name == "param2_min"
+        ));
     }
 
     #[test]
