@@ -1,6 +1,8 @@
 """Call overhead of the Python package per branch: `bifurcar.continuation` on the Duffing
-branch (sigma from -1 to 3) against the engine's `continue_branch` called from Rust in the
-same extension (`_bench_engine`), both on the same compiled engine.
+branch (sigma from -1 to 3) against the engine's `Equilibria` builder run from Rust in the
+same extension on the calling thread (`_bench_engine`), both on the same compiled engine.
+The Python call adds the argument conversion, the hand-off of the run to a pool thread
+(for Ctrl-C) and the Branch it returns.
 
     python python/bench/overhead.py [ROUNDS] [CALLS]
 
@@ -35,7 +37,7 @@ def main() -> None:
         python.append(statistics.median(times))
     r, p = statistics.median(rust), statistics.median(python)
     print(f"Duffing branch, {points} points; {rounds} rounds x {calls} calls, medians:")
-    print(f"  Rust API  continue_branch        {r * 1e6:9.1f} us per branch")
+    print(f"  Rust API  Equilibria::run       {r * 1e6:9.1f} us per branch")
     print(f"  Python    bifurcar.continuation  {p * 1e6:9.1f} us per branch")
     print(f"  ratio {p / r:.3f} (overhead {100 * (p / r - 1):+.1f} %)")
     print(f"  per round, Python/Rust: {', '.join(f'{b / a:.3f}' for a, b in zip(rust, python))}")
