@@ -68,7 +68,13 @@ pub fn engine(what: &str, error: continuation::ContinuationError) -> PyErr {
     };
     match error {
         E::Dimension { .. }
-        | E::InvalidInput(_)
+        | E::InvalidValue { .. }
+        | E::StartOutsideBounds { .. }
+        | E::OneDirectionOnly { .. }
+        | E::NoHopfPoints { .. }
+        | E::NotHopf { .. }
+        | E::NotPeriodDoubling { .. }
+        | E::InconsistentProfile { .. }
         | E::UnknownParameter { .. }
         | E::ParameterIndex { .. }
         | E::ParametersRejected { .. }
@@ -96,6 +102,7 @@ pub fn engine(what: &str, error: continuation::ContinuationError) -> PyErr {
         | E::BranchPointFullRank { .. }
         | E::BranchPointDegenerate { .. }
         | E::TangentOffBranch { .. }
+        | E::NoDirection { .. }
         | E::DecompositionFailed { .. } => StartError::new_err(message),
         _ => BifurcarError::new_err(message),
     }

@@ -275,7 +275,8 @@ pub enum ContinuationError {
     },
     /// A cycle without a Floquet multiplier -1 given as a period-doubling point.
     #[error(
-        "the cycle has no Floquet multiplier -1 (closest at distance {distance:.2e}): not a          period-doubling point"
+        "the cycle has no Floquet multiplier -1 (closest at distance {distance:.2e}): not a \
+         period-doubling point"
     )]
     NotPeriodDoubling {
         /// Distance of the closest multiplier to -1.
@@ -283,7 +284,8 @@ pub enum ContinuationError {
     },
     /// A stored cycle profile whose mesh, collocation degree and nodes do not fit together.
     #[error(
-        "the cycle profile is inconsistent: {mesh} mesh points, {ncol} collocation points,          {nodes} nodes of a {dim}-dimensional state"
+        "the cycle profile is inconsistent: {mesh} mesh points, {ncol} collocation points, \
+         {nodes} nodes of a {dim}-dimensional state"
     )]
     InconsistentProfile {
         /// Mesh points.
