@@ -6,12 +6,12 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use continuation::{Branch, DynProblem, SpecialKind, SpecialPoint};
+use continuation::{Branch, DynProblem, FromPoint, Settings, SpecialKind, SpecialPoint};
 use nalgebra::DMatrix;
 use num_dual::Dual64;
 
 /// A special point of a branch file together with the problem it belongs to.
-pub struct FromPoint {
+pub struct LoadedPoint {
     /// The problem of the branch file (built in, or the `--model` file).
     pub problem: Box<dyn DynProblem>,
     /// The branch file the point comes from.
@@ -20,20 +20,25 @@ pub struct FromPoint {
     pub point: SpecialPoint,
     /// Every parameter value at the point, in the problem's order.
     pub params: Vec<f64>,
-    /// Index of `--param` in the problem's parameters.
-    pub free: usize,
 }
 
-impl FromPoint {
+impl LoadedPoint {
     /// Index of the parameter called `name`, or an error listing the problem's parameters.
     pub fn parameter_index(&self, name: &str) -> Result<usize> {
         crate::assign::parameter_index(self.problem.info(), name)
+    }
+
+    /// The engine's run from this point in `param`, with `settings`.
+    pub fn run(&self, param: &str, settings: Settings) -> FromPoint<'_, dyn DynProblem> {
+        FromPoint::new(self.problem.as_ref(), &self.source, &self.point.label)
+            .parameter(param)
+            .settings(settings)
     }
 }
 
 /// Reads the branch file, finds the point `label` and the problem, and gathers the
 /// parameter values at the point.
-pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Result<FromPoint> {
+pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Result<LoadedPoint> {
     if !path.exists() {
         let hint =
             match crate::registry::find(&path.to_string_lossy()) {
@@ -131,14 +136,13 @@ pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Re
             })?;
         params[i] = point.parameter;
     }
-    let mut from = FromPoint {
+    let from = LoadedPoint {
         problem,
         source,
         point,
         params,
-        free: 0,
     };
-    from.free = from.parameter_index(param)?;
+    from.parameter_index(param)?;
     verify(&from, path)?;
     Ok(from)
 }
@@ -156,7 +160,7 @@ pub const HOPF_TOLERANCE: f64 = 1e-6;
 /// against the problem: `f(x, p)` vanishes at it, and at a Hopf point `f_x` has a pair of
 /// eigenvalues on the imaginary axis at the stored frequency. Points of cycle branches
 /// (PD) are not equilibria and are left to the cycle run's own start.
-fn verify(from: &FromPoint, path: &Path) -> Result<()> {
+fn verify(from: &LoadedPoint, path: &Path) -> Result<()> {
     let point = &from.point;
     if !matches!(
         point.kind,

@@ -2,9 +2,8 @@
 //! branch JSON.
 
 use anyhow::{bail, Context, Result};
-use continuation::continue_branch;
+use continuation::{DynProblem, Equilibria};
 
-use crate::assign::{parameters, start_state};
 use crate::continue_options::Args;
 use crate::output::Destination;
 
@@ -36,30 +35,36 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let problem = crate::registry::resolve(&args.problem)?;
     let info = problem.info();
-    let free = crate::assign::parameter_index(info, &args.param)?;
-    let settings = args.settings()?;
-    let params = parameters(info, &args.sets)?;
-    let start = start_state(info, &args.starts)?;
+    crate::assign::parameter_index(info, &args.param)?;
+    let setup = setup(args, problem.as_ref())?;
     if args.family.is_some() {
-        return super::continue_family::run(
-            args,
-            problem.as_ref(),
-            &params,
-            free,
-            &start,
-            &settings,
-        );
+        return super::continue_family::run(args, problem.as_ref(), &setup);
     }
-    let branch =
-        continue_branch(problem.as_ref(), &params, free, &start, &settings).with_context(|| {
-            format!(
-                "cannot start the continuation of '{}' in {}",
-                info.name, args.param
-            )
-        })?;
+    let branch = setup.run().with_context(|| {
+        format!(
+            "cannot start the continuation of '{}' in {}",
+            info.name, args.param
+        )
+    })?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| format!("output/{}-{}.json", info.name, args.param));
     crate::summary::write_and_summarise(&branch, &Destination::parse(&out, "--out")?)
+}
+
+/// The run these options ask for: `--param`, the `--set` and `--start` values and the
+/// checked settings, by name.
+fn setup<'a>(
+    args: &Args,
+    problem: &'a dyn DynProblem,
+) -> Result<Equilibria<'a, dyn DynProblem + 'a>> {
+    let mut setup = Equilibria::new(problem, &args.param).settings(args.settings()?);
+    for (name, value) in &args.sets {
+        setup = setup.set(name, *value);
+    }
+    for (name, value) in &args.starts {
+        setup = setup.start(name, *value);
+    }
+    Ok(setup)
 }

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use continuation::{continue_family, DynProblem, Settings};
+use continuation::{DynProblem, Equilibria};
 
 use crate::continue_options::Args;
 use crate::output::Destination;
@@ -16,16 +16,13 @@ use crate::output::Destination;
 pub fn run(
     args: &Args,
     problem: &dyn DynProblem,
-    params: &[f64],
-    free: usize,
-    start: &[f64],
-    settings: &Settings,
+    setup: &Equilibria<'_, dyn DynProblem + '_>,
 ) -> Result<()> {
     let family = args.family.as_ref().expect("run is called with --family");
     let info = problem.info();
-    let member = crate::assign::parameter_index(info, &family.name)
+    crate::assign::parameter_index(info, &family.name)
         .with_context(|| format!("--family {}", family.name))?;
-    if member == free {
+    if family.name == args.param {
         bail!(
             "--family {}: the family parameter must differ from the continuation parameter --param {}",
             family.name,
@@ -38,15 +35,7 @@ pub fn run(
             family.name
         );
     }
-    let results = continue_family(
-        problem,
-        params,
-        free,
-        member,
-        &family.values,
-        start,
-        settings,
-    )?;
+    let results = setup.family(&family.name, &family.values)?;
     let dir = Path::new(args.out_dir.as_deref().unwrap_or("output"));
     let mut failed = Vec::new();
     for (value, result) in family.values.iter().zip(results) {

@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use continuation::explore::{explore, CurveKind, Exploration, ExploreOptions, ExploreStats};
-use continuation::{NamedValues, ProblemInfo};
+use continuation::explore::{CurveKind, Exploration, ExploreOptions, ExploreStats};
+use continuation::{DynProblem, Explore, NamedValues, ProblemInfo};
 use serde::Serialize;
 
-use crate::assign::{parameters, parse_assignment, start_state};
+use crate::assign::{parameters, parse_assignment};
 use crate::continue_options::{check_max_steps, check_step};
 use crate::numbers::shown;
 use crate::output::Destination;
@@ -121,34 +121,8 @@ fn parse_box(text: &str) -> Result<(String, f64, f64), String> {
 }
 
 impl Args {
-    /// The guess box: `start +- scale max(1, |start|)` per variable, then `--box`.
-    fn bounds(&self, info: &ProblemInfo) -> Result<Vec<(f64, f64)>> {
-        if !(self.scale.is_finite() && self.scale > 0.0) {
-            bail!("--scale {} must be a positive number", shown(self.scale));
-        }
-        let start = start_state(info, &self.starts)?;
-        let mut bounds: Vec<(f64, f64)> = start
-            .iter()
-            .map(|&s| {
-                let h = self.scale * s.abs().max(1.0);
-                (s - h, s + h)
-            })
-            .collect();
-        for (name, lo, hi) in &self.boxes {
-            match info.variable_index(name) {
-                Some(i) => bounds[i] = (*lo, *hi),
-                None => bail!(
-                    "--box {name}: problem '{}' has no state variable '{name}'; its variables are: {}",
-                    info.name,
-                    info.variables.join(", ")
-                ),
-            }
-        }
-        Ok(bounds)
-    }
-
-    /// The engine options these arguments ask for.
-    fn options(&self, info: &ProblemInfo) -> Result<ExploreOptions> {
+    /// The exploration these arguments ask for, after checking the values the flags name.
+    fn setup<'a>(&self, problem: &'a dyn DynProblem) -> Result<Explore<'a, dyn DynProblem + 'a>> {
         for (flag, v) in [("--min", self.min), ("--max", self.max)] {
             if !v.is_finite() {
                 bail!("{flag} {v} is not a finite number");
@@ -160,6 +134,9 @@ impl Args {
                 shown(self.min),
                 shown(self.max)
             );
+        }
+        if !(self.scale.is_finite() && self.scale > 0.0) {
+            bail!("--scale {} must be a positive number", shown(self.scale));
         }
         let attempts = self.samples.saturating_mul(self.guesses);
         if attempts > ATTEMPTS_CAP {
@@ -180,20 +157,39 @@ impl Args {
         check_step("--ds-max", self.ds_max)?;
         check_step("--ds-min", self.ds_min)?;
         check_max_steps(self.max_steps)?;
-        let mut o = ExploreOptions::new(self.bounds(info)?, self.min, self.max);
-        o.samples = self.samples;
-        o.guesses = self.guesses;
-        o.seed = self.seed;
-        o.merge_tolerance = self.merge_tolerance;
-        o.threads = self.threads;
-        o.free_parameter = !self.no_free_newton;
-        o.batch = self.batch;
-        let s = &mut o.settings;
-        s.ds = self.ds.unwrap_or(s.ds);
-        s.ds_max = self.ds_max.unwrap_or(s.ds_max);
-        s.ds_min = self.ds_min.unwrap_or(s.ds_min);
-        s.max_steps = self.max_steps.unwrap_or(s.max_steps);
-        Ok(o)
+        let mut setup = Explore::new(problem, &self.param, self.min, self.max)
+            .scale(self.scale)
+            .samples(self.samples)
+            .guesses(self.guesses)
+            .seed(self.seed)
+            .merge_tolerance(self.merge_tolerance)
+            .free_parameter(!self.no_free_newton)
+            .batch(self.batch);
+        for (name, value) in &self.sets {
+            setup = setup.set(name, *value);
+        }
+        for (name, value) in &self.starts {
+            setup = setup.start(name, *value);
+        }
+        for (name, low, high) in &self.boxes {
+            setup = setup.guess_box(name, *low, *high);
+        }
+        if let Some(threads) = self.threads {
+            setup = setup.threads(threads);
+        }
+        if let Some(ds) = self.ds {
+            setup = setup.ds(ds);
+        }
+        if let Some(ds_max) = self.ds_max {
+            setup = setup.ds_max(ds_max);
+        }
+        if let Some(ds_min) = self.ds_min {
+            setup = setup.ds_min(ds_min);
+        }
+        if let Some(max_steps) = self.max_steps {
+            setup = setup.max_steps(max_steps);
+        }
+        Ok(setup)
     }
 }
 
@@ -201,11 +197,13 @@ impl Args {
 pub fn run(args: &Args) -> Result<()> {
     let problem = crate::registry::resolve(&args.problem)?;
     let info = problem.info();
-    let free = crate::assign::parameter_index(info, &args.param)?;
+    crate::assign::parameter_index(info, &args.param)?;
     let params = parameters(info, &args.sets)?;
-    let options = args.options(info)?;
+    let setup = args.setup(problem.as_ref())?;
+    let options = setup.options()?;
     let started = Instant::now();
-    let result = explore(problem.as_ref(), &params, free, &options)
+    let result = setup
+        .run()
         .with_context(|| format!("cannot explore '{}' in {}", info.name, args.param))?;
     let seconds = started.elapsed().as_secs_f64();
     let stem = format!("{}-{}", info.name, args.param);

@@ -171,6 +171,13 @@ impl<'a, P: DynProblem + ?Sized> Explore<'a, P> {
         let info = self.problem.info();
         let free = parameter_index(info, &self.parameter)?;
         let params = parameters(info, &self.sets)?;
+        explore(self.problem, &params, free, &self.options()?)
+    }
+
+    /// The engine options the run uses, with the guess box worked out: what a caller
+    /// records beside the curves. Errors for a bad scale or an unknown variable.
+    pub fn options(&self) -> Result<ExploreOptions, ContinuationError> {
+        let info = self.problem.info();
         if !(self.scale.is_finite() && self.scale > 0.0) {
             return Err(ContinuationError::InvalidSetting {
                 name: "scale".into(),
@@ -188,11 +195,10 @@ impl<'a, P: DynProblem + ?Sized> Explore<'a, P> {
         for (name, low, high) in &self.boxes {
             bounds[variable_index(info, name)?] = (*low, *high);
         }
-        let options = ExploreOptions {
+        Ok(ExploreOptions {
             bounds,
             ..self.options.clone()
-        };
-        explore(self.problem, &params, free, &options)
+        })
     }
 }
 
@@ -219,6 +225,7 @@ mod tests {
         options.threads = Some(1);
         let direct = explore(&problem, &[-1.0, 1.0], 0, &options).unwrap();
         assert_eq!(found.stats, direct.stats);
+        assert_eq!(setup.options().unwrap().bounds, options.bounds);
         assert_eq!(found.curves.len(), direct.curves.len());
         for (a, b) in found.curves.iter().zip(&direct.curves) {
             assert_eq!(a.branch, b.branch);

@@ -109,6 +109,18 @@ impl<'a, P: DynProblem + ?Sized> FromPoint<'a, P> {
         self
     }
 
+    /// Lower bound of the second parameter of a fold or Hopf curve; finite (default: none).
+    pub fn min2(mut self, min: f64) -> Self {
+        self.min2 = Some(min);
+        self
+    }
+
+    /// Upper bound of the second parameter of a fold or Hopf curve; finite (default: none).
+    pub fn max2(mut self, max: f64) -> Self {
+        self.max2 = Some(max);
+        self
+    }
+
     /// Options of a cycle run (mesh, period bound, profiles), replacing the defaults.
     pub fn cycle_settings(mut self, cycle: CycleSettings) -> Self {
         self.cycle = cycle;
