@@ -72,18 +72,9 @@ pub struct Args {
     /// Direction at the start: forward (parameter increases), backward, or both.
     #[arg(long, value_enum, default_value = "forward")]
     pub direction: DirectionArg,
-    /// Initial arclength step (positive; the direction is --direction).
-    #[arg(long)]
-    pub ds: Option<f64>,
-    /// Largest arclength step (positive).
-    #[arg(long = "ds-max")]
-    pub ds_max: Option<f64>,
-    /// Smallest arclength step (positive).
-    #[arg(long = "ds-min")]
-    pub ds_min: Option<f64>,
-    /// Maximum number of continuation steps (at most 1,000,000).
-    #[arg(long = "max-steps")]
-    pub max_steps: Option<usize>,
+    /// Step control and Newton tolerances.
+    #[command(flatten)]
+    pub steps: StepArgs,
     /// Output file; `-` writes the JSON to stdout. Default: output/<problem>-<param>.json.
     #[arg(long)]
     pub out: Option<String>,
@@ -109,6 +100,65 @@ pub enum DirectionArg {
     Both,
 }
 
+/// The step control and Newton tolerances that `continue` and `explore` share.
+#[derive(clap::Args)]
+pub struct StepArgs {
+    /// Initial arclength step (positive; the direction is --direction).
+    #[arg(long)]
+    pub ds: Option<f64>,
+    /// Largest arclength step (positive).
+    #[arg(long = "ds-max")]
+    pub ds_max: Option<f64>,
+    /// Smallest arclength step (positive).
+    #[arg(long = "ds-min")]
+    pub ds_min: Option<f64>,
+    /// Maximum number of continuation steps (at most 1,000,000).
+    #[arg(long = "max-steps")]
+    pub max_steps: Option<usize>,
+    /// Newton step tolerance: a correction below TOL * (1 + |y|) in the max-norm has
+    /// converged (positive, default 1e-10).
+    #[arg(long, value_name = "TOL")]
+    pub tolerance: Option<f64>,
+    /// Newton residual tolerance: the residual max-norm |f| must also be below this
+    /// (positive, default 1e-9).
+    #[arg(long = "residual-tolerance", value_name = "TOL")]
+    pub residual_tolerance: Option<f64>,
+}
+
+impl StepArgs {
+    /// `settings` with the given options in place, after checking each value: step
+    /// lengths and tolerances positive and finite, `--max-steps` within [`MAX_STEPS_CAP`].
+    pub fn apply(&self, settings: Settings) -> Result<Settings> {
+        check_step("--ds", self.ds)?;
+        check_step("--ds-max", self.ds_max)?;
+        check_step("--ds-min", self.ds_min)?;
+        check_max_steps(self.max_steps)?;
+        check_tolerance("--tolerance", self.tolerance)?;
+        check_tolerance("--residual-tolerance", self.residual_tolerance)?;
+        Ok(Settings {
+            ds: self.ds.unwrap_or(settings.ds),
+            ds_max: self.ds_max.unwrap_or(settings.ds_max),
+            ds_min: self.ds_min.unwrap_or(settings.ds_min),
+            max_steps: self.max_steps.unwrap_or(settings.max_steps),
+            tolerance: self.tolerance.unwrap_or(settings.tolerance),
+            residual_tolerance: self
+                .residual_tolerance
+                .unwrap_or(settings.residual_tolerance),
+            ..settings
+        })
+    }
+}
+
+/// Checks a Newton tolerance option: a positive finite number.
+fn check_tolerance(flag: &str, value: Option<f64>) -> Result<()> {
+    match value {
+        Some(v) if !(v.is_finite() && v > 0.0) => {
+            bail!("{flag} {} must be a positive number", shown(v))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Most continuation steps a run may take (`--max-steps`): about 0.2 KB of branch JSON per
 /// equilibrium point, far more per cycle, so the cap keeps a runaway run (an endless snake
 /// of folds) from writing gigabytes.
@@ -119,7 +169,7 @@ pub const FAMILY_MEMBERS_CAP: usize = 1000;
 
 /// Checks a step-size option: a positive finite number. The sign of the first step is
 /// not a direction: that is `--direction`.
-pub fn check_step(flag: &str, value: Option<f64>) -> Result<()> {
+fn check_step(flag: &str, value: Option<f64>) -> Result<()> {
     match value {
         Some(v) if !(v.is_finite() && v > 0.0) => bail!(
             "{flag} {} must be a positive number (a step length; the direction of the run is \
@@ -131,7 +181,7 @@ pub fn check_step(flag: &str, value: Option<f64>) -> Result<()> {
 }
 
 /// Checks `--max-steps` against [`MAX_STEPS_CAP`].
-pub fn check_max_steps(value: Option<usize>) -> Result<()> {
+fn check_max_steps(value: Option<usize>) -> Result<()> {
     match value {
         Some(n) if n > MAX_STEPS_CAP => bail!(
             "--max-steps {n} is above the cap of {MAX_STEPS_CAP} steps per run (a branch of \
@@ -143,7 +193,7 @@ pub fn check_max_steps(value: Option<usize>) -> Result<()> {
 
 impl Args {
     /// The engine settings these options ask for, after checking their values: finite
-    /// bounds, positive step lengths, `--max-steps` within [`MAX_STEPS_CAP`].
+    /// bounds, and the step options as [`StepArgs::apply`] checks them.
     pub fn settings(&self) -> Result<Settings> {
         for (flag, value) in [
             ("--min", self.min),
@@ -157,16 +207,8 @@ impl Args {
                 }
             }
         }
-        check_step("--ds", self.ds)?;
-        check_step("--ds-max", self.ds_max)?;
-        check_step("--ds-min", self.ds_min)?;
-        check_max_steps(self.max_steps)?;
         let defaults = Settings::default();
-        Ok(Settings {
-            ds: self.ds.unwrap_or(defaults.ds),
-            ds_max: self.ds_max.unwrap_or(defaults.ds_max),
-            ds_min: self.ds_min.unwrap_or(defaults.ds_min),
-            max_steps: self.max_steps.unwrap_or(defaults.max_steps),
+        let settings = Settings {
             param_min: self.min.unwrap_or(defaults.param_min),
             param_max: self.max.unwrap_or(defaults.param_max),
             direction: match self.direction {
@@ -175,7 +217,8 @@ impl Args {
                 DirectionArg::Both => Direction::Both,
             },
             ..defaults
-        })
+        };
+        self.steps.apply(settings)
     }
 }
 

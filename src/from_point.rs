@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
+use continuation::branch::ModelSource;
 use continuation::{Branch, DynProblem, FromPoint, Settings, SpecialKind, SpecialPoint};
 use nalgebra::DMatrix;
 use num_dual::Dual64;
@@ -20,6 +21,8 @@ pub struct LoadedPoint {
     pub point: SpecialPoint,
     /// Every parameter value at the point, in the problem's order.
     pub params: Vec<f64>,
+    /// The model text the runs from the point carry (the branch file's, or `--model`'s).
+    pub model: Option<ModelSource>,
 }
 
 impl LoadedPoint {
@@ -76,27 +79,7 @@ pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Re
                 }
             )
         })?;
-    let problem = match model {
-        Some(file) => {
-            let problem = crate::registry::resolve(file)?;
-            if problem.info().name != source.problem {
-                bail!(
-                    "{}: the branch comes from problem '{}', but model file {file} defines '{}'",
-                    path.display(),
-                    source.problem,
-                    problem.info().name
-                );
-            }
-            problem
-        }
-        None => crate::registry::find(&source.problem).with_context(|| {
-            format!(
-                "{}: problem '{}' is not built in; name its model file with --model FILE.toml",
-                path.display(),
-                source.problem
-            )
-        })?,
-    };
+    let (problem, model) = problem(path, &source, model)?;
     let info = problem.info();
     if info.variables != source.variables {
         bail!(
@@ -141,10 +124,76 @@ pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Re
         source,
         point,
         params,
+        model,
     };
     from.parameter_index(param)?;
     verify(&from, path)?;
     Ok(from)
+}
+
+/// The problem of the branch file: the `--model` file (checked against the model the
+/// branch embeds, if any), else the embedded model, else the built-in problem.
+fn problem(
+    path: &Path,
+    source: &Branch,
+    model: &Option<String>,
+) -> Result<(Box<dyn DynProblem>, Option<ModelSource>)> {
+    let shown = path.display();
+    let embedded = source.model.as_ref();
+    if let Some(embedded) = embedded {
+        crate::model_source::check_hash(embedded, &shown.to_string())?;
+    }
+    let (problem, text): (Box<dyn DynProblem>, _) = match (model, embedded) {
+        (Some(file), _) => {
+            let (problem, text) = crate::registry::resolve_with_model(file)?;
+            if let Some(embedded) = embedded {
+                let Some(given) = &text else {
+                    bail!("{shown}: the branch embeds its model file; --model {file} is not a model file");
+                };
+                if let Some(difference) =
+                    crate::model_source::first_difference(&embedded.text, &given.text)
+                {
+                    bail!(
+                        "{shown}: --model {file} is not the model the branch was computed \
+                         from: {difference}; leave out --model to use the embedded one"
+                    );
+                }
+            }
+            (problem, text)
+        }
+        (None, Some(embedded)) => {
+            let problem = model::ModelProblem::parse(
+                &embedded.text,
+                &format!("{shown} (embedded model)"),
+                &source.problem,
+            )?;
+            (Box::new(problem), Some(embedded.clone()))
+        }
+        (None, None) => {
+            let problem = crate::registry::find(&source.problem).with_context(|| {
+                format!(
+                    "{shown}: problem '{}' is not built in; name its model file with --model FILE.toml",
+                    source.problem
+                )
+            })?;
+            (problem, None)
+        }
+    };
+    if problem.info().name != source.problem {
+        match model {
+            Some(file) => bail!(
+                "{shown}: the branch comes from problem '{}', but model file {file} defines '{}'",
+                source.problem,
+                problem.info().name
+            ),
+            None => bail!(
+                "{shown}: the branch comes from problem '{}', but its embedded model defines '{}'",
+                source.problem,
+                problem.info().name
+            ),
+        }
+    }
+    Ok((problem, text))
 }
 
 /// Largest `|f(x, p)|` (max-norm, relative to `max(1, |x|)`) at a stored fold, Hopf or

@@ -10,7 +10,8 @@
 //! - shared pieces the commands import: option structs (`continue_options`,
 //!   `simulation`), problem resolution (`registry`, `assign`), the start point of a run
 //!   from a branch file (`from_point`), summaries (`summary`), branch files
-//!   (`branch_file`), figures (`figure`) and the one output helper (`output`).
+//!   (`branch_file`), figures (`figure`), Ctrl-C (`interrupt`) and the one output helper
+//!   (`output`).
 
 mod assign;
 mod branch_file;
@@ -18,6 +19,8 @@ mod commands;
 mod continue_options;
 mod figure;
 mod from_point;
+mod interrupt;
+mod model_source;
 mod numbers;
 mod output;
 mod registry;
@@ -95,6 +98,12 @@ fn main() {
         Ok(cli) => cli,
         Err(e) => e.exit(),
     };
+    let interruptible = matches!(cli.command, Command::Continue(_) | Command::Explore(_));
+    if interruptible {
+        if let Err(e) = interrupt::install() {
+            eprintln!("warning: Ctrl-C will quit without writing: {e}");
+        }
+    }
     let result = match cli.command {
         Command::Problems(args) => commands::problems::run(&args),
         Command::RandomRoad(args) => commands::random_road::run(&args),
@@ -107,8 +116,21 @@ fn main() {
         Command::Export(args) => commands::export::run(&args),
         Command::Reproduce(args) => commands::reproduce::run(&args),
     };
-    if let Err(err) = result {
-        eprintln!("error: {}", error_text(&err));
+    if let Err(err) = &result {
+        eprintln!("error: {}", error_text(err));
+    }
+    if interruptible && interrupt::requested() {
+        eprintln!(
+            "interrupted: {}",
+            if result.is_ok() {
+                "what was computed is written (a curve cut short says 'interrupted')"
+            } else {
+                "the error above ended the run"
+            }
+        );
+        std::process::exit(interrupt::INTERRUPTED_EXIT);
+    }
+    if result.is_err() {
         std::process::exit(1);
     }
 }

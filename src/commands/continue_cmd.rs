@@ -33,19 +33,20 @@ pub fn run(args: &Args) -> Result<()> {
         (None, _, Some(_)) => bail!("--out-dir names the folder of a --family run"),
         _ => {}
     }
-    let problem = crate::registry::resolve(&args.problem)?;
+    let (problem, model) = crate::registry::resolve_with_model(&args.problem)?;
     let info = problem.info();
     crate::assign::parameter_index(info, &args.param)?;
     let setup = setup(args, problem.as_ref())?;
     if args.family.is_some() {
-        return super::continue_family::run(args, problem.as_ref(), &setup);
+        return super::continue_family::run(args, problem.as_ref(), &setup, model.as_ref());
     }
-    let branch = setup.run().with_context(|| {
+    let mut branch = setup.run().with_context(|| {
         format!(
             "cannot start the continuation of '{}' in {}",
             info.name, args.param
         )
     })?;
+    branch.model = model;
     let out = args
         .out
         .clone()

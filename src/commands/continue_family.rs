@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
+use continuation::branch::ModelSource;
 use continuation::{DynProblem, Equilibria};
 
 use crate::continue_options::Args;
@@ -17,6 +18,7 @@ pub fn run(
     args: &Args,
     problem: &dyn DynProblem,
     setup: &Equilibria<'_, dyn DynProblem + '_>,
+    model: Option<&ModelSource>,
 ) -> Result<()> {
     let family = args.family.as_ref().expect("run is called with --family");
     let info = problem.info();
@@ -47,7 +49,8 @@ pub fn run(
                     info.name, args.param
                 )
             })
-            .and_then(|branch| {
+            .and_then(|mut branch| {
+                branch.model = model.cloned();
                 let file = dir.join(format!("{}-{}-{member}.json", info.name, args.param));
                 crate::summary::write_and_summarise(&branch, &Destination::File(file))
             });

@@ -20,7 +20,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let path = Path::new(&args.problem);
     let from = load(path, label, &args.model, &args.param)?;
-    let (branch, suffix) = match (from.point.kind, args.cycles, &args.param2) {
+    let (mut branch, suffix) = match (from.point.kind, args.cycles, &args.param2) {
         (SpecialKind::H | SpecialKind::PD, true, None) => (super::continue_cycles::run(&from, args)?, "cycles".to_owned()),
         (_, true, Some(_)) => bail!("--cycles and --param2 exclude each other"),
         (kind, true, None) => bail!("--cycles starts at a Hopf point (H) or a period doubling (PD); {label} is a {kind}"),
@@ -36,6 +36,7 @@ pub fn run(args: &Args) -> Result<()> {
             "cannot start from {label}, a {kind}: fold (LP) and Hopf (H) curves need --param2, branch switching needs a BP, cycles need an H with --cycles"
         ),
     };
+    branch.model = from.model.clone();
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())

@@ -7,11 +7,11 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use continuation::explore::{CurveKind, Exploration, ExploreOptions, ExploreStats};
-use continuation::{DynProblem, Explore, NamedValues, ProblemInfo};
+use continuation::{DynProblem, Explore, NamedValues, ProblemInfo, Settings};
 use serde::Serialize;
 
 use crate::assign::{parameters, parse_assignment};
-use crate::continue_options::{check_max_steps, check_step};
+use crate::continue_options::StepArgs;
 use crate::numbers::shown;
 use crate::output::Destination;
 
@@ -75,18 +75,9 @@ pub struct Args {
     /// Worker threads (default: one per core); the result does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Initial arclength step (positive).
-    #[arg(long)]
-    pub ds: Option<f64>,
-    /// Largest arclength step (positive).
-    #[arg(long = "ds-max")]
-    pub ds_max: Option<f64>,
-    /// Smallest arclength step (positive).
-    #[arg(long = "ds-min")]
-    pub ds_min: Option<f64>,
-    /// Maximum number of continuation steps per direction.
-    #[arg(long = "max-steps")]
-    pub max_steps: Option<usize>,
+    /// Step control and Newton tolerances of each continuation.
+    #[command(flatten)]
+    pub steps: StepArgs,
     /// Folder of the branch files and the index.
     #[arg(long = "out-dir", default_value = "output")]
     pub out_dir: PathBuf,
@@ -153,10 +144,8 @@ impl Args {
         if self.batch == 0 {
             bail!("--batch must be at least 1");
         }
-        check_step("--ds", self.ds)?;
-        check_step("--ds-max", self.ds_max)?;
-        check_step("--ds-min", self.ds_min)?;
-        check_max_steps(self.max_steps)?;
+        // The explored range and the direction (both ways) are the builder's own.
+        let settings = self.steps.apply(Settings::default())?;
         let mut setup = Explore::new(problem, &self.param, self.min, self.max)
             .scale(self.scale)
             .samples(self.samples)
@@ -164,7 +153,8 @@ impl Args {
             .seed(self.seed)
             .merge_tolerance(self.merge_tolerance)
             .free_parameter(!self.no_free_newton)
-            .batch(self.batch);
+            .batch(self.batch)
+            .settings(settings);
         for (name, value) in &self.sets {
             setup = setup.set(name, *value);
         }
@@ -177,35 +167,26 @@ impl Args {
         if let Some(threads) = self.threads {
             setup = setup.threads(threads);
         }
-        if let Some(ds) = self.ds {
-            setup = setup.ds(ds);
-        }
-        if let Some(ds_max) = self.ds_max {
-            setup = setup.ds_max(ds_max);
-        }
-        if let Some(ds_min) = self.ds_min {
-            setup = setup.ds_min(ds_min);
-        }
-        if let Some(max_steps) = self.max_steps {
-            setup = setup.max_steps(max_steps);
-        }
         Ok(setup)
     }
 }
 
 /// Runs the exploration, writes the branch files and the index, and prints a summary.
 pub fn run(args: &Args) -> Result<()> {
-    let problem = crate::registry::resolve(&args.problem)?;
+    let (problem, model) = crate::registry::resolve_with_model(&args.problem)?;
     let info = problem.info();
     crate::assign::parameter_index(info, &args.param)?;
     let params = parameters(info, &args.sets)?;
     let setup = args.setup(problem.as_ref())?;
     let options = setup.options()?;
     let started = Instant::now();
-    let result = setup
+    let mut result = setup
         .run()
         .with_context(|| format!("cannot explore '{}' in {}", info.name, args.param))?;
     let seconds = started.elapsed().as_secs_f64();
+    for curve in &mut result.curves {
+        curve.branch.model = model.clone();
+    }
     let stem = format!("{}-{}", info.name, args.param);
     let files = write_curves(&args.out_dir, &stem, &result)?;
     let index_path = args.out_dir.join(format!("{stem}-index.json"));

@@ -154,6 +154,7 @@ pub fn s_curve(problem: &str) -> Branch {
             steps: 60,
             ends: vec![],
         },
+        model: None,
     }
 }
 

@@ -326,6 +326,20 @@ pub struct Branch {
     pub special_points: Vec<SpecialPoint>,
     /// Why the run stopped.
     pub termination: Termination,
+    /// The model file the problem was compiled from, when it came from one (absent for a
+    /// built-in problem and in files written before the field existed), so that a run
+    /// from a special point needs no other file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelSource>,
+}
+
+/// The full text of a model file and its SHA-256, as a branch file embeds it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ModelSource {
+    /// The model file's text, byte for byte.
+    pub text: String,
+    /// SHA-256 of `text` (its UTF-8 bytes) in lowercase hexadecimal.
+    pub sha256: String,
 }
 
 /// Error reading or writing a branch file; names the file.
@@ -666,6 +680,7 @@ mod tests {
                 steps: 1,
                 ends: vec![],
             },
+            model: None,
         }
     }
 

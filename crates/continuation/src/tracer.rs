@@ -310,6 +310,7 @@ pub fn assemble<S: CurveSystem>(sys: &mut S, run: Run<S::Point, S::Special>) -> 
         points,
         special_points,
         termination: Termination::from_ends(run.ends),
+        model: None,
     }
 }
 

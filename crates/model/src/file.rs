@@ -83,6 +83,12 @@ impl ModelProblem {
     /// device that never ends, such as `/dev/zero`) is refused after reading one byte past
     /// the limit.
     pub fn load(path: &Path) -> Result<ModelProblem, ModelError> {
+        Self::load_with_text(path).map(|(problem, _)| problem)
+    }
+
+    /// [`load`](Self::load), also returning the text the model was compiled from (for a
+    /// record that carries its model along).
+    pub fn load_with_text(path: &Path) -> Result<(ModelProblem, String), ModelError> {
         let file = path.display().to_string();
         let io_error = |message: String| ModelError {
             file: file.clone(),
@@ -105,7 +111,8 @@ impl ModelProblem {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "model".into());
-        Self::parse(&text, &file, &stem)
+        let problem = Self::parse(&text, &file, &stem)?;
+        Ok((problem, text))
     }
 
     /// Compiles model-file text; `file` names it in errors, `default_name` is the problem's

@@ -195,6 +195,7 @@ fn branch() -> Branch {
             steps: 30,
             ends: vec![],
         },
+        model: None,
     }
 }
 
