@@ -1,0 +1,179 @@
+//! Fuzz target for the model-file reader, as a property test that runs inside `cargo
+//! test`: the shipped model files (`problems/models/*.toml`) mutated byte by byte and line
+//! by line either compile or give an error naming the file (never a panic), and a model
+//! that compiles evaluates its right-hand side and derived quantities without panicking.
+//!
+//! By default 20,000 cases (about a second); run longer with, e.g.,
+//! `PROPTEST_CASES=200000 cargo test -p model --test fuzz_model_files`.
+
+use std::path::Path;
+
+use continuation::Problem;
+use model::ModelProblem;
+use proptest::prelude::*;
+
+/// Cases per target: `PROPTEST_CASES`, else `default`.
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// The texts of the shipped model files, in name order.
+fn shipped() -> Vec<String> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../problems/models");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|p| std::fs::read_to_string(p).unwrap())
+        .collect()
+}
+
+/// One edit of a text.
+#[derive(Clone, Debug)]
+enum Edit {
+    /// Remove the bytes in `[at, at + len)` (positions taken modulo the length).
+    Delete { at: usize, len: usize },
+    /// Insert a snippet at a position.
+    Insert { at: usize, snippet: &'static str },
+    /// Swap two lines.
+    SwapLines { a: usize, b: usize },
+    /// Duplicate a line.
+    DuplicateLine { line: usize },
+}
+
+/// Snippets that the format gives meaning to, and some it does not.
+const SNIPPETS: &[&str] = &[
+    "=",
+    "[",
+    "]",
+    "\"",
+    "'''",
+    "\n",
+    "#",
+    ",",
+    "{",
+    "}",
+    "x",
+    "p",
+    "1e999",
+    "-",
+    "nan",
+    "inf",
+    "^",
+    "(",
+    ")",
+    "/0",
+    "[equations]",
+    "[parameters]",
+    "variables = []",
+    "é",
+    "\\",
+    "\0",
+];
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        (any::<usize>(), 1usize..20).prop_map(|(at, len)| Edit::Delete { at, len }),
+        (any::<usize>(), proptest::sample::select(SNIPPETS))
+            .prop_map(|(at, snippet)| Edit::Insert { at, snippet }),
+        (any::<usize>(), any::<usize>()).prop_map(|(a, b)| Edit::SwapLines { a, b }),
+        any::<usize>().prop_map(|line| Edit::DuplicateLine { line }),
+    ]
+}
+
+/// `text` with `edit` applied; positions fall back to character boundaries.
+fn apply(text: &str, edit: &Edit) -> String {
+    let boundary = |at: usize| {
+        let mut at = at % (text.len() + 1);
+        while !text.is_char_boundary(at) {
+            at -= 1;
+        }
+        at
+    };
+    match *edit {
+        Edit::Delete { at, len } => {
+            let start = boundary(at);
+            let end = boundary((start + len).min(text.len()));
+            format!("{}{}", &text[..start], &text[end.max(start)..])
+        }
+        Edit::Insert { at, snippet } => {
+            let at = boundary(at);
+            format!("{}{snippet}{}", &text[..at], &text[at..])
+        }
+        Edit::SwapLines { a, b } => {
+            let mut lines: Vec<&str> = text.split('\n').collect();
+            let n = lines.len();
+            lines.swap(a % n, b % n);
+            lines.join("\n")
+        }
+        Edit::DuplicateLine { line } => {
+            let mut lines: Vec<&str> = text.split('\n').collect();
+            let i = line % lines.len();
+            lines.insert(i, lines[i]);
+            lines.join("\n")
+        }
+    }
+}
+
+/// Compiles `text`; a model that compiles is evaluated at its start and defaults.
+fn exercise(text: &str) -> Result<(), TestCaseError> {
+    match ModelProblem::parse(text, "fuzz.toml", "fuzz") {
+        Err(e) => prop_assert!(e.to_string().starts_with("fuzz.toml: "), "{e}"),
+        Ok(problem) => {
+            let info = problem.info();
+            let params = info.default_parameters();
+            let mut f = vec![0.0; info.variables.len()];
+            problem.rhs(&info.start, &params, &mut f);
+            let mut derived = vec![0.0; info.derived.len()];
+            problem.derived(&info.start, &params, &mut derived);
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(20000)))]
+
+    #[test]
+    fn mutated_model_files_compile_or_give_an_error(
+        file in any::<prop::sample::Index>(),
+        edits in proptest::collection::vec(edit(), 1..6),
+    ) {
+        let texts = shipped();
+        let mut text = texts[file.index(texts.len())].clone();
+        for e in &edits {
+            text = apply(&text, e);
+        }
+        exercise(&text)?;
+    }
+}
+
+#[test]
+fn the_shipped_files_compile_unmutated_and_edits_change_them() {
+    let texts = shipped();
+    assert!(texts.len() >= 5, "{} model files", texts.len());
+    for text in &texts {
+        exercise(text).unwrap();
+        assert!(ModelProblem::parse(text, "fuzz.toml", "fuzz").is_ok());
+        // Each kind of edit really changes a text (guards the generator).
+        assert_ne!(apply(text, &Edit::Delete { at: 3, len: 2 }), *text);
+        assert_ne!(
+            apply(
+                text,
+                &Edit::Insert {
+                    at: 5,
+                    snippet: "="
+                }
+            ),
+            *text
+        );
+        assert_ne!(apply(text, &Edit::DuplicateLine { line: 0 }), *text);
+    }
+}
