@@ -197,7 +197,7 @@ fn ctrl_c_ends_a_long_cycle_run_and_writes_what_it_computed() {
     let (branch, _) = brusselator_branch(&dir);
     let out = dir.join("cycles.json");
     // About 10^6 steps of at most 1e-4: minutes of work, cut short after a second.
-    let mut child = bin()
+    let child = bin()
         .args([
             "continue",
             branch.to_str().unwrap(),
