@@ -6,12 +6,13 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use continuation::{Branch, DynProblem, SpecialKind, SpecialPoint};
+use continuation::branch::ModelSource;
+use continuation::{Branch, DynProblem, FromPoint, Settings, SpecialKind, SpecialPoint};
 use nalgebra::DMatrix;
 use num_dual::Dual64;
 
 /// A special point of a branch file together with the problem it belongs to.
-pub struct FromPoint {
+pub struct LoadedPoint {
     /// The problem of the branch file (built in, or the `--model` file).
     pub problem: Box<dyn DynProblem>,
     /// The branch file the point comes from.
@@ -20,20 +21,27 @@ pub struct FromPoint {
     pub point: SpecialPoint,
     /// Every parameter value at the point, in the problem's order.
     pub params: Vec<f64>,
-    /// Index of `--param` in the problem's parameters.
-    pub free: usize,
+    /// The model text the runs from the point carry (the branch file's, or `--model`'s).
+    pub model: Option<ModelSource>,
 }
 
-impl FromPoint {
+impl LoadedPoint {
     /// Index of the parameter called `name`, or an error listing the problem's parameters.
     pub fn parameter_index(&self, name: &str) -> Result<usize> {
         crate::assign::parameter_index(self.problem.info(), name)
+    }
+
+    /// The engine's run from this point in `param`, with `settings`.
+    pub fn run(&self, param: &str, settings: Settings) -> FromPoint<'_, dyn DynProblem> {
+        FromPoint::new(self.problem.as_ref(), &self.source, &self.point.label)
+            .parameter(param)
+            .settings(settings)
     }
 }
 
 /// Reads the branch file, finds the point `label` and the problem, and gathers the
 /// parameter values at the point.
-pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Result<FromPoint> {
+pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Result<LoadedPoint> {
     if !path.exists() {
         let hint =
             match crate::registry::find(&path.to_string_lossy()) {
@@ -71,27 +79,7 @@ pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Re
                 }
             )
         })?;
-    let problem = match model {
-        Some(file) => {
-            let problem = crate::registry::resolve(file)?;
-            if problem.info().name != source.problem {
-                bail!(
-                    "{}: the branch comes from problem '{}', but model file {file} defines '{}'",
-                    path.display(),
-                    source.problem,
-                    problem.info().name
-                );
-            }
-            problem
-        }
-        None => crate::registry::find(&source.problem).with_context(|| {
-            format!(
-                "{}: problem '{}' is not built in; name its model file with --model FILE.toml",
-                path.display(),
-                source.problem
-            )
-        })?,
-    };
+    let (problem, model) = problem(path, &source, model)?;
     let info = problem.info();
     if info.variables != source.variables {
         bail!(
@@ -131,16 +119,81 @@ pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Re
             })?;
         params[i] = point.parameter;
     }
-    let mut from = FromPoint {
+    let from = LoadedPoint {
         problem,
         source,
         point,
         params,
-        free: 0,
+        model,
     };
-    from.free = from.parameter_index(param)?;
+    from.parameter_index(param)?;
     verify(&from, path)?;
     Ok(from)
+}
+
+/// The problem of the branch file: the `--model` file (checked against the model the
+/// branch embeds, if any), else the embedded model, else the built-in problem.
+fn problem(
+    path: &Path,
+    source: &Branch,
+    model: &Option<String>,
+) -> Result<(Box<dyn DynProblem>, Option<ModelSource>)> {
+    let shown = path.display();
+    let embedded = source.model.as_ref();
+    if let Some(embedded) = embedded {
+        crate::model_source::check_hash(embedded, &shown.to_string())?;
+    }
+    let (problem, text): (Box<dyn DynProblem>, _) = match (model, embedded) {
+        (Some(file), _) => {
+            let (problem, text) = crate::registry::resolve_with_model(file)?;
+            if let Some(embedded) = embedded {
+                let Some(given) = &text else {
+                    bail!("{shown}: the branch embeds its model file; --model {file} is not a model file");
+                };
+                if let Some(difference) =
+                    crate::model_source::first_difference(&embedded.text, &given.text)
+                {
+                    bail!(
+                        "{shown}: --model {file} is not the model the branch was computed \
+                         from: {difference}; leave out --model to use the embedded one"
+                    );
+                }
+            }
+            (problem, text)
+        }
+        (None, Some(embedded)) => {
+            let problem = model::ModelProblem::parse(
+                &embedded.text,
+                &format!("{shown} (embedded model)"),
+                &source.problem,
+            )?;
+            (Box::new(problem), Some(embedded.clone()))
+        }
+        (None, None) => {
+            let problem = crate::registry::find(&source.problem).with_context(|| {
+                format!(
+                    "{shown}: problem '{}' is not built in; name its model file with --model FILE.toml",
+                    source.problem
+                )
+            })?;
+            (problem, None)
+        }
+    };
+    if problem.info().name != source.problem {
+        match model {
+            Some(file) => bail!(
+                "{shown}: the branch comes from problem '{}', but model file {file} defines '{}'",
+                source.problem,
+                problem.info().name
+            ),
+            None => bail!(
+                "{shown}: the branch comes from problem '{}', but its embedded model defines '{}'",
+                source.problem,
+                problem.info().name
+            ),
+        }
+    }
+    Ok((problem, text))
 }
 
 /// Largest `|f(x, p)|` (max-norm, relative to `max(1, |x|)`) at a stored fold, Hopf or
@@ -156,7 +209,7 @@ pub const HOPF_TOLERANCE: f64 = 1e-6;
 /// against the problem: `f(x, p)` vanishes at it, and at a Hopf point `f_x` has a pair of
 /// eigenvalues on the imaginary axis at the stored frequency. Points of cycle branches
 /// (PD) are not equilibria and are left to the cycle run's own start.
-fn verify(from: &FromPoint, path: &Path) -> Result<()> {
+fn verify(from: &LoadedPoint, path: &Path) -> Result<()> {
     let point = &from.point;
     if !matches!(
         point.kind,

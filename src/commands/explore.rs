@@ -6,12 +6,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use continuation::explore::{explore, CurveKind, Exploration, ExploreOptions, ExploreStats};
-use continuation::{NamedValues, ProblemInfo};
+use continuation::explore::{CurveKind, Exploration, ExploreOptions, ExploreStats};
+use continuation::{DynProblem, Explore, NamedValues, ProblemInfo, Settings};
 use serde::Serialize;
 
-use crate::assign::{parameters, parse_assignment, start_state};
-use crate::continue_options::{check_max_steps, check_step};
+use crate::assign::{parameters, parse_assignment};
+use crate::continue_options::StepArgs;
 use crate::numbers::shown;
 use crate::output::Destination;
 
@@ -75,18 +75,9 @@ pub struct Args {
     /// Worker threads (default: one per core); the result does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Initial arclength step (positive).
-    #[arg(long)]
-    pub ds: Option<f64>,
-    /// Largest arclength step (positive).
-    #[arg(long = "ds-max")]
-    pub ds_max: Option<f64>,
-    /// Smallest arclength step (positive).
-    #[arg(long = "ds-min")]
-    pub ds_min: Option<f64>,
-    /// Maximum number of continuation steps per direction.
-    #[arg(long = "max-steps")]
-    pub max_steps: Option<usize>,
+    /// Step control and Newton tolerances of each continuation.
+    #[command(flatten)]
+    pub steps: StepArgs,
     /// Folder of the branch files and the index.
     #[arg(long = "out-dir", default_value = "output")]
     pub out_dir: PathBuf,
@@ -121,34 +112,8 @@ fn parse_box(text: &str) -> Result<(String, f64, f64), String> {
 }
 
 impl Args {
-    /// The guess box: `start +- scale max(1, |start|)` per variable, then `--box`.
-    fn bounds(&self, info: &ProblemInfo) -> Result<Vec<(f64, f64)>> {
-        if !(self.scale.is_finite() && self.scale > 0.0) {
-            bail!("--scale {} must be a positive number", shown(self.scale));
-        }
-        let start = start_state(info, &self.starts)?;
-        let mut bounds: Vec<(f64, f64)> = start
-            .iter()
-            .map(|&s| {
-                let h = self.scale * s.abs().max(1.0);
-                (s - h, s + h)
-            })
-            .collect();
-        for (name, lo, hi) in &self.boxes {
-            match info.variable_index(name) {
-                Some(i) => bounds[i] = (*lo, *hi),
-                None => bail!(
-                    "--box {name}: problem '{}' has no state variable '{name}'; its variables are: {}",
-                    info.name,
-                    info.variables.join(", ")
-                ),
-            }
-        }
-        Ok(bounds)
-    }
-
-    /// The engine options these arguments ask for.
-    fn options(&self, info: &ProblemInfo) -> Result<ExploreOptions> {
+    /// The exploration these arguments ask for, after checking the values the flags name.
+    fn setup<'a>(&self, problem: &'a dyn DynProblem) -> Result<Explore<'a, dyn DynProblem + 'a>> {
         for (flag, v) in [("--min", self.min), ("--max", self.max)] {
             if !v.is_finite() {
                 bail!("{flag} {v} is not a finite number");
@@ -160,6 +125,9 @@ impl Args {
                 shown(self.min),
                 shown(self.max)
             );
+        }
+        if !(self.scale.is_finite() && self.scale > 0.0) {
+            bail!("--scale {} must be a positive number", shown(self.scale));
         }
         let attempts = self.samples.saturating_mul(self.guesses);
         if attempts > ATTEMPTS_CAP {
@@ -176,38 +144,49 @@ impl Args {
         if self.batch == 0 {
             bail!("--batch must be at least 1");
         }
-        check_step("--ds", self.ds)?;
-        check_step("--ds-max", self.ds_max)?;
-        check_step("--ds-min", self.ds_min)?;
-        check_max_steps(self.max_steps)?;
-        let mut o = ExploreOptions::new(self.bounds(info)?, self.min, self.max);
-        o.samples = self.samples;
-        o.guesses = self.guesses;
-        o.seed = self.seed;
-        o.merge_tolerance = self.merge_tolerance;
-        o.threads = self.threads;
-        o.free_parameter = !self.no_free_newton;
-        o.batch = self.batch;
-        let s = &mut o.settings;
-        s.ds = self.ds.unwrap_or(s.ds);
-        s.ds_max = self.ds_max.unwrap_or(s.ds_max);
-        s.ds_min = self.ds_min.unwrap_or(s.ds_min);
-        s.max_steps = self.max_steps.unwrap_or(s.max_steps);
-        Ok(o)
+        // The explored range and the direction (both ways) are the builder's own.
+        let settings = self.steps.apply(Settings::default())?;
+        let mut setup = Explore::new(problem, &self.param, self.min, self.max)
+            .scale(self.scale)
+            .samples(self.samples)
+            .guesses(self.guesses)
+            .seed(self.seed)
+            .merge_tolerance(self.merge_tolerance)
+            .free_parameter(!self.no_free_newton)
+            .batch(self.batch)
+            .settings(settings);
+        for (name, value) in &self.sets {
+            setup = setup.set(name, *value);
+        }
+        for (name, value) in &self.starts {
+            setup = setup.start(name, *value);
+        }
+        for (name, low, high) in &self.boxes {
+            setup = setup.guess_box(name, *low, *high);
+        }
+        if let Some(threads) = self.threads {
+            setup = setup.threads(threads);
+        }
+        Ok(setup)
     }
 }
 
 /// Runs the exploration, writes the branch files and the index, and prints a summary.
 pub fn run(args: &Args) -> Result<()> {
-    let problem = crate::registry::resolve(&args.problem)?;
+    let (problem, model) = crate::registry::resolve_with_model(&args.problem)?;
     let info = problem.info();
-    let free = crate::assign::parameter_index(info, &args.param)?;
+    crate::assign::parameter_index(info, &args.param)?;
     let params = parameters(info, &args.sets)?;
-    let options = args.options(info)?;
+    let setup = args.setup(problem.as_ref())?;
+    let options = setup.options()?;
     let started = Instant::now();
-    let result = explore(problem.as_ref(), &params, free, &options)
+    let mut result = setup
+        .run()
         .with_context(|| format!("cannot explore '{}' in {}", info.name, args.param))?;
     let seconds = started.elapsed().as_secs_f64();
+    for curve in &mut result.curves {
+        curve.branch.model = model.clone();
+    }
     let stem = format!("{}-{}", info.name, args.param);
     let files = write_curves(&args.out_dir, &stem, &result)?;
     let index_path = args.out_dir.join(format!("{stem}-index.json"));
