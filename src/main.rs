@@ -55,7 +55,7 @@ enum Command {
     Plot(commands::plot::Args),
     /// Write a branch file as CSV: one row per point, one column per quantity.
     Export(commands::export::Args),
-    /// Regenerate the thesis figures (Chapter 4) with their branch files and a report
+    /// Regenerate the thesis figures (Chapters 2-4) with their branch files and a report
     Reproduce(commands::reproduce::Args),
 }
 

@@ -174,3 +174,104 @@ fn an_out_dir_that_is_a_file_is_a_clear_error() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn reproduce_chapters_2_and_3_writes_their_figures_checks_and_claims() {
+    let dir = temp_dir("chapters23");
+    let out = bifurcar(&[
+        "reproduce",
+        "--out-dir",
+        dir.to_str().unwrap(),
+        "--quick",
+        "--chapter",
+        "2",
+        "--chapter",
+        "3",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "reproduce failed: {stderr}");
+    for fig in [
+        "fig2_2",
+        "fig2_3",
+        "fig2_4",
+        "fig3_2",
+        "fig3_3",
+        "fig3_4",
+        "fig3_5",
+        "neglected-fig3_2",
+        "neglected-fig3_5",
+    ] {
+        for ext in ["svg", "png"] {
+            let path = dir.join(format!("{fig}.{ext}"));
+            assert!(path.is_file(), "{} missing", path.display());
+        }
+    }
+    // Chapter 4 was not asked for.
+    assert!(!dir.join("fig4_3.svg").exists());
+    assert!(!dir.join("summary.json").exists());
+    // The Monte Carlo estimate is marked on fig. 2.3 with its value as a tooltip.
+    let svg = std::fs::read_to_string(dir.join("fig2_3.svg")).unwrap();
+    assert!(svg.contains("<title>MC 1 A: vehicle speed V [m/s] = 20, rms sprung acceleration"));
+    let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    for needle in [
+        "# Chapter 2",
+        "## Fig. 2.2",
+        "![fig2_2](fig2_2.svg)",
+        "## Figs. 2.3-2.4",
+        "| fig. 2.4(b) | control force | *rises* with current | 0 -> 0.5 A: 36, 0.5 -> 1 A: 36, 1 -> 1.5 A: 36 (holds) |",
+        "# Chapter 3",
+        "### Delay neglected (the thesis)",
+        "Monte Carlo check of the equivalent linearisation (half car, exact delay)",
+    ] {
+        assert!(report.contains(needle), "REPORT.md lacks '{needle}'");
+    }
+    // Every quick Monte Carlo row agrees with the covariance within 4 standard errors.
+    let zs: Vec<f64> = report
+        .lines()
+        .filter(|l| l.starts_with("| quarter |") || l.starts_with("| half |"))
+        .map(|l| l.split('|').nth(10).unwrap().trim().parse::<f64>().unwrap())
+        .collect();
+    assert_eq!(zs.len(), 4 + 8, "{zs:?}");
+    assert!(zs.iter().all(|z| z.abs() < 4.0), "{zs:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn reproduce_chapter_4_draws_the_passive_damper() {
+    let dir = temp_dir("chapter4");
+    let out = bifurcar(&[
+        "reproduce",
+        "--out-dir",
+        dir.to_str().unwrap(),
+        "--quick",
+        "--chapter",
+        "4",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!dir.join("fig2_2.svg").exists());
+    let svg = std::fs::read_to_string(dir.join("fig4_2.svg")).unwrap();
+    assert!(
+        svg.contains("<title>stiffness 0: displacement x [mm] = 24.49"),
+        "no tooltip"
+    );
+    let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    let at_42 = report.find("## Fig. 4.2").expect("fig. 4.2 section");
+    assert!(at_42 < report.find("## Fig. 4.3").unwrap());
+    assert!(report.contains("Zero stiffness at |x| = 24.495 mm"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_unknown_chapter_is_a_clear_error() {
+    let out = bifurcar(&["reproduce", "--chapter", "5", "--out-dir", "/nonexistent/x"]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("--chapter") && stderr.contains("5"),
+        "{stderr}"
+    );
+}

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 
 use anyhow::{bail, Result};
+use random_road::figures::sweep_figures;
 use random_road::model::Delay;
 use random_road::montecarlo::{compare, McOptions};
 use random_road::params::Parameters;
@@ -180,70 +181,19 @@ fn short(name: &str) -> String {
         .replace("suspension_", "")
 }
 
-fn label(name: &str) -> String {
-    let unit = ModelKind::unit(name);
-    let words = name.replace('_', " ");
-    format!("rms {words} [{unit}]")
-}
-
-/// Draws the thesis figures from a report into `dir`; returns the files written.
+/// Draws the thesis figures of a report (figs 2.3-2.4 or 3.2-3.5, [`random_road::figures`])
+/// into `dir`; returns the files written.
 fn figures(report: &Report, dir: &Path) -> Result<Vec<PathBuf>> {
-    let groups: Vec<(&str, [&str; 2])> = match report.spec.model {
-        ModelKind::Quarter => vec![
-            ("fig2_3", ["sprung_acceleration", "suspension_stroke"]),
-            ("fig2_4", ["road_holding", "control_force"]),
-        ],
-        ModelKind::Half => vec![
-            ("fig3_2", ["heave_acceleration", "pitch_acceleration"]),
-            ("fig3_3", ["front_stroke", "rear_stroke"]),
-            ("fig3_4", ["front_road_holding", "rear_road_holding"]),
-            ("fig3_5", ["front_control_force", "rear_control_force"]),
-        ],
-    };
-    let delay = match report.spec.model {
-        ModelKind::Quarter => String::new(),
-        ModelKind::Half => format!(", delay {}", report.spec.delay.name()),
-    };
     // Neglected-delay half-car figures get their own names so both sets can sit side by side.
     let stem = match (report.spec.model, report.spec.delay) {
         (ModelKind::Half, Delay::Neglected) => "half-neglected".to_string(),
         (m, _) => m.name().to_string(),
     };
     let mut written = Vec::new();
-    for (fig, names) in groups {
-        let panels: Vec<plot::Panel> = names
-            .iter()
-            .enumerate()
-            .map(|(k, name)| plot::Panel {
-                title: format!(
-                    "({}) {} car{delay}",
-                    ["a", "b"][k],
-                    report.spec.model.name()
-                ),
-                x_label: "vehicle speed V [m/s]".into(),
-                y_label: label(name),
-                series: report
-                    .spec
-                    .currents
-                    .iter()
-                    .enumerate()
-                    .map(|(i, c)| plot::Series {
-                        label: format!("{c} A"),
-                        points: report
-                            .series(*c)
-                            .iter()
-                            .map(|p| (p.speed, p.get(name).unwrap_or(f64::NAN)))
-                            .collect(),
-                        dashed: false,
-                        color: i + 1,
-                    })
-                    .collect(),
-                markers: Vec::new(),
-            })
-            .collect();
-        for ext in ["svg", "png"] {
-            let path = dir.join(format!("random-road-{stem}-{fig}.{ext}"));
-            crate::figure::write(&panels, 2, &path)?;
+    for figure in sweep_figures(report, &format!("random-road-{stem}-"), &[]) {
+        for name in figure.file_names() {
+            let path = dir.join(name);
+            crate::figure::write(&figure.panels, figure.columns, &path)?;
             written.push(path);
         }
     }

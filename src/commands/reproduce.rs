@@ -1,7 +1,8 @@
-//! `bifurcar reproduce`: regenerate the thesis figures of Chapter 4 (figs. 4.3, 4.4, 4.5)
-//! with their branch files, the cycle families, `REPORT.md` and `summary.json`. The work is
-//! [`halfcar::reproduce`]; this command writes its results (each file atomically) and
-//! prints a summary.
+//! `bifurcar reproduce`: regenerate the thesis figures of Chapters 2-4 (figs. 2.2-2.4,
+//! 3.2-3.5, 4.2-4.5 and the cycle figures) with their branch files, `REPORT.md` and
+//! `summary.json`. The work is [`random_road::thesis`] (Chapters 2-3) and
+//! [`halfcar::reproduce`] (Chapter 4); this command writes their results (each file
+//! atomically) and prints a summary.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -9,20 +10,30 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use continuation::branch::write_atomically;
 use halfcar::reproduce::{reproduce, Figure, Reproduction, SeedDensity};
+use random_road::params::Parameters;
+use random_road::thesis::{chapter2, chapter3, Effort};
 
 /// Options of `bifurcar reproduce`.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  \
     bifurcar reproduce\n  \
-    bifurcar reproduce --out-dir /tmp/halfcar --seeds reduced")]
+    bifurcar reproduce --chapter 4 --out-dir /tmp/halfcar\n  \
+    bifurcar reproduce --quick --out-dir /tmp/thesis")]
 pub struct Args {
     /// Folder for the branch files, the figures and REPORT.md (created if needed).
-    #[arg(long = "out-dir", default_value = "output/halfcar")]
+    #[arg(long = "out-dir", default_value = "output/thesis")]
     pub out_dir: PathBuf,
-    /// Curve search: `full` (the default) or `reduced` (fewer samples and guesses, for
-    /// quick checks; may miss curves that the full search finds).
+    /// `full` (the default) or `reduced`: fewer samples and guesses in the curve search
+    /// (may miss curves that the full search finds) and a short Monte Carlo check, for
+    /// quick checks (a few seconds).
     #[arg(long, value_enum, default_value = "full")]
     pub seeds: Seeds,
+    /// Same as --seeds reduced.
+    #[arg(long, conflicts_with = "seeds")]
+    pub quick: bool,
+    /// Run only this chapter (2, 3 or 4; repeatable); default all three.
+    #[arg(long = "chapter", value_parser = clap::value_parser!(u8).range(2..=4))]
+    pub chapters: Vec<u8>,
 }
 
 /// The `--seeds` choices.
@@ -30,7 +41,7 @@ pub struct Args {
 pub enum Seeds {
     /// The search of the committed figures.
     Full,
-    /// Fewer samples and guesses, for quick runs and tests.
+    /// Fewer samples and guesses and a short Monte Carlo, for quick runs and tests.
     Reduced,
 }
 
@@ -56,15 +67,11 @@ fn prepare_out_dir(dir: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Draws `figure` in every format, each into a temporary file renamed into place.
+/// Draws `figure` in every format into `dir`.
 fn draw(dir: &Path, figure: &Figure) -> Result<()> {
-    for name in figure.file_names() {
-        let path = dir.join(&name);
-        let tmp = dir.join(format!(".{}.{name}", std::process::id()));
-        plot::render(&figure.panels, figure.columns, &tmp)
-            .with_context(|| format!("cannot draw {}", path.display()))?;
-        std::fs::rename(&tmp, &path).with_context(|| format!("cannot write {}", path.display()))?;
-    }
+    figure
+        .write_into(dir)
+        .with_context(|| format!("cannot draw {} in {}", figure.stem, dir.display()))?;
     Ok(())
 }
 
@@ -83,12 +90,10 @@ fn remove_stale(dir: &Path, r: &Reproduction) -> Result<()> {
     Ok(())
 }
 
-/// Runs the reproduction and writes its files.
-pub fn run(args: &Args) -> Result<()> {
-    let started = Instant::now();
-    let dir = &args.out_dir;
-    prepare_out_dir(dir)?;
-    let r = reproduce(args.seeds.into())?;
+/// Chapter 4: runs [`reproduce`], prints what each curve search found, writes the branch
+/// files (removing stale ones), the figures and `summary.json`; returns the report text.
+fn chapter4(dir: &Path, density: SeedDensity) -> Result<String> {
+    let r = reproduce(density)?;
     for run in r.runs.iter().flatten() {
         let closed = run.curves.iter().filter(|c| c.is_closed()).count();
         eprintln!(
@@ -124,13 +129,62 @@ pub fn run(args: &Args) -> Result<()> {
             .write(&path)
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
-    for figure in &r.figures {
-        draw(dir, figure)?;
-    }
+    draw_all(dir, &r.figures)?;
     let summary = serde_json::to_string_pretty(&r.summary)? + "\n";
     write_atomically(&dir.join("summary.json"), summary.as_bytes())?;
+    Ok(r.report)
+}
+
+/// Writes `figures` into `dir`.
+fn draw_all(dir: &Path, figures: &[Figure]) -> Result<()> {
+    figures.iter().try_for_each(|f| draw(dir, f))
+}
+
+/// Prints the stages of a chapter as they finish.
+fn log_stage(stage: &str, done: usize, total: usize) {
+    if done == total {
+        eprintln!("{stage}: {done}/{total} done");
+    }
+}
+
+/// Runs the reproduction and writes its files.
+pub fn run(args: &Args) -> Result<()> {
+    let started = Instant::now();
+    let dir = &args.out_dir;
+    prepare_out_dir(dir)?;
+    let wanted = |c: u8| args.chapters.is_empty() || args.chapters.contains(&c);
+    let seeds = if args.quick {
+        Seeds::Reduced
+    } else {
+        args.seeds
+    };
+    let effort = match seeds {
+        Seeds::Full => Effort::Full,
+        Seeds::Reduced => Effort::Quick,
+    };
+    let params = Parameters::thesis();
+    let mut report = String::from(
+        "# Thesis figures, regenerated by `bifurcar reproduce`\n\n\
+         Every number below is computed by this program except those marked *printed* (the \
+         thesis's values, quoted as reference data).\n\n",
+    );
+    if wanted(2) {
+        let c = chapter2(&params, effort, &mut log_stage)?;
+        draw_all(dir, &c.figures)?;
+        report.push_str("# Chapter 2: MR damper, quarter car on a random road\n\n");
+        report.push_str(&c.report);
+    }
+    if wanted(3) {
+        let c = chapter3(&params, effort, &mut log_stage)?;
+        draw_all(dir, &c.figures)?;
+        report.push_str("# Chapter 3: half car on a random road\n\n");
+        report.push_str(&c.report);
+    }
+    if wanted(4) {
+        report.push_str(&chapter4(dir, seeds.into())?);
+    }
     let report_path = dir.join("REPORT.md");
-    write_atomically(&report_path, r.report.as_bytes())?;
+    write_atomically(&report_path, report.as_bytes())?;
     eprintln!(
         "wrote {} ({:.1} s)",
         report_path.display(),

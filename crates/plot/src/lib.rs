@@ -8,7 +8,9 @@
 //!   solid, unstable parts dashed and special points marked and labelled (`LP1`, `H1`, ...);
 //!   [`orbit_panel`] draws the stored profiles of periodic orbits of a cycle branch;
 //! - layout helpers for figures of many curves: [`curve_color`], [`group_by_magnitude`],
-//!   [`recenter`].
+//!   [`recenter`];
+//! - [`Figure`]: named panels written in every format; in SVG ([`svg_string`]) every marker
+//!   carries its label and coordinates as a tooltip (an SVG `<title>`).
 //!
 //! SVG and PNG come from the same drawing code (plotters). Text is laid out and, in PNG,
 //! rasterised with a font bundled into the binary (DejaVu Sans, see
@@ -18,14 +20,16 @@
 #![warn(missing_docs)]
 
 mod branch;
+mod figure;
 mod layout;
 mod orbit;
 mod render;
 
 pub use branch::{available_quantities, branch_panel};
+pub use figure::{Figure, FORMATS};
 pub use layout::{curve_color, group_by_magnitude, recenter};
 pub use orbit::orbit_panel;
-pub use render::{render, PALETTE};
+pub use render::{render, svg_string, PALETTE};
 
 /// One chart: axes with labels, lines and labelled points.
 #[derive(Clone, Debug, Default, PartialEq)]

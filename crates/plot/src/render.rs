@@ -57,7 +57,8 @@ enum Format {
 
 /// Draws `panels` into one figure at `path`, `columns` panels a row (at least 1), in SVG or
 /// PNG according to the file's extension (`.svg`, `.png`, any case). The folder is created
-/// if needed. Each panel is 800 x 560 pixels.
+/// if needed. Each panel is 800 x 560 pixels. In SVG the markers carry tooltips (see
+/// [`svg_string`]).
 pub fn render(panels: &[Panel], columns: usize, path: &Path) -> Result<(), PlotError> {
     let name = path.display().to_string();
     let format = match path
@@ -89,9 +90,14 @@ pub fn render(panels: &[Panel], columns: usize, path: &Path) -> Result<(), PlotE
     };
     match format {
         Format::Svg => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
-            draw_figure(&root, panels, rows, columns).map_err(draw_err)?;
-            root.present().map_err(|e| draw_err(e.to_string()))
+            let svg = svg_string(panels, columns).map_err(|e| match e {
+                PlotError::Draw { message, .. } => draw_err(message),
+                other => other,
+            })?;
+            std::fs::write(path, svg).map_err(|source| PlotError::Io {
+                path: name.clone(),
+                source,
+            })
         }
         Format::Png => {
             let root = BitMapBackend::new(path, size).into_drawing_area();
@@ -101,18 +107,97 @@ pub fn render(panels: &[Panel], columns: usize, path: &Path) -> Result<(), PlotE
     }
 }
 
+/// Draws `panels` into an SVG document, `columns` panels a row, like [`render`]. Every
+/// marker carries its label and coordinates (with the axis names) as a tooltip: an SVG
+/// `<title>` on a transparent circle over the point, shown by browsers on hover.
+pub fn svg_string(panels: &[Panel], columns: usize) -> Result<String, PlotError> {
+    if panels.is_empty() {
+        return Err(PlotError::NoPanels);
+    }
+    ensure_font();
+    let columns = columns.clamp(1, panels.len());
+    let rows = panels.len().div_ceil(columns);
+    let size = (PANEL_W * columns as u32, PANEL_H * rows as u32);
+    let draw_err = |message: String| PlotError::Draw {
+        path: "(svg)".into(),
+        message,
+    };
+    let mut svg = String::new();
+    let tips = {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        let tips = draw_figure(&root, panels, rows, columns).map_err(draw_err)?;
+        root.present().map_err(|e| draw_err(e.to_string()))?;
+        tips
+    };
+    let end = svg
+        .rfind("</svg>")
+        .ok_or_else(|| draw_err("no </svg> written".into()))?;
+    let mut layer = String::from("<g class=\"tooltips\">\n");
+    for tip in &tips {
+        layer.push_str(&format!(
+            "<circle cx=\"{}\" cy=\"{}\" r=\"{TIP_RADIUS}\" fill=\"transparent\" \
+             stroke=\"none\"><title>{}</title></circle>\n",
+            tip.x,
+            tip.y,
+            xml_escape(&tip.text)
+        ));
+    }
+    layer.push_str("</g>\n");
+    svg.insert_str(end, &layer);
+    Ok(svg)
+}
+
+/// Radius in pixels of the hover target of a marker.
+const TIP_RADIUS: i32 = 9;
+
+/// A marker's tooltip at its pixel position in the figure.
+struct Tip {
+    x: i32,
+    y: i32,
+    text: String,
+}
+
+/// `text` with the XML special characters escaped.
+fn xml_escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Tooltip text of a marker: its label, then its coordinates with the axis names.
+fn tip_text(panel: &Panel, marker: &Marker) -> String {
+    let axis = |label: &str, fallback: &'static str| {
+        if label.is_empty() {
+            fallback.to_owned()
+        } else {
+            label.to_owned()
+        }
+    };
+    format!(
+        "{}: {} = {}, {} = {}",
+        marker.label,
+        axis(&panel.x_label, "x"),
+        marker.x,
+        axis(&panel.y_label, "y"),
+        marker.y
+    )
+}
+
+/// Draws the panels in a grid; returns the tooltips of their markers.
 fn draw_figure<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     panels: &[Panel],
     rows: usize,
     columns: usize,
-) -> Result<(), String> {
+) -> Result<Vec<Tip>, String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let areas = root.split_evenly((rows, columns));
+    let mut tips = Vec::new();
     for (panel, area) in panels.iter().zip(areas.iter()) {
-        draw_panel(area, panel).map_err(|e| e.to_string())?;
+        tips.extend(draw_panel(area, panel).map_err(|e| e.to_string())?);
     }
-    Ok(())
+    Ok(tips)
 }
 
 fn color(index: usize) -> RGBColor {
@@ -270,9 +355,13 @@ fn runs(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
     out
 }
 
-type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+type DrawResult<DB, T = ()> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> DrawResult<DB> {
+/// Draws one panel; returns the tooltips of its markers.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+) -> DrawResult<DB, Vec<Tip>> {
     let all_points = || {
         panel
             .series
@@ -342,8 +431,16 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         draw_series(&mut chart, series)?;
     }
 
+    let mut tips = Vec::new();
     for marker in &panel.markers {
-        draw_marker(&mut chart, area, marker, xr, yr)?;
+        if draw_marker(&mut chart, area, marker, xr, yr)? {
+            let (x, y) = chart.backend_coord(&(marker.x, marker.y));
+            tips.push(Tip {
+                x,
+                y,
+                text: tip_text(panel, marker),
+            });
+        }
     }
 
     if any_label {
@@ -355,7 +452,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             .border_style(RGBColor(160, 160, 160))
             .draw()?;
     }
-    Ok(())
+    Ok(tips)
 }
 
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
@@ -391,9 +488,9 @@ fn draw_marker<DB: DrawingBackend>(
     marker: &Marker,
     xr: (f64, f64),
     yr: (f64, f64),
-) -> DrawResult<DB> {
+) -> DrawResult<DB, bool> {
     if !(drawable(marker.x) && drawable(marker.y)) {
-        return Ok(());
+        return Ok(false);
     }
     // Put the label on the side with room, so that it is never clipped at the frame.
     let w = text_width(area, &marker.label, MARKER_SIZE) as i32;
@@ -413,7 +510,7 @@ fn draw_marker<DB: DrawingBackend>(
             (FAMILY, MARKER_SIZE).into_font(),
         );
     chart.draw_series(std::iter::once(element))?;
-    Ok(())
+    Ok(true)
 }
 
 #[cfg(test)]

@@ -11,29 +11,7 @@ use super::search::Curve;
 use super::thesis::FigureSpec;
 use super::RunResult;
 
-/// The formats every figure is drawn in.
-pub const FORMATS: [&str; 2] = ["svg", "png"];
-
-/// A figure to draw: panels in a grid.
-#[derive(Clone, Debug)]
-pub struct Figure {
-    /// File stem; the files are `<stem>.<format>` for each of [`FORMATS`].
-    pub stem: String,
-    /// The panels, row by row.
-    pub panels: Vec<Panel>,
-    /// Panels per row.
-    pub columns: usize,
-}
-
-impl Figure {
-    /// The file names of the figure, one per format.
-    pub fn file_names(&self) -> Vec<String> {
-        FORMATS
-            .iter()
-            .map(|e| format!("{}.{e}", self.stem))
-            .collect()
-    }
-}
+pub use plot::{Figure, FORMATS};
 
 /// Derived quantity `name` of point `k` of `branch` (NaN when missing).
 pub(super) fn derived(branch: &Branch, k: usize, name: &str) -> f64 {

@@ -1,4 +1,5 @@
-//! The reproduction of thesis Chapter 4 (figures 4.3, 4.4, 4.5): every curve of every run
+//! The reproduction of thesis Chapter 4: the fitted passive damper (figure 4.2, [`damper`]),
+//! and for figures 4.3, 4.4, 4.5 every curve of every run
 //! found by [`continuation::explore`] ([`search`]), the limit cycles from its Hopf points
 //! with their checks ([`cycles`]), the figures as panels ([`figures`]) and the report
 //! ([`report`]), all next to the values the thesis prints ([`thesis`]), which are reference
@@ -19,6 +20,7 @@
 //! ```
 
 pub mod cycles;
+pub mod damper;
 pub mod figures;
 pub mod report;
 pub mod search;
@@ -113,7 +115,8 @@ pub struct Reproduction {
     pub specs: Vec<FigureSpec>,
     /// The runs of each figure.
     pub runs: Vec<Vec<RunResult>>,
-    /// The figures to draw: the thesis figures, then one per run with cycles.
+    /// The figures to draw: fig. 4.2, the figures of the curves, then one per run with
+    /// cycles.
     pub figures: Vec<Figure>,
     /// The text of `REPORT.md`.
     pub report: String,
@@ -148,7 +151,18 @@ fn cycle_figure_stem(spec: &RunSpec) -> String {
     format!("{}-cycles", spec.id)
 }
 
-/// Finds every curve of figures 4.3-4.5, traces the cycles from their Hopf points, lays out
+/// `text` with `section` inserted before the first line starting with `heading` (at the end
+/// when there is none).
+fn with_section_before(mut text: String, heading: &str, section: &str) -> String {
+    let at = text
+        .match_indices(heading)
+        .find(|(i, _)| *i == 0 || text[..*i].ends_with('\n'))
+        .map_or(text.len(), |(i, _)| i);
+    text.insert_str(at, section);
+    text
+}
+
+/// Draws the fitted passive damper (figure 4.2), finds every curve of figures 4.3-4.5, traces the cycles from their Hopf points, lays out
 /// the figures and writes the report.
 pub fn reproduce(density: SeedDensity) -> Result<Reproduction, ReproduceError> {
     let specs = thesis::figures();
@@ -185,7 +199,15 @@ pub fn reproduce(density: SeedDensity) -> Result<Reproduction, ReproduceError> {
         runs.push(fig_runs);
     }
     figures.extend(cycle_figures);
-    let report = report::report(density, &specs, &runs, &figures);
+    let passive = damper::PassiveDamper::of_problems();
+    let fig42 = damper::figure(&passive);
+    let fig42_section = damper::section(&passive, &report::figure_markdown(&fig42.file_names()));
+    let report = with_section_before(
+        report::report(density, &specs, &runs, &figures),
+        "## Fig. 4.3",
+        &fig42_section,
+    );
+    figures.insert(0, fig42);
     let summary = report::summary_json(&specs, &runs);
     Ok(Reproduction {
         density,

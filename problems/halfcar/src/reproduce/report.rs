@@ -461,8 +461,9 @@ impl Writer {
             let stable = b.points.iter().filter(|p| p.stable).count();
             let _ = writeln!(
                 out,
-                "| {} | `{}` | {} ({} stable) | {} | {:.4} | [{:.4}, {:.4}] | [{}, {}] | [{}, {}] | {} |",
+                "| {} | [`{}`]({}) | {} ({} stable) | {} | {:.4} | [{:.4}, {:.4}] | [{}, {}] | [{}, {}] | {} |",
                 k + 1,
+                c.file,
                 c.file,
                 b.points.len(),
                 stable,
@@ -485,7 +486,7 @@ impl Writer {
         let _ = writeln!(self.sections, "## {}\n", fig.title);
         let _ = writeln!(self.sections, "Thesis caption: *{}*\n", fig.caption);
         if !files.is_empty() {
-            let _ = writeln!(self.sections, "Figure: {}\n", files.join(", "));
+            let _ = writeln!(self.sections, "{}\n", figure_markdown(files));
         }
         for (spec, run) in fig.runs.iter().zip(runs) {
             self.counts.push(format!(
@@ -528,12 +529,12 @@ fn cycles_section(out: &mut String, spec: &RunSpec, families: &[CycleFamily], fi
     let _ = writeln!(
         out,
         "### Limit cycles of `{}` (from its Hopf points)\n\n\
-         Figure: {}. Orthogonal collocation with NTST = {NTST}, NCOL = 4, mesh adaptation; \
+         {}\n\nOrthogonal collocation with NTST = {NTST}, NCOL = 4, mesh adaptation; \
          the family is followed until its period reaches {MAX_PERIOD}.\n\n\
          | from | file | cycles | {free} range | period range | max a1 range | stop reason |\n\
          |---|---|---|---|---|---|---|",
         spec.id,
-        files.join(", ")
+        figure_markdown(files)
     );
     for f in families {
         let b = &f.branch;
@@ -548,9 +549,10 @@ fn cycles_section(out: &mut String, spec: &RunSpec, families: &[CycleFamily], fi
         let (alo, ahi) = range(&|p| p.derived.get("max_a1"));
         let _ = writeln!(
             out,
-            "| curve {} {} | `{}` | {} | [{plo:.6}, {phi:.6}] | [{tlo:.4}, {thi:.4}] | [{alo:.6}, {ahi:.6}] | {} |",
+            "| curve {} {} | [`{}`]({}) | {} | [{plo:.6}, {phi:.6}] | [{tlo:.4}, {thi:.4}] | [{alo:.6}, {ahi:.6}] | {} |",
             f.curve,
             f.hopf,
+            f.file,
             f.file,
             b.points.len(),
             b.termination.reason,
@@ -657,6 +659,19 @@ fn cycles_section(out: &mut String, spec: &RunSpec, families: &[CycleFamily], fi
          becomes ever slower, and past it the modulated response no longer exists: the motion \
          settles where the integration above ends.\n"
     );
+}
+
+/// A figure in Markdown: the SVG as an image, then a link to each file.
+pub fn figure_markdown(files: &[String]) -> String {
+    let links: Vec<String> = files.iter().map(|f| format!("[{f}]({f})")).collect();
+    match files.iter().find(|f| f.ends_with(".svg")) {
+        Some(svg) => format!(
+            "![{}]({svg})\n\nFigure: {}",
+            svg.trim_end_matches(".svg"),
+            links.join(", ")
+        ),
+        None => format!("Figure: {}", links.join(", ")),
+    }
 }
 
 /// The figure files of the figure with stem `stem`, if it was drawn.
