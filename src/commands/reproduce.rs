@@ -183,12 +183,74 @@ pub fn run(args: &Args) -> Result<()> {
     if wanted(4) {
         report.push_str(&chapter4(dir, seeds.into())?);
     }
+    report.push_str(&derivation_links(dir));
     let report_path = dir.join("REPORT.md");
     write_atomically(&report_path, report.as_bytes())?;
+    let page = plot::html_page("Thesis figures, regenerated", &report, &|target| {
+        // Only figures of this folder are put inline.
+        let plain = !target.contains(['/', '\\']) && target.ends_with(".svg");
+        plain
+            .then(|| std::fs::read_to_string(dir.join(target)).ok())
+            .flatten()
+    });
+    let page_path = dir.join("index.html");
+    write_atomically(&page_path, page.as_bytes())?;
     eprintln!(
-        "wrote {} ({:.1} s)",
+        "wrote {} and {} ({:.1} s)",
         report_path.display(),
+        page_path.display(),
         started.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// The derivations behind the models, relative to the repository root.
+const DERIVATIONS: [(&str, &str); 2] = [
+    (
+        "crates/random-road/MODEL.md",
+        "Chapters 2-3: the MR-damper models, deviations from the print, measured tables",
+    ),
+    (
+        "problems/halfcar/DERIVATION.md",
+        "Chapter 4: the multiple-scales derivation and the corrected slow flows",
+    ),
+];
+
+/// A section linking the derivations, relative to `dir` when the command runs in the
+/// repository (the files exist under the current folder); otherwise naming them.
+fn derivation_links(dir: &Path) -> String {
+    let mut out = String::from("# Derivations\n\n");
+    for (file, what) in DERIVATIONS {
+        let link = relative_path(dir, Path::new(file));
+        match link {
+            Some(rel) => out.push_str(&format!("- [`{file}`]({rel}): {what}\n")),
+            None => out.push_str(&format!("- `{file}` (in the repository): {what}\n")),
+        }
+    }
+    out.push('\n');
+    out
+}
+
+/// The path of `file` (relative to the current folder) as seen from `dir`, with `/`
+/// separators, when both exist.
+fn relative_path(dir: &Path, file: &Path) -> Option<String> {
+    let dir = dir.canonicalize().ok()?;
+    let file = file.canonicalize().ok()?;
+    let common = dir
+        .components()
+        .zip(file.components())
+        .take_while(|(a, b)| a == b)
+        .count();
+    let ups = dir.components().count() - common;
+    let rest: Vec<String> = file
+        .components()
+        .skip(common)
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    Some(
+        std::iter::repeat_n("..".to_owned(), ups)
+            .chain(rest)
+            .collect::<Vec<_>>()
+            .join("/"),
+    )
 }

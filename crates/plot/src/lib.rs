@@ -10,7 +10,8 @@
 //! - layout helpers for figures of many curves: [`curve_color`], [`group_by_magnitude`],
 //!   [`recenter`];
 //! - [`Figure`]: named panels written in every format; in SVG ([`svg_string`]) every marker
-//!   carries its label and coordinates as a tooltip (an SVG `<title>`).
+//!   carries its label and coordinates as a tooltip (an SVG `<title>`);
+//! - [`html_page`]: a self-contained HTML page from a Markdown report, SVG figures inline.
 //!
 //! SVG and PNG come from the same drawing code (plotters). Text is laid out and, in PNG,
 //! rasterised with a font bundled into the binary (DejaVu Sans, see
@@ -21,12 +22,14 @@
 
 mod branch;
 mod figure;
+mod html;
 mod layout;
 mod orbit;
 mod render;
 
 pub use branch::{available_quantities, branch_panel};
 pub use figure::{Figure, FORMATS};
+pub use html::html_page;
 pub use layout::{curve_color, group_by_magnitude, recenter};
 pub use orbit::orbit_panel;
 pub use render::{render, svg_string, PALETTE};

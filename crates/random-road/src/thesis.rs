@@ -164,6 +164,64 @@ pub const CLAIMS: [Claim; 12] = {
     ]
 };
 
+/// Misprints of Chapter 2 found by re-deriving the model (equation, what is wrong); the
+/// model uses the corrected forms (`MODEL.md`, "Deviations from the print").
+pub const MISPRINTS_CH2: [(&str, &str); 4] = [
+    (
+        "(2.4)",
+        "the spring term is K1 (y2 - y), not K1 (y2 - y1); (2.11) agrees",
+    ),
+    (
+        "Table 2.1",
+        "beta, gamma are given in m^-2, but (2.7)-(2.8) are Wen's n = 1 formulas: the unit is 1/m",
+    ),
+    (
+        "(2.15)-(2.18), J1h..J8h",
+        "are mean squares; the figures show their square roots (rms)",
+    ),
+    (
+        "section 2.1",
+        "the plain fixed-point iteration for C_h, K_h does not converge with these parameters \
+         (Newton with Broyden updates is used)",
+    ),
+];
+
+/// Misprints of Chapter 3 found by re-deriving the model (equation, what is wrong).
+pub const MISPRINTS_CH3: [(&str, &str); 5] = [
+    (
+        "(3.7)-(3.12)",
+        "derivative dots are missing: (3.7)-(3.8) define y1f', y1r'; (3.9)-(3.12) the \
+         hysteretic rates z1f', z1r', with velocities y1f' - yf', y1r' - yr'",
+    ),
+    (
+        "c6",
+        "has 13 entries: the row is +1 at yr (7th) and -1 at hr (14th)",
+    ),
+    (
+        "c8",
+        "is a copy of c7 with front symbols; the rear force row is derived from (3.6)",
+    ),
+    (
+        "(3.17)",
+        "stray h1 factor (h1 h1'): read as h1' + alpha_r V h1 = w",
+    ),
+    (
+        "(3.20)",
+        "the transpose pairing is ambiguous; the symmetric form is used, and the front-rear \
+         delay is treated exactly (the thesis neglects it)",
+    ),
+];
+
+/// A Markdown table of misprints.
+pub fn misprints_markdown(title: &str, misprints: &[(&str, &str)]) -> String {
+    let mut out = format!("### {title}\n\n| where | what |\n|---|---|\n");
+    for (at, what) in misprints {
+        let _ = writeln!(out, "| {at} | {what} |");
+    }
+    out.push('\n');
+    out
+}
+
 /// For each step between consecutive currents of the sweep, the currents and at how many
 /// of its speeds the claimed trend holds.
 pub fn claim_counts(report: &Report, claim: &Claim) -> Vec<(f64, f64, usize)> {
@@ -476,6 +534,10 @@ fn chapter2_report(
         "### Monte Carlo check of the equivalent linearisation (quarter car)\n"
     );
     checks_table(&mut out, checks);
+    out.push_str(&misprints_markdown(
+        "Misprints found in Chapter 2",
+        &MISPRINTS_CH2,
+    ));
     out
 }
 
@@ -511,6 +573,10 @@ fn chapter3_report(exact: &Report, neglected: &Report, checks: &[Comparison]) ->
         "### Monte Carlo check of the equivalent linearisation (half car, exact delay)\n"
     );
     checks_table(&mut out, checks);
+    out.push_str(&misprints_markdown(
+        "Misprints found in Chapter 3",
+        &MISPRINTS_CH3,
+    ));
     out
 }
 

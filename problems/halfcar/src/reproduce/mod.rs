@@ -207,6 +207,12 @@ pub fn reproduce(density: SeedDensity) -> Result<Reproduction, ReproduceError> {
         "## Fig. 4.3",
         &fig42_section,
     );
+    let mut report = report;
+    report.push_str("## Misprints found in Chapter 4\n\n| where | what |\n|---|---|\n");
+    for (at, what) in thesis::MISPRINTS {
+        report.push_str(&format!("| {at} | {what} |\n"));
+    }
+    report.push('\n');
     figures.insert(0, fig42);
     let summary = report::summary_json(&specs, &runs);
     Ok(Reproduction {

@@ -291,3 +291,73 @@ mod tests {
         }
     }
 }
+
+/// Misprints of Chapter 4 found by an independent first-order multiple-scales derivation
+/// (equation, what is wrong); the slow flows use the corrected forms (`DERIVATION.md`,
+/// section 8).
+pub const MISPRINTS: [(&str, &str); 20] = [
+    (
+        "(4.3)-(4.4)",
+        "\"z1 dot\", \"z2 dot\" should be second derivatives",
+    ),
+    (
+        "(4.3)-(4.4)",
+        "B3 z1^3, B7 z2^3, B11 z1^3, B14 z2^3 should multiply the cubed velocities (z')^3",
+    ),
+    ("(4.6)", "eps D0 D1: factor 2 missing (2 eps D0 D1)"),
+    ("(4.8)", "B7 D0 z20^3 should be B7 (D0 z20)^3"),
+    (
+        "(4.10) a1'",
+        "global sign error in all seven terms: equilibria unchanged, stability inverted",
+    ),
+    (
+        "(4.13) gamma2'",
+        "the -theta1' part (six terms) is missing: printed is theta2' only",
+    ),
+    ("(4.12)-(4.13)", "the argument \"Omega phi\" is just phi"),
+    (
+        "(4.14)",
+        "gamma1 = sigma - theta1 should be sigma T1 - theta1",
+    ),
+    (
+        "(4.15) gamma1'",
+        "F sin(gamma1)/a1 should be F sin(gamma1)/(2 a1)",
+    ),
+    (
+        "(4.15) a2', gamma2'",
+        "the B11 a1^3 terms have the wrong sign",
+    ),
+    (
+        "(4.15) gamma2'",
+        "-F sin(gamma1)/(2 a1) should be -3 F sin(gamma1)/(2 a1)",
+    ),
+    (
+        "(4.19) a1', gamma1', gamma2'",
+        "the six B5, B7 terms use B222^3 (rear forced amplitude), not B111^3",
+    ),
+    ("(4.19) gamma2'", "B9 term: wrong sign (\"-(-B9 ...)\")"),
+    ("(4.19) gamma2'", "B11 term: its 1/a2 is missing"),
+    ("(4.19) gamma2'", "B12 B222^2 a2: spurious factor a2"),
+    (
+        "(4.19)",
+        "Omega in B111, B222 is Omega' (= 1/3 at superharmonic resonance)",
+    ),
+    (
+        "4.2.1 vs 4.2.2",
+        "sigma2 has opposite sign conventions (kept as printed)",
+    ),
+    (
+        "Chapter 4 introduction",
+        "\"subharmonic\" should be superharmonic",
+    ),
+    (
+        "appendix",
+        "M, I, a, b are not given: recovered by fitting the reported points (M = 1250 kg, \
+         I = 2000 kg m^2, a = b = 1.25 m for 1:1, a = 1.2 m, b = 1.3 m for 1:3)",
+    ),
+    (
+        "polar form",
+        "(a_i, gamma_i) is singular at a_i = 0 and misstates stability there: the slow flows \
+         are continued in Cartesian variables",
+    ),
+];
