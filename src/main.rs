@@ -20,6 +20,7 @@ mod figure;
 mod from_point;
 mod numbers;
 mod output;
+mod progress;
 mod registry;
 mod simulation;
 mod summary;

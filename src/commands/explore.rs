@@ -205,8 +205,12 @@ pub fn run(args: &Args) -> Result<()> {
     let params = parameters(info, &args.sets)?;
     let options = args.options(info)?;
     let started = Instant::now();
+    // The engine reports no fractions: a spinner with the elapsed time.
+    let progress = crate::progress::Progress::new();
+    progress.working(&format!("exploring {} in {}", info.name, args.param));
     let result = explore(problem.as_ref(), &params, free, &options)
         .with_context(|| format!("cannot explore '{}' in {}", info.name, args.param))?;
+    progress.finish();
     let seconds = started.elapsed().as_secs_f64();
     let stem = format!("{}-{}", info.name, args.param);
     let files = write_curves(&args.out_dir, &stem, &result)?;

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use anyhow::{bail, Result};
 use random_road::figures::sweep_figures;
 use random_road::model::Delay;
-use random_road::montecarlo::{compare, McOptions};
+use random_road::montecarlo::{compare_with_progress, McOptions};
 use random_road::params::Parameters;
 use random_road::sweep::{parse_range, sweep, ModelKind, Report, SweepSpec};
 use serde_json::json;
@@ -283,14 +283,17 @@ pub fn run_mc(args: &McArgs) -> Result<()> {
             args.dt
         );
     }
-    let c = compare(
+    let progress = crate::progress::Progress::new();
+    let c = compare_with_progress(
         &params,
         args.model.into(),
         args.current,
         args.speed,
         delay,
         &opts,
+        &|done, total| progress.update("Monte Carlo paths", done, total),
     )?;
+    progress.finish();
     let mut text = String::new();
     let _ = writeln!(
         text,

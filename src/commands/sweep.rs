@@ -2,8 +2,6 @@
 //! motion, each step starting from the previous end state, so that the jumps at the limit
 //! points of the slow flow show.
 
-use std::io::IsTerminal;
-
 use anyhow::{bail, Result};
 use halfcar::{SimulationOptions, SweepOptions, SweepStep};
 use serde_json::json;
@@ -123,7 +121,8 @@ pub fn run(args: &Args) -> Result<()> {
             ode: ode_options(args.rtol, args.atol)?,
         },
     };
-    let terminal = std::io::stderr().is_terminal();
+    let progress = crate::progress::Progress::new();
+    let stage = format!("sweep of {}, steps up and down", args.param);
     let steps = halfcar::sweep_with_progress(
         case,
         &p,
@@ -132,21 +131,10 @@ pub fn run(args: &Args) -> Result<()> {
         args.max,
         [0.0; 4],
         &options,
-        |done, total, step| {
-            if terminal {
-                eprint!(
-                    "\r  step {done}/{total}: {} = {:.4}, a1 = {:.4e}   ",
-                    args.param,
-                    step.value,
-                    step.amplitudes.a1()
-                );
-                if done == total {
-                    eprintln!();
-                }
-            }
-        },
+        |done, total, _| progress.update(&stage, done, total),
     )
     .map_err(anyhow::Error::msg)?;
+    progress.finish();
     let (up, down): (Vec<SweepStep>, Vec<SweepStep>) = steps.iter().partition(|s| s.up);
     let points: Vec<serde_json::Value> = steps
         .iter()

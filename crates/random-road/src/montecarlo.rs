@@ -22,6 +22,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Monte Carlo settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -284,6 +285,20 @@ pub fn simulate(
     delay: Delay,
     opts: &McOptions,
 ) -> Result<McResult, McError> {
+    simulate_with_progress(params, model, current, speed, delay, opts, &|_, _| {})
+}
+
+/// [`simulate`] that calls `progress(paths done, paths)` after each path (from the worker
+/// threads, in completion order).
+pub fn simulate_with_progress(
+    params: &Parameters,
+    model: ModelKind,
+    current: f64,
+    speed: f64,
+    delay: Delay,
+    opts: &McOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<McResult, McError> {
     check_options(opts)?;
     if !(speed.is_finite() && speed > 0.0) {
         return Err(SweepError::BadSpeed(speed).into());
@@ -302,9 +317,14 @@ pub fn simulate(
                 .collect::<Vec<_>>()
                 .join(", "),
         })?;
+    let done = AtomicUsize::new(0);
     let per_path: Vec<Result<PathMs, McError>> = (0..opts.paths)
         .into_par_iter()
-        .map(|p| simulate_path(params, model, d, speed, delay, opts, p))
+        .map(|p| {
+            let result = simulate_path(params, model, d, speed, delay, opts, p);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, opts.paths);
+            result
+        })
         .collect();
     let per_path: Vec<PathMs> = per_path.into_iter().collect::<Result<_, _>>()?;
     let names = model.outputs();
@@ -387,7 +407,20 @@ pub fn compare(
     delay: Delay,
     opts: &McOptions,
 ) -> Result<Comparison, McError> {
-    let mc = simulate(params, model, current, speed, delay, opts)?;
+    compare_with_progress(params, model, current, speed, delay, opts, &|_, _| {})
+}
+
+/// [`compare`] with the path progress of [`simulate_with_progress`].
+pub fn compare_with_progress(
+    params: &Parameters,
+    model: ModelKind,
+    current: f64,
+    speed: f64,
+    delay: Delay,
+    opts: &McOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Comparison, McError> {
+    let mc = simulate_with_progress(params, model, current, speed, delay, opts, progress)?;
     let cov = solve_point(
         params,
         model,

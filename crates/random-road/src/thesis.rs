@@ -13,7 +13,7 @@ use plot::Figure;
 
 use crate::figures::{half_prefix, loop_figure, measure_label, sweep_figures};
 use crate::model::Delay;
-use crate::montecarlo::{compare, Comparison, McError, McOptions};
+use crate::montecarlo::{compare_with_progress, Comparison, McError, McOptions};
 use crate::params::Parameters;
 use crate::stroke::{hysteresis_loop, HysteresisLoop, Stroke, StrokeError};
 use crate::sweep::{sweep, ModelKind, Report, SweepError, SweepSpec};
@@ -27,8 +27,9 @@ pub enum Effort {
     Quick,
 }
 
-/// Progress of long work: called with the stage, the items done and the items in it.
-pub type Progress<'a> = dyn FnMut(&str, usize, usize) + 'a;
+/// Progress of long work: called with the stage, the items done and the items in it (from
+/// worker threads during a Monte Carlo run).
+pub type Progress<'a> = dyn Fn(&str, usize, usize) + Sync + 'a;
 
 /// Why a chapter could not be reproduced.
 #[derive(Debug, thiserror::Error)]
@@ -284,23 +285,35 @@ fn run_checks(
     params: &Parameters,
     model: ModelKind,
     effort: Effort,
-    progress: &mut Progress<'_>,
+    progress: &Progress<'_>,
 ) -> Result<Vec<Comparison>, ThesisError> {
     let checks = mc_checks(model, effort);
-    let stage = format!("{} car Monte Carlo", model.name());
     let mut out = Vec::new();
-    progress(&stage, 0, checks.len());
     for (k, c) in checks.iter().enumerate() {
-        let result = compare(params, c.model, c.current, c.speed, c.delay, &c.options).map_err(
-            |source| ThesisError::MonteCarlo {
-                model: model.name(),
-                current: c.current,
-                speed: c.speed,
-                source,
-            },
-        )?;
+        let stage = format!(
+            "{} car Monte Carlo {}/{}: {} A, {} m/s, paths",
+            model.name(),
+            k + 1,
+            checks.len(),
+            c.current,
+            c.speed
+        );
+        let result = compare_with_progress(
+            params,
+            c.model,
+            c.current,
+            c.speed,
+            c.delay,
+            &c.options,
+            &|done, total| progress(&stage, done, total),
+        )
+        .map_err(|source| ThesisError::MonteCarlo {
+            model: model.name(),
+            current: c.current,
+            speed: c.speed,
+            source,
+        })?;
         out.push(result);
-        progress(&stage, k + 1, checks.len());
     }
     Ok(out)
 }
@@ -324,7 +337,7 @@ fn thesis_sweep(
 pub fn chapter2(
     params: &Parameters,
     effort: Effort,
-    progress: &mut Progress<'_>,
+    progress: &Progress<'_>,
 ) -> Result<Chapter2, ThesisError> {
     let stroke = Stroke::THESIS;
     let mut loops = Vec::new();
@@ -355,7 +368,7 @@ pub fn chapter2(
 pub fn chapter3(
     params: &Parameters,
     effort: Effort,
-    progress: &mut Progress<'_>,
+    progress: &Progress<'_>,
 ) -> Result<Chapter3, ThesisError> {
     let stage = "figs. 3.2-3.5 covariance sweeps";
     progress(stage, 0, 2);
@@ -586,11 +599,12 @@ mod tests {
 
     #[test]
     fn chapter2_has_its_figures_claims_and_a_passing_quick_check() {
-        let mut stages = Vec::new();
-        let c = chapter2(&Parameters::thesis(), Effort::Quick, &mut |s, d, t| {
-            stages.push((s.to_owned(), d, t))
+        let stages = std::sync::Mutex::new(Vec::new());
+        let c = chapter2(&Parameters::thesis(), Effort::Quick, &|s, d, t| {
+            stages.lock().unwrap().push((s.to_owned(), d, t))
         })
         .unwrap();
+        let stages = stages.into_inner().unwrap();
         let stems: Vec<&str> = c.figures.iter().map(|f| f.stem.as_str()).collect();
         assert_eq!(stems, ["fig2_2", "fig2_3", "fig2_4"]);
         assert_eq!(c.loops.len(), 4);
@@ -615,7 +629,7 @@ mod tests {
 
     #[test]
     fn chapter3_pitch_claim_fails_with_the_exact_delay() {
-        let c = chapter3(&Parameters::thesis(), Effort::Quick, &mut |_, _, _| {}).unwrap();
+        let c = chapter3(&Parameters::thesis(), Effort::Quick, &|_, _, _| {}).unwrap();
         assert_eq!(c.figures.len(), 8);
         assert_eq!(c.figures[4].stem, "neglected-fig3_2");
         let pitch = CLAIMS

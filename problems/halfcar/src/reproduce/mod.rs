@@ -165,7 +165,20 @@ fn with_section_before(mut text: String, heading: &str, section: &str) -> String
 /// Draws the fitted passive damper (figure 4.2), finds every curve of figures 4.3-4.5, traces the cycles from their Hopf points, lays out
 /// the figures and writes the report.
 pub fn reproduce(density: SeedDensity) -> Result<Reproduction, ReproduceError> {
+    reproduce_with_progress(density, &|_, _, _| {})
+}
+
+/// [`reproduce`] that calls `progress(stage, runs done, runs)` before and after each curve
+/// search with its cycles.
+pub fn reproduce_with_progress(
+    density: SeedDensity,
+    progress: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<Reproduction, ReproduceError> {
     let specs = thesis::figures();
+    let total: usize = specs.iter().map(|f| f.runs.len()).sum();
+    let stage = "Chapter 4 curve searches and cycles";
+    let mut done = 0;
+    progress(stage, done, total);
     let mut runs: Vec<Vec<RunResult>> = Vec::new();
     let mut figures: Vec<Figure> = Vec::new();
     let mut cycle_figures: Vec<Figure> = Vec::new();
@@ -188,6 +201,8 @@ pub fn reproduce(density: SeedDensity) -> Result<Reproduction, ReproduceError> {
                 cycles: families,
                 cycle_failures: failures,
             });
+            done += 1;
+            progress(stage, done, total);
         }
         let figure = figures::equilibrium_figure(fig, &fig_runs).map_err(|source| {
             ReproduceError::Figure {
