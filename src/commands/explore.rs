@@ -180,9 +180,13 @@ pub fn run(args: &Args) -> Result<()> {
     let setup = args.setup(problem.as_ref())?;
     let options = setup.options()?;
     let started = Instant::now();
+    // The engine reports no fractions: a spinner with the elapsed time.
+    let progress = crate::progress::Progress::new();
+    progress.working(&format!("exploring {} in {}", info.name, args.param));
     let mut result = setup
         .run()
         .with_context(|| format!("cannot explore '{}' in {}", info.name, args.param))?;
+    progress.finish();
     let seconds = started.elapsed().as_secs_f64();
     for curve in &mut result.curves {
         curve.branch.model = model.clone();
