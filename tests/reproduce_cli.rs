@@ -1,24 +1,9 @@
 //! End-to-end test of `bifurcar reproduce`: the real binary, a temporary output folder and
 //! the reduced seed grid.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn bifurcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bifurcar"))
-        .args(args)
-        .output()
-        .expect("the bifurcar binary runs")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "bifurcar-reproduce-cli-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+use common::{bifurcar, temp_path};
 
 /// Rounds to `decimals` decimal places.
 fn round(v: f64, decimals: i32) -> f64 {
@@ -28,7 +13,7 @@ fn round(v: f64, decimals: i32) -> f64 {
 
 #[test]
 fn reproduce_writes_figures_branches_and_report_with_the_isola() {
-    let dir = temp_dir("run");
+    let dir = temp_path("run");
     let out = bifurcar(&[
         "reproduce",
         "--out-dir",
@@ -160,7 +145,7 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
 
 #[test]
 fn an_out_dir_that_is_a_file_is_a_clear_error() {
-    let dir = temp_dir("file");
+    let dir = temp_path("file");
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("not-a-folder");
     std::fs::write(&file, "x").unwrap();
@@ -177,7 +162,7 @@ fn an_out_dir_that_is_a_file_is_a_clear_error() {
 
 #[test]
 fn reproduce_chapters_2_and_3_writes_their_figures_checks_and_claims() {
-    let dir = temp_dir("chapters23");
+    let dir = temp_path("chapters23");
     let out = bifurcar(&[
         "reproduce",
         "--out-dir",
@@ -238,7 +223,7 @@ fn reproduce_chapters_2_and_3_writes_their_figures_checks_and_claims() {
 
 #[test]
 fn reproduce_chapter_4_draws_the_passive_damper() {
-    let dir = temp_dir("chapter4");
+    let dir = temp_path("chapter4");
     let out = bifurcar(&[
         "reproduce",
         "--out-dir",

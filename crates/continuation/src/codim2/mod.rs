@@ -85,7 +85,7 @@ fn check_inputs<P: DynProblem + ?Sized>(
     if lo.is_nan() || hi.is_nan() || lo >= hi {
         return Err(ContinuationError::EmptyRange {
             what: format!(
-                "bounds of the second parameter {}",
+                "{} (the second parameter) bounds",
                 problem.info().parameters[free2].name
             ),
             min: lo,
