@@ -75,7 +75,7 @@ pub struct Args {
     /// Step control and Newton tolerances.
     #[command(flatten)]
     pub steps: StepArgs,
-    /// Output file; `-` writes the JSON to stdout. Default: output/<problem>-<param>.json.
+    /// Output file; `-` writes the JSON to stdout. Default: `output/<problem>-<param>.json`.
     #[arg(long)]
     pub out: Option<String>,
     /// A family of branches, traced in parallel: one per value of a second parameter,
@@ -83,7 +83,7 @@ pub struct Args {
     /// 1000 members).
     #[arg(long, value_name = "NAME=VALUES", value_parser = parse_family)]
     pub family: Option<Family>,
-    /// Folder of the family's branch files <problem>-<param>-<NAME>=<value>.json
+    /// Folder of the family's branch files `<problem>-<param>-<NAME>=<value>.json`
     /// (default output/).
     #[arg(long = "out-dir", value_name = "DIR")]
     pub out_dir: Option<String>,

@@ -72,7 +72,7 @@ pub struct Args {
     /// Vehicle model.
     #[arg(value_enum)]
     pub model: ModelArg,
-    /// Damper current [A], repeatable; default: every current of the damper table.
+    /// Damper current in A, repeatable; default: every current of the damper table.
     #[arg(long = "current", allow_hyphen_values = true)]
     pub currents: Vec<f64>,
     /// Speeds [m/s] as start:stop:step (inclusive) or a single value.
@@ -221,7 +221,7 @@ pub struct McArgs {
     /// Vehicle model.
     #[arg(value_enum)]
     pub model: ModelArg,
-    /// Damper current [A].
+    /// Damper current in A.
     #[arg(long)]
     pub current: f64,
     /// Speed [m/s].
@@ -233,13 +233,13 @@ pub struct McArgs {
     /// Seed (path i uses stream i of ChaCha8 with this seed).
     #[arg(long, default_value_t = McOptions::default().seed)]
     pub seed: u64,
-    /// Time step [s].
+    /// Time step in s.
     #[arg(long, default_value_t = McOptions::default().dt)]
     pub dt: f64,
-    /// Discarded initial time per path [s].
+    /// Discarded initial time per path in s.
     #[arg(long, default_value_t = McOptions::default().burn_in)]
     pub burn_in: f64,
-    /// Averaging time per path [s].
+    /// Averaging time per path in s.
     #[arg(long, default_value_t = McOptions::default().duration)]
     pub duration: f64,
     /// Skip the rerun with step 2 dt.

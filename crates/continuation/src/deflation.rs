@@ -49,12 +49,8 @@ impl Deflation {
         self.roots.push(x);
     }
 
-    /// The known roots, in the order they were added.
-    pub fn roots(&self) -> &[Vec<f64>] {
-        &self.roots
-    }
-
-    /// `M(x)`.
+    /// `M(x)`: the oracle of the tests of [`Deflation::log_gradient`].
+    #[cfg(test)]
     pub fn value(&self, x: &[f64]) -> f64 {
         self.roots
             .iter()

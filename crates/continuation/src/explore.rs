@@ -2,9 +2,9 @@
 //! isolas (closed curves detached from the other branches) included.
 //!
 //! At `samples` parameter values (midpoints of equal cells of the range) deflated Newton
-//! ([`crate::deflation`]) runs from `guesses` reproducible pseudo-random points of a box,
+//! (`crate::deflation`) runs from `guesses` reproducible pseudo-random points of a box,
 //! so that each root of a sample is found once; from the same guesses Newton with the
-//! parameter free ([`free_parameter_newton`]) lands on curves wherever they pass, also on
+//! parameter free (`free_parameter_newton`) lands on curves wherever they pass, also on
 //! curves narrower in the parameter than the sample spacing. The roots are then taken
 //! sample by sample in increasing parameter order (fixed-parameter roots first): a root
 //! that lies on a curve already traced is skipped, the others are continued both ways
@@ -347,8 +347,8 @@ pub fn explore<P: DynProblem + ?Sized>(
 /// minimal-norm steps `dy = -J^T (J J^T)^-1 f` with `J = [f_x f_lambda]`. From a guess
 /// near a curve it lands on the curve wherever it passes, also between two samples, so a
 /// curve narrower in the parameter than the sample spacing is still reached. Converged
-/// like [`crate::deflation::deflated_newton`]; `None` otherwise.
-pub fn free_parameter_newton<P: DynProblem + ?Sized>(
+/// like `crate::deflation::deflated_newton`; `None` otherwise.
+pub(crate) fn free_parameter_newton<P: DynProblem + ?Sized>(
     eval: &mut Evaluator<P>,
     y: &[f64],
     settings: &Settings,

@@ -24,8 +24,6 @@ pub struct FoldPoint {
     pub p: Vec<f64>,
     /// Max-norm of `(f, g)` at `y`.
     pub residual: f64,
-    /// Newton iterations used.
-    pub iterations: usize,
 }
 
 struct Bordered {
@@ -82,7 +80,7 @@ pub fn refine_fold<P: DynProblem + ?Sized>(
     let (b, c) = real_null_vectors(&DMatrix::from_column_slice(n, n, &jac[..n * n]))?;
     let mut second = vec![0.0; n];
     let mut unit = vec![0.0; m];
-    for iteration in 1..=max_iterations {
+    for _ in 0..max_iterations {
         let sys = bordered(eval, &y, &b, &c, &mut f, &mut jac)?;
         let mut newton = DMatrix::zeros(m, m);
         for j in 0..m {
@@ -115,13 +113,7 @@ pub fn refine_fold<P: DynProblem + ?Sized>(
                 return None;
             }
             let p: Vec<f64> = sys.w.iter().map(|w| w / wq).collect();
-            return Some(FoldPoint {
-                y,
-                q,
-                p,
-                residual,
-                iterations: iteration,
-            });
+            return Some(FoldPoint { y, q, p, residual });
         }
     }
     None

@@ -43,27 +43,31 @@
 //! # Ok::<(), continuation::ContinuationError>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod api;
 pub mod branch;
-pub mod codim2;
-pub mod corrector;
+mod codim2;
+mod corrector;
 pub mod cycles;
-pub mod deflation;
-pub mod equilibria;
+mod deflation;
+mod equilibria;
 pub mod error;
+#[doc(hidden)]
 pub mod eval;
-pub mod events;
+mod events;
 pub mod explore;
-pub mod family;
-pub mod fold;
+mod family;
+mod fold;
 mod input;
 pub mod interrupt;
+#[doc(hidden)]
 pub mod linalg;
-pub mod normal_form;
+mod normal_form;
 pub mod problem;
 pub mod settings;
 mod stepsize;
-pub mod switching;
+mod switching;
 pub mod termination;
 pub mod tracer;
 

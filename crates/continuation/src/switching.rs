@@ -51,6 +51,10 @@ pub struct BranchPoint {
     /// Max-norm of the extended system's residual at `y`.
     pub residual: f64,
     /// Newton iterations used.
+    #[cfg_attr(
+        not(test),
+        expect(dead_code, reason = "a diagnostic the unit tests read")
+    )]
     pub iterations: usize,
 }
 
@@ -60,19 +64,18 @@ pub struct Switch {
     /// Extended state at the branch point (refined, unless the refinement failed).
     pub y: Vec<f64>,
     /// Whether `y` comes from Newton on the extended system.
+    #[cfg_attr(
+        not(test),
+        expect(dead_code, reason = "a diagnostic the unit tests read")
+    )]
     pub refined: bool,
     /// Residual at `y`: of the extended system if refined, else `max(|F|, sigma)` with
     /// `sigma` the second-smallest singular value of `F_y` padded square (zero at a BP).
     pub residual: f64,
-    /// Unit tangent of the known branch at `y` (in the null space of `F_y`).
-    pub known: Vec<f64>,
     /// Unit tangent of the new branch at `y`, oriented so that the parameter increases
     /// along it (or, when the new branch is orthogonal to the parameter axis, so that its
     /// largest state component is positive).
     pub direction: Vec<f64>,
-    /// The coefficients `[c11, c12, c22]` of the algebraic bifurcation equation in the
-    /// orthonormal null basis `phi1 = known`, `phi2`.
-    pub coefficients: [f64; 3],
 }
 
 /// The secant through the computed points of `branch` around its point `index` (the
@@ -366,9 +369,7 @@ pub fn switch_data<P: DynProblem + ?Sized>(
         y,
         refined: refined_residual.is_some(),
         residual: refined_residual.unwrap_or_else(|| max_norm(&f).max(sigma)),
-        known: phi1.iter().copied().collect(),
         direction: d.iter().copied().collect(),
-        coefficients: [c11, c12, c22],
     })
 }
 
@@ -376,13 +377,13 @@ pub fn switch_data<P: DynProblem + ?Sized>(
 /// approximate tangent `known_tangent`, with parameter index `free` as continuation
 /// parameter.
 ///
-/// The point is refined and the new branch's tangent `d` computed by [`switch_data`]; each
+/// The point is refined and the new branch's tangent `d` computed by `switch_data`; each
 /// half of the new branch starts at `y_bp +- h d`, `h = ds / 2`, corrected in the
 /// hyperplane orthogonal to `d`, and is traced away from the branch point by the normal
-/// equilibria tracer ([`continue_branch_through`]): along `d` (`Forward`), against `d` (`Backward`),
+/// equilibria tracer (`continue_branch_through`): along `d` (`Forward`), against `d` (`Backward`),
 /// or both joined through the branch point (`Both`), which the branch contains as a point
 /// and as its special point `BP`. Forward is the way the parameter increases along the
-/// new branch (see [`Switch::direction`]).
+/// new branch (see `Switch::direction`).
 pub fn switch_branch<P: DynProblem + ?Sized>(
     problem: &P,
     params: &[f64],

@@ -79,7 +79,7 @@ pub struct ModelProblem {
 }
 
 impl ModelProblem {
-    /// Reads and compiles a model file; a file larger than [`MAX_MODEL_FILE_BYTES`] (or a
+    /// Reads and compiles a model file; a file larger than `MAX_MODEL_FILE_BYTES` (or a
     /// device that never ends, such as `/dev/zero`) is refused after reading one byte past
     /// the limit.
     pub fn load(path: &Path) -> Result<ModelProblem, ModelError> {

@@ -87,7 +87,7 @@ const SAMPLE_EVERY: usize = 50;
 const SETTLING_PERIODS: usize = 3;
 
 /// The hysteresis loop of `damper` under `stroke`: the internal node `y` and the hysteretic
-/// variable `z` start at zero, [`SETTLING_PERIODS`] periods are discarded and the next one
+/// variable `z` start at zero, `SETTLING_PERIODS` periods are discarded and the next one
 /// is recorded (400 samples).
 pub fn hysteresis_loop(damper: &Damper, stroke: &Stroke) -> Result<HysteresisLoop, StrokeError> {
     loop_after(damper, stroke, SETTLING_PERIODS)

@@ -15,7 +15,6 @@ pub struct Eval2<'a, P: ?Sized> {
     n: usize,
     free: [usize; 2],
     params: Vec<f64>,
-    f64_p: Vec<f64>,
     dual_x: Vec<Dual64>,
     dual_p: Vec<Dual64>,
     dual_f: Vec<Dual64>,
@@ -34,7 +33,6 @@ impl<'a, P: DynProblem + ?Sized> Eval2<'a, P> {
             n,
             free: [free1, free2],
             params: params.to_vec(),
-            f64_p: params.to_vec(),
             dual_x: vec![Dual64::from(0.0); n],
             dual_p: vec![Dual64::from(0.0); np],
             dual_f: vec![Dual64::from(0.0); n],
@@ -67,14 +65,6 @@ impl<'a, P: DynProblem + ?Sized> Eval2<'a, P> {
     pub fn frozen(&self, z: &[f64]) -> (Evaluator<'a, P>, Vec<f64>) {
         let eval = Evaluator::new(self.problem, &self.parameters_at(z), self.free[0]);
         (eval, z[..=self.n].to_vec())
-    }
-
-    /// `f(z)` into `f` (`n` entries).
-    pub fn residual(&mut self, z: &[f64], f: &mut [f64]) {
-        let n = self.n;
-        self.f64_p[self.free[0]] = z[n];
-        self.f64_p[self.free[1]] = z[n + 1];
-        self.problem.rhs_f64(&z[..n], &self.f64_p, &mut f[..n]);
     }
 
     /// `f(z)` into `f` and the `n x (n + 2)` Jacobian `[f_x, f_p1, f_p2]` into `jac`.

@@ -2,26 +2,28 @@
 //! starting at a Hopf point, by orthogonal collocation as in AUTO (Doedel, Keller and
 //! Kernevez 1991; Doedel's AUTO-07p notes):
 //!
-//! - [`basis`]: Gauss-Legendre points and the Lagrange basis on one mesh interval;
+//! - `basis`: Gauss-Legendre points and the Lagrange basis on one mesh interval;
 //! - [`collocation`]: the collocation equations `u' = T f(u, lambda)` on `[0, 1]`, the
 //!   integral phase condition, the inner product, the interval-by-interval Jacobian;
-//! - [`condense`]: condensation of the interior unknowns and the structured solve of the
+//! - `condense`: condensation of the interior unknowns and the structured solve of the
 //!   reduced system, which also yields the monodromy matrix;
-//! - [`floquet`]: multipliers, stability and the test functions of LPC, PD and NS;
-//! - [`mesh`]: mesh adaptation equidistributing the collocation error estimate;
-//! - [`start`]: the start at a Hopf point from the critical eigenvector;
-//! - [`doubling`]: the start of the doubled-period branch at a period-doubling point;
-//! - [`trace`]: the pseudo-arclength loop, event location and the output branch.
+//! - `floquet`: multipliers, stability and the test functions of LPC, PD and NS;
+//! - `mesh`: mesh adaptation equidistributing the collocation error estimate;
+//! - `start`: the start at a Hopf point from the critical eigenvector;
+//! - `doubling`: the start of the doubled-period branch at a period-doubling point;
+//! - `trace`: the pseudo-arclength loop, event location and the output branch.
 
-pub mod basis;
+mod basis;
+#[doc(hidden)]
 pub mod collocation;
-pub mod condense;
-pub mod doubling;
-pub mod floquet;
-pub mod mesh;
+mod condense;
+mod doubling;
+mod floquet;
+mod mesh;
+#[doc(hidden)]
 pub mod periodic_schur;
-pub mod start;
-pub mod trace;
+mod start;
+mod trace;
 
 pub use trace::{continue_cycles, continue_period_doubled, MULTIPLIER_TRUST};
 
