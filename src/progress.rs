@@ -68,6 +68,38 @@ impl Progress {
     }
 }
 
+/// Runs `run` (continuation runs of the engine) with a spinner showing `stage`, the points
+/// accepted so far ([`continuation::progress`]), their rate and the elapsed time; the
+/// size of a continuation is not known before it ends, so there is no fraction.
+pub fn counting_points<T>(stage: &str, run: impl FnOnce() -> T) -> T {
+    let progress = Progress::new();
+    if progress.bar.is_hidden() {
+        return run();
+    }
+    progress.bar.set_style(points_style());
+    progress.bar.set_message(stage.to_owned());
+    let start = continuation::progress::points_accepted();
+    let done = std::sync::atomic::AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            while !done.load(std::sync::atomic::Ordering::Relaxed) {
+                let points = continuation::progress::points_accepted() - start;
+                progress.bar.set_position(points as u64);
+                std::thread::sleep(Duration::from_millis(100));
+            }
+        });
+        let result = run();
+        done.store(true, std::sync::atomic::Ordering::Relaxed);
+        result
+    })
+}
+
+/// Spinner, stage, points, rate and elapsed time.
+fn points_style() -> ProgressStyle {
+    ProgressStyle::with_template("{spinner} {msg}: {pos} points ({per_sec}, {elapsed})")
+        .unwrap_or_else(|_| ProgressStyle::default_spinner())
+}
+
 /// Stage, bar, count, rate and elapsed time.
 fn bar_style() -> ProgressStyle {
     ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} ({per_sec}, {elapsed})")

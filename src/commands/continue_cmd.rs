@@ -40,12 +40,14 @@ pub fn run(args: &Args) -> Result<()> {
     if args.family.is_some() {
         return super::continue_family::run(args, problem.as_ref(), &setup, model.as_ref());
     }
-    let mut branch = setup.run().with_context(|| {
-        format!(
-            "cannot start the continuation of '{}' in {}",
-            info.name, args.param
-        )
-    })?;
+    let stage = format!("continuing {} in {}", info.name, args.param);
+    let mut branch =
+        crate::progress::counting_points(&stage, || setup.run()).with_context(|| {
+            format!(
+                "cannot start the continuation of '{}' in {}",
+                info.name, args.param
+            )
+        })?;
     branch.model = model;
     let out = args
         .out

@@ -37,7 +37,15 @@ pub fn run(
             family.name
         );
     }
-    let results = setup.family(&family.name, &family.values)?;
+    let stage = format!(
+        "continuing {} in {}, {} members in {}",
+        problem.info().name,
+        args.param,
+        family.values.len(),
+        family.name
+    );
+    let results =
+        crate::progress::counting_points(&stage, || setup.family(&family.name, &family.values))?;
     let dir = Path::new(args.out_dir.as_deref().unwrap_or("output"));
     let mut failed = Vec::new();
     for (value, result) in family.values.iter().zip(results) {

@@ -6,10 +6,10 @@
 use std::path::Path;
 
 use anyhow::{bail, Result};
-use continuation::SpecialKind;
+use continuation::{Branch, SpecialKind};
 
 use crate::continue_options::Args;
-use crate::from_point::load;
+use crate::from_point::{load, LoadedPoint};
 use crate::output::Destination;
 
 /// Loads the branch file and the point, runs what the options ask for, writes the result.
@@ -20,22 +20,9 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let path = Path::new(&args.problem);
     let from = load(path, label, &args.model, &args.param)?;
-    let (mut branch, suffix) = match (from.point.kind, args.cycles, &args.param2) {
-        (SpecialKind::H | SpecialKind::PD, true, None) => (super::continue_cycles::run(&from, args)?, "cycles".to_owned()),
-        (_, true, Some(_)) => bail!("--cycles and --param2 exclude each other"),
-        (kind, true, None) => bail!("--cycles starts at a Hopf point (H) or a period doubling (PD); {label} is a {kind}"),
-        (SpecialKind::LP | SpecialKind::H, false, Some(p2)) => {
-            (super::continue_codim2::run(&from, args)?, format!("{}-{p2}", args.param))
-        }
-        (SpecialKind::BP, false, None) => (super::continue_switch::run(&from, args)?, args.param.clone()),
-        (kind @ (SpecialKind::LP | SpecialKind::H), false, None) => bail!(
-            "{label} is a {kind}: give --param2 NAME to continue it in two parameters{}",
-            if kind == SpecialKind::H { ", or --cycles for the periodic orbits" } else { "" }
-        ),
-        (kind, false, _) => bail!(
-            "cannot start from {label}, a {kind}: fold (LP) and Hopf (H) curves need --param2, branch switching needs a BP, cycles need an H with --cycles"
-        ),
-    };
+    let stage = format!("continuing from {label} in {}", args.param);
+    let (mut branch, suffix) =
+        crate::progress::counting_points(&stage, || run_from(&from, label, args))?;
     branch.model = from.model.clone();
     let stem = path
         .file_stem()
@@ -46,4 +33,25 @@ pub fn run(args: &Args) -> Result<()> {
         .clone()
         .unwrap_or_else(|| format!("output/{stem}-{label}-{suffix}.json"));
     crate::summary::write_and_summarise(&branch, &Destination::parse(&out, "--out")?)
+}
+
+/// The run `--from LABEL` asks for by the point's kind and the options, with the suffix of
+/// its default file name.
+fn run_from(from: &LoadedPoint, label: &str, args: &Args) -> Result<(Branch, String)> {
+    Ok(match (from.point.kind, args.cycles, &args.param2) {
+        (SpecialKind::H | SpecialKind::PD, true, None) => (super::continue_cycles::run(from, args)?, "cycles".to_owned()),
+        (_, true, Some(_)) => bail!("--cycles and --param2 exclude each other"),
+        (kind, true, None) => bail!("--cycles starts at a Hopf point (H) or a period doubling (PD); {label} is a {kind}"),
+        (SpecialKind::LP | SpecialKind::H, false, Some(p2)) => {
+            (super::continue_codim2::run(from, args)?, format!("{}-{p2}", args.param))
+        }
+        (SpecialKind::BP, false, None) => (super::continue_switch::run(from, args)?, args.param.clone()),
+        (kind @ (SpecialKind::LP | SpecialKind::H), false, None) => bail!(
+            "{label} is a {kind}: give --param2 NAME to continue it in two parameters{}",
+            if kind == SpecialKind::H { ", or --cycles for the periodic orbits" } else { "" }
+        ),
+        (kind, false, _) => bail!(
+            "cannot start from {label}, a {kind}: fold (LP) and Hopf (H) curves need --param2, branch switching needs a BP, cycles need an H with --cycles"
+        ),
+    })
 }

@@ -65,6 +65,7 @@ pub mod interrupt;
 pub mod linalg;
 mod normal_form;
 pub mod problem;
+pub mod progress;
 pub mod settings;
 mod stepsize;
 mod switching;

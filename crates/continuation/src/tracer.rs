@@ -15,6 +15,7 @@ use crate::corrector::max_norm;
 use crate::events::brent;
 use crate::interrupt;
 use crate::problem::ProblemInfo;
+use crate::progress;
 use crate::settings::{Direction, Settings};
 use crate::stepsize::StepSize;
 use crate::termination::{End, Side, StepFailure, Stop, Termination};
@@ -368,6 +369,7 @@ pub fn trace_side<S: CurveSystem>(
             Err(stop) => break stop,
         };
         steps += 1;
+        progress::accept();
         let mut ds_taken = step.get();
 
         // Bounds: end exactly on the (last) bound crossed.

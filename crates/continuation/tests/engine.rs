@@ -212,3 +212,17 @@ fn the_state_bound_stops_a_diverging_branch() {
         .iter()
         .all(|p| (p.parameter * p.x[0] - 1.0).abs() < 1e-9));
 }
+
+#[test]
+fn every_accepted_point_is_counted_for_progress_displays() {
+    let problem = Circle(info(&["x"], &[("lambda", 0.0)], vec![1.2]));
+    let before = continuation::progress::points_accepted();
+    let branch = continue_branch(&problem, &[0.0], 0, &[1.2], &Settings::default()).unwrap();
+    // Other tests of this binary may run at the same time and only add to the count.
+    let counted = continuation::progress::points_accepted() - before;
+    assert!(
+        counted >= branch.points.len() - 1,
+        "{counted} counted, {} points",
+        branch.points.len()
+    );
+}

@@ -264,34 +264,6 @@ pub fn figures() -> Vec<FigureSpec> {
     ]
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::HalfCar;
-    use continuation::DynProblem;
-
-    #[test]
-    fn every_run_names_parameters_of_its_problem_and_a_range_inside_it() {
-        for fig in figures() {
-            for run in &fig.runs {
-                let problem = HalfCar::new(run.case);
-                let info = problem.info();
-                assert!(info.parameter_index(run.free).is_some(), "{}", run.id);
-                for (name, _) in run.fixed {
-                    assert!(info.parameter_index(name).is_some(), "{}: {name}", run.id);
-                }
-                assert!(run.min < run.max && run.ds > 0.0 && run.ds <= run.ds_max);
-                for p in run.printed {
-                    assert!(p.parameter > run.min && p.parameter < run.max, "{p:?}");
-                    if let PrintedKind::Maximum(a) = p.kind {
-                        assert!(p.amplitude(a).is_some(), "{p:?}");
-                    }
-                }
-            }
-        }
-    }
-}
-
 /// Misprints of Chapter 4 found by an independent first-order multiple-scales derivation
 /// (equation, what is wrong); the slow flows use the corrected forms (`DERIVATION.md`,
 /// section 8).
@@ -361,3 +333,31 @@ pub const MISPRINTS: [(&str, &str); 20] = [
          are continued in Cartesian variables",
     ),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::HalfCar;
+    use continuation::DynProblem;
+
+    #[test]
+    fn every_run_names_parameters_of_its_problem_and_a_range_inside_it() {
+        for fig in figures() {
+            for run in &fig.runs {
+                let problem = HalfCar::new(run.case);
+                let info = problem.info();
+                assert!(info.parameter_index(run.free).is_some(), "{}", run.id);
+                for (name, _) in run.fixed {
+                    assert!(info.parameter_index(name).is_some(), "{}: {name}", run.id);
+                }
+                assert!(run.min < run.max && run.ds > 0.0 && run.ds <= run.ds_max);
+                for p in run.printed {
+                    assert!(p.parameter > run.min && p.parameter < run.max, "{p:?}");
+                    if let PrintedKind::Maximum(a) = p.kind {
+                        assert!(p.amplitude(a).is_some(), "{p:?}");
+                    }
+                }
+            }
+        }
+    }
+}
