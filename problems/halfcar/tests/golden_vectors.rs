@@ -93,18 +93,22 @@ fn check(key: &str, case: Case) {
             assert_close(&format!("{key} point {i} f{row}"), f[row], golden);
         }
         let pd: Vec<Dual64> = p.iter().map(|&v| Dual64::from(v)).collect();
-        let jac = v["jac_cart"].as_array().unwrap();
-        for col in 0..4 {
-            let xd: Vec<Dual64> = (0..4)
-                .map(|j| Dual64::new(x[j], if j == col { 1.0 } else { 0.0 }))
-                .collect();
-            let mut fd = [Dual64::from(0.0); 4];
-            slow_flow(case, &xd, &pd, &mut fd);
-            for row in 0..4 {
-                let golden = jac[row][col].as_f64().unwrap();
+        // Column `col` of the Jacobian: the dual parts of f with x[col] seeded.
+        let columns: Vec<[Dual64; 4]> = (0..4)
+            .map(|col| {
+                let xd: Vec<Dual64> = (0..4)
+                    .map(|j| Dual64::new(x[j], if j == col { 1.0 } else { 0.0 }))
+                    .collect();
+                let mut fd = [Dual64::from(0.0); 4];
+                slow_flow(case, &xd, &pd, &mut fd);
+                fd
+            })
+            .collect();
+        for (row, golden_row) in v["jac_cart"].as_array().unwrap().iter().enumerate() {
+            for (col, golden) in numbers(golden_row).into_iter().enumerate() {
                 assert_close(
                     &format!("{key} point {i} df{row}/dx{col}"),
-                    fd[row].eps,
+                    columns[col][row].eps,
                     golden,
                 );
             }
