@@ -4,26 +4,12 @@
 
 use anyhow::{bail, Result};
 use continuation::branch::ModelSource;
-use sha2::{Digest, Sha256};
-
-/// The record of `text`: the text and its SHA-256.
-pub fn embed(text: String) -> ModelSource {
-    let sha256 = sha256_hex(&text);
-    ModelSource { text, sha256 }
-}
-
-/// SHA-256 of the UTF-8 bytes of `text`, in lowercase hexadecimal.
-fn sha256_hex(text: &str) -> String {
-    Sha256::digest(text.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
+use registry::model_sha256;
 
 /// Checks that the embedded text still has its recorded hash; `origin` (the branch
 /// file) names it in the error.
 pub fn check_hash(source: &ModelSource, origin: &str) -> Result<()> {
-    let actual = sha256_hex(&source.text);
+    let actual = model_sha256(&source.text);
     if actual != source.sha256 {
         bail!(
             "{origin}: the embedded model text does not match its sha256 ({} recorded, {actual} \
@@ -67,7 +53,7 @@ mod tests {
     #[test]
     fn the_hash_is_sha256_and_an_edited_text_is_caught() {
         // sha256("abc"), FIPS 180-2 appendix B.1.
-        let source = embed("abc".into());
+        let source = registry::embed_model("abc".into());
         assert_eq!(
             source.sha256,
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"

@@ -33,7 +33,7 @@ pub fn resolve_with_model(
     // The rule of `registry::resolve`: a `.toml` name or an existing file is a model file.
     if name_or_path.ends_with(".toml") || path.is_file() {
         let (problem, text) = model::ModelProblem::load_with_text(path)?;
-        return Ok((Box::new(problem), Some(crate::model_source::embed(text))));
+        return Ok((Box::new(problem), Some(registry::embed_model(text))));
     }
     Ok((find(name_or_path)?, None))
 }

@@ -112,6 +112,16 @@ fn after_ctrl_c(mut branch: EngineBranch) -> EngineBranch {
     branch
 }
 
+/// The Python branch of a run of `model`: a model made from model-file text is embedded
+/// in the branch with its SHA-256, as the command line does, so that both write the same
+/// file.
+fn of_model(mut branch: EngineBranch, model: &Model) -> Branch {
+    if let Recipe::Toml { text, .. } = &model.recipe {
+        branch.model = Some(registry::embed_model(text.clone()));
+    }
+    Branch::new(branch, Some(model.clone()))
+}
+
 /// Runs `job` without the GIL (see [`interrupt::run`]); the branch it returns, or on
 /// Ctrl-C an [`Interrupted`] carrying the part computed before it. `what` is the
 /// command line's context of an error.
@@ -123,12 +133,12 @@ fn run_branch(
 ) -> PyResult<Branch> {
     let outcome = interrupt::run(py, job)?;
     match (outcome.value, outcome.interrupted) {
-        (Ok(branch), None) => Ok(Branch::new(branch, Some(model.clone()))),
+        (Ok(branch), None) => Ok(of_model(branch, model)),
         (Err(e), None) => Err(errors::engine(what, e)),
         (value, Some(signal)) => {
             let partial = match value {
                 Ok(b) => Some(
-                    Branch::new(after_ctrl_c(b), Some(model.clone()))
+                    of_model(after_ctrl_c(b), model)
                         .into_pyobject(py)?
                         .into_any(),
                 ),
@@ -499,7 +509,7 @@ pub fn continue_family_run(
     let run = equilibria(&model, param, steps, &sets, &starts);
     let outcome = interrupt::run(py, || run.family(member, &values))?;
     let results = outcome.value.map_err(|e| errors::engine(&what, e))?;
-    let branch = |b| Branch::new(b, Some(model.clone()));
+    let branch = |b| of_model(b, &model);
     if let Some(signal) = outcome.interrupted {
         let partial: Vec<Branch> = results
             .into_iter()
@@ -612,7 +622,7 @@ pub fn explore_range(
     let curves = exploration
         .curves
         .into_iter()
-        .map(|c| Branch::new(after_ctrl_c(c.branch), Some(model.clone())));
+        .map(|c| of_model(after_ctrl_c(c.branch), &model));
     match outcome.interrupted {
         Some(signal) => Err(interrupted(
             py,

@@ -35,7 +35,10 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let (problem, model) = crate::registry::resolve_with_model(&args.problem)?;
     let info = problem.info();
+    // Names are resolved before the run, like --param: their errors need no run context.
     crate::assign::parameter_index(info, &args.param)?;
+    crate::assign::parameters(info, &args.sets)?;
+    crate::assign::start_state(info, &args.starts)?;
     let setup = setup(args, problem.as_ref())?;
     if args.family.is_some() {
         return super::continue_family::run(args, problem.as_ref(), &setup, model.as_ref());

@@ -6,7 +6,9 @@
 
 use std::path::Path;
 
+use continuation::branch::ModelSource;
 use continuation::DynProblem;
+use sha2::{Digest, Sha256};
 
 /// Why no problem was found.
 #[derive(Debug, thiserror::Error)]
@@ -23,6 +25,21 @@ pub enum RegistryError {
     /// The model file does not read or compile.
     #[error(transparent)]
     Model(#[from] model::ModelError),
+}
+
+/// The record a branch file carries of the model file it was computed from: the text and
+/// its SHA-256 (the command line and the Python package write the same bytes).
+pub fn embed_model(text: String) -> ModelSource {
+    let sha256 = model_sha256(&text);
+    ModelSource { text, sha256 }
+}
+
+/// SHA-256 of the UTF-8 bytes of a model text, in lowercase hexadecimal.
+pub fn model_sha256(text: &str) -> String {
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 /// Every built-in problem, in listing order.
