@@ -16,7 +16,7 @@ use crate::args;
 use crate::branch::Branch;
 use crate::errors::{self, input, Interrupted, StartError};
 use crate::interrupt;
-use crate::model::{finite, Model};
+use crate::model::{finite, Model, Recipe};
 
 /// Errors unless every given number is finite; the error names its keyword.
 fn check_finite(values: &[(&str, Option<f64>)]) -> PyResult<()> {
