@@ -4,6 +4,7 @@ computed."""
 
 from __future__ import annotations
 
+import json
 import os
 import pickle
 import signal
@@ -41,7 +42,11 @@ def test_dict_toml_text_and_file_models_give_the_same_branch():
     from_dicts = brusselator_from_dicts()
     assert from_dicts.variables == ["x", "y"] and from_dicts.parameters == {"A": 1.0, "B": 1.0}
     runs = [bifurcar.continuation(m, "B", max=3) for m in (from_file, from_text, from_dicts)]
-    assert runs[0].to_json() == runs[1].to_json() == runs[2].to_json()
+    assert runs[0].to_json() == runs[1].to_json()
+    # A branch of model-file text carries the text (and its sha256); the rest is the same.
+    from_toml = json.loads(runs[0].to_json())
+    assert from_toml.pop("model")["text"] == (MODELS / "brusselator.toml").read_text()
+    assert from_toml == json.loads(runs[2].to_json())
     hopf = runs[2].special_point("H1")
     # Hopf point of the Brusselator at B = 1 + A^2 with omega = A.
     assert close(hopf.parameter, 2.0) and close(hopf.frequency, 1.0)
