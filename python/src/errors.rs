@@ -98,6 +98,7 @@ pub fn engine(what: &str, error: continuation::ContinuationError) -> PyErr {
         | E::NoStateVariables { .. }
         | E::DuplicateName { .. } => InputError::new_err(message),
         E::StartNotConverged { .. }
+        | E::StartSingularJacobian { .. }
         | E::SingularStart
         | E::BranchPointFullRank { .. }
         | E::BranchPointDegenerate { .. }

@@ -36,29 +36,61 @@ fn converged(step: f64, scale: f64, settings: &Settings) -> bool {
     step.min(step * step) <= settings.tolerance * (1.0 + scale)
 }
 
-/// Newton onto `f(x, lambda) = 0` at fixed `lambda` from the guess `x`. Returns the
-/// solution, or the iterations made and the last residual.
+/// Why Newton's method at fixed parameter found no equilibrium.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EquilibriumFailure {
+    /// The iterations ran out (or the residual became NaN or infinite).
+    NotConverged {
+        /// Iterations made.
+        iterations: usize,
+        /// Last residual max-norm.
+        residual: f64,
+    },
+    /// `f_x` was singular at an iterate that is no equilibrium: the Newton step does
+    /// not exist (a fold of the equilibria, or a guess where `f_x` degenerates).
+    Singular {
+        /// The iteration at which `f_x` was singular.
+        iteration: usize,
+        /// The residual max-norm there.
+        residual: f64,
+    },
+}
+
+/// Newton onto `f(x, lambda) = 0` at fixed `lambda` from the guess `x`. An iterate whose
+/// residual is already within the residual tolerance where `f_x` is singular (a point of
+/// a non-isolated set of equilibria) is returned as the solution: it is one, and the
+/// continuation decides from the extended Jacobian whether a curve passes through it.
 pub fn solve_equilibrium<P: DynProblem + ?Sized>(
     eval: &mut Evaluator<P>,
     x: &[f64],
     lambda: f64,
     settings: &Settings,
     max_iterations: usize,
-) -> Result<Vec<f64>, (usize, f64)> {
+) -> Result<Vec<f64>, EquilibriumFailure> {
     let n = eval.dim();
     let mut y: Vec<f64> = x.iter().copied().chain([lambda]).collect();
     let mut f = vec![0.0; n];
     let mut jac = vec![0.0; n * n];
-    for it in 0..max_iterations {
+    for iteration in 0..max_iterations {
         eval.jacobian(&y, &mut f, &mut jac, n, n);
         let residual = max_norm(&f);
         if !residual.is_finite() {
-            return Err((it, residual));
+            return Err(EquilibriumFailure::NotConverged {
+                iterations: iteration,
+                residual,
+            });
         }
         let mut dx = DVector::from_iterator(n, f.iter().map(|v| -v));
         let solved = Dyn::solve_in_place(DMatrix::from_column_slice(n, n, &jac), &mut dx);
         if solved.is_none() || dx.iter().any(|v| !v.is_finite()) {
-            return Err((it, residual));
+            if residual <= settings.residual_tolerance {
+                y.truncate(n);
+                return Ok(y);
+            }
+            return Err(EquilibriumFailure::Singular {
+                iteration,
+                residual,
+            });
         }
         for (yi, d) in y.iter_mut().zip(dx.iter()) {
             *yi += d;
@@ -74,7 +106,10 @@ pub fn solve_equilibrium<P: DynProblem + ?Sized>(
         }
     }
     eval.residual(&y, &mut f);
-    Err((max_iterations, max_norm(&f)))
+    Err(EquilibriumFailure::NotConverged {
+        iterations: max_iterations,
+        residual: max_norm(&f),
+    })
 }
 
 /// A pair of eigenvalues whose sum is below this, relative to `1 +` the spectral radius,
@@ -434,6 +469,12 @@ mod tests {
         assert!((x[0] - 0.8).abs() < 1e-14);
         // lambda = 2: no real solution.
         let err = solve_equilibrium(&mut eval, &[2.0], 2.0, &Settings::default(), 30);
-        assert!(err.is_err());
+        assert!(matches!(err, Err(EquilibriumFailure::NotConverged { .. })));
+        // x = 0: f_x = 2x vanishes where f = -0.64 does not, so no Newton step exists.
+        let err = solve_equilibrium(&mut eval, &[0.0], 0.6, &Settings::default(), 30);
+        assert!(matches!(
+            err,
+            Err(EquilibriumFailure::Singular { iteration: 0, residual }) if (residual - 0.64).abs() < 1e-14
+        ));
     }
 }

@@ -8,7 +8,9 @@
 use nalgebra::{Complex, Const, DMatrix, DefaultAllocator, Dyn};
 
 use crate::branch::{complex_pairs, Branch, NamedValues, Point, SpecialKind, SpecialPoint};
-use crate::corrector::{max_norm, solve_equilibrium, Analysis, ExtVector, Kernel};
+use crate::corrector::{
+    max_norm, solve_equilibrium, Analysis, EquilibriumFailure, ExtVector, Kernel,
+};
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
 use crate::fold::refine_fold;
@@ -344,12 +346,22 @@ where
             &self.settings,
             START_ITERATIONS,
         )
-        .map_err(
-            |(iterations, residual)| ContinuationError::StartNotConverged {
+        .map_err(|failure| match failure {
+            EquilibriumFailure::NotConverged {
+                iterations,
+                residual,
+            } => ContinuationError::StartNotConverged {
                 iterations,
                 residual,
             },
-        )?;
+            EquilibriumFailure::Singular {
+                iteration,
+                residual,
+            } => ContinuationError::StartSingularJacobian {
+                iteration,
+                residual,
+            },
+        })?;
         let y0: Vec<f64> = x0.iter().copied().chain([lambda0]).collect();
         let y0 = self.kernel.vector(&y0);
         let mut e_lambda = self.kernel.zeros();

@@ -33,6 +33,20 @@ pub enum ContinuationError {
         /// Final residual max-norm.
         residual: f64,
     },
+    /// Newton's method from the start guess met an iterate that is no equilibrium where
+    /// `f_x` is singular: no Newton step exists there.
+    #[error(
+        "the Jacobian f_x is singular at Newton iteration {iteration} from the start guess, \
+         where the residual |f| = {residual:.3e} is not small: the guess lies at a fold of \
+         the equilibria or where f_x degenerates; give another guess with --start VAR=VALUE \
+         or another parameter value"
+    )]
+    StartSingularJacobian {
+        /// The iteration at which `f_x` was singular (0: at the guess itself).
+        iteration: usize,
+        /// The residual max-norm there.
+        residual: f64,
+    },
     /// The Jacobian at the start is singular in every direction (no tangent).
     #[error("the Jacobian at the start point has rank below n: no unique tangent direction")]
     SingularStart,
