@@ -3,7 +3,7 @@
 //! their values.
 
 use anyhow::{bail, Result};
-use continuation::{Direction, Settings};
+use continuation::{Direction, ParameterValue, Settings, StopAt};
 
 use crate::assign::parse_assignment;
 use crate::numbers::shown;
@@ -75,6 +75,15 @@ pub struct Args {
     /// Step control and Newton tolerances.
     #[command(flatten)]
     pub steps: StepArgs,
+    /// Record a special point `UZ`, located exactly, where a continuation parameter takes
+    /// these values: `NAME=V1,V2,...` or `NAME=FROM:TO:COUNT` (repeatable).
+    #[arg(long = "at", value_name = "NAME=VALUES", value_parser = parse_family)]
+    pub at: Vec<Family>,
+    /// End each direction of the run at a special point: `LP2` the second fold met from
+    /// the start, `H` (or `H1`) the first Hopf point, `UZ1` the first output value
+    /// (repeatable: whichever comes first). The last point is the located special point.
+    #[arg(long = "stop-at", value_name = "KIND[N]", value_parser = parse_stop_at)]
+    pub stop_at: Vec<StopAt>,
     /// Output file; `-` writes the JSON to stdout. Default: `output/<problem>-<param>.json`.
     #[arg(long)]
     pub out: Option<String>,
@@ -216,10 +225,26 @@ impl Args {
                 DirectionArg::Backward => Direction::Backward,
                 DirectionArg::Both => Direction::Both,
             },
+            at: self
+                .at
+                .iter()
+                .flat_map(|at| {
+                    at.values.iter().map(|&value| ParameterValue {
+                        parameter: at.name.clone(),
+                        value,
+                    })
+                })
+                .collect(),
+            stop_at: self.stop_at.clone(),
             ..defaults
         };
         self.steps.apply(settings)
     }
+}
+
+/// Reads a `--stop-at` value: a kind's code with an optional count, `LP2`, `H`.
+fn parse_stop_at(text: &str) -> Result<StopAt, String> {
+    text.parse()
 }
 
 /// The values of `--family NAME=...`.

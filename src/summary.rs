@@ -47,6 +47,9 @@ pub fn summary(branch: &Branch, destination: &Destination) -> String {
             ),
         };
         let mut line = format!("  {:<5} {parameters} {}", sp.label, x.join(" "));
+        if let Some(user) = &sp.user {
+            line.push_str(&format!(" [{user}]"));
+        }
         for (name, value) in &sp.normal_form.0 {
             line.push_str(&format!(" [normal form {name} = {value:.6e}]"));
         }

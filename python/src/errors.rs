@@ -96,7 +96,8 @@ pub fn engine(what: &str, error: continuation::ContinuationError) -> PyErr {
         | E::NonFinite { .. }
         | E::EmptyRange { .. }
         | E::NoStateVariables { .. }
-        | E::DuplicateName { .. } => InputError::new_err(message),
+        | E::DuplicateName { .. }
+        | E::OutputNotContinued { .. } => InputError::new_err(message),
         E::StartNotConverged { .. }
         | E::StartSingularJacobian { .. }
         | E::SingularStart

@@ -137,6 +137,7 @@ pub fn s_curve(problem: &str) -> Branch {
         profile: None,
         trivial_multiplier_error: None,
         multipliers_trusted: None,
+        user: None,
     };
     Branch {
         schema: BRANCH_SCHEMA.into(),

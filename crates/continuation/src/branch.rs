@@ -15,6 +15,7 @@ use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+pub use crate::special_kind::SpecialKind;
 pub use crate::termination::Termination;
 
 /// The schema tag written into every branch file.
@@ -72,39 +73,6 @@ impl<'de> Deserialize<'de> for NamedValues {
     }
 }
 
-/// Kind of a special point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum SpecialKind {
-    /// Limit point (fold) of equilibria.
-    LP,
-    /// Andronov-Hopf point.
-    H,
-    /// Branch point (a second branch crosses).
-    BP,
-    /// Neutral saddle equilibrium: real eigenvalues +-lambda, not a bifurcation.
-    NSE,
-    /// Cusp point on a fold curve.
-    CP,
-    /// Bogdanov-Takens point.
-    BT,
-    /// Zero-Hopf (fold-Hopf) point.
-    ZH,
-    /// Generalised Hopf (Bautin) point.
-    GH,
-    /// Double Hopf point.
-    HH,
-    /// Limit point (fold) of cycles.
-    LPC,
-    /// Period doubling.
-    PD,
-    /// Neimark-Sacker (torus) bifurcation.
-    NS,
-    /// Point where a user function vanishes.
-    UZ,
-    /// End point of a branch.
-    EP,
-}
-
 /// Labels special points in the order they are found, numbered per kind: `LP1`, `H1`,
 /// `LP2`, ...
 #[derive(Debug, Default)]
@@ -126,34 +94,6 @@ pub fn complex_pairs(values: &[Complex<f64>]) -> Vec<[f64; 2]> {
     values.iter().map(|z| [z.re, z.im]).collect()
 }
 
-impl SpecialKind {
-    /// The code used in labels and files (`LP`, `H`, ...).
-    pub fn code(self) -> &'static str {
-        match self {
-            SpecialKind::LP => "LP",
-            SpecialKind::H => "H",
-            SpecialKind::BP => "BP",
-            SpecialKind::NSE => "NSE",
-            SpecialKind::CP => "CP",
-            SpecialKind::BT => "BT",
-            SpecialKind::ZH => "ZH",
-            SpecialKind::GH => "GH",
-            SpecialKind::HH => "HH",
-            SpecialKind::LPC => "LPC",
-            SpecialKind::PD => "PD",
-            SpecialKind::NS => "NS",
-            SpecialKind::UZ => "UZ",
-            SpecialKind::EP => "EP",
-        }
-    }
-}
-
-impl fmt::Display for SpecialKind {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(self.code())
-    }
-}
-
 /// The profile of a periodic orbit `u(t)`, `0 <= t <= T`, on its collocation mesh: the
 /// time is rescaled to `t / T` in `[0, 1]`; on each of the `NTST` mesh intervals the orbit
 /// is the polynomial of degree `NCOL` through its `NCOL + 1` equidistant nodes (the ends
@@ -168,6 +108,33 @@ pub struct Profile {
     pub t: Vec<f64>,
     /// State at every node, in the order of the branch's variables.
     pub x: Vec<Vec<f64>>,
+}
+
+/// A function of a curve's points whose zeros a run locates as `UZ` points.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum UserFunction {
+    /// A continuation parameter minus a value (`--at sigma=-60`).
+    ParameterValue {
+        /// The parameter.
+        parameter: String,
+        /// The value.
+        value: f64,
+    },
+    /// An event the problem declares (a model file's `[events]`).
+    Event {
+        /// The event's name.
+        name: String,
+    },
+}
+
+impl fmt::Display for UserFunction {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        match self {
+            UserFunction::ParameterValue { parameter, value } => write!(f, "{parameter} = {value}"),
+            UserFunction::Event { name } => write!(f, "event {name}"),
+        }
+    }
 }
 
 /// One computed point of a branch.
@@ -256,6 +223,9 @@ pub struct SpecialPoint {
     /// at every k-th point).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub profile: Option<Profile>,
+    /// The user function whose zero a `UZ` point is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub user: Option<UserFunction>,
     /// How far the computed trivial multiplier is from 1: the accuracy of the multipliers
     /// (cycle branches only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -294,6 +264,7 @@ impl SpecialPoint {
             profile: None,
             trivial_multiplier_error: None,
             multipliers_trusted: None,
+            user: None,
         }
     }
 }
@@ -674,6 +645,7 @@ mod tests {
                 profile: None,
                 trivial_multiplier_error: None,
                 multipliers_trusted: None,
+                user: None,
             }],
             termination: Termination {
                 reason: "parameter bound reached".into(),

@@ -657,6 +657,33 @@ where
         })
     }
 
+    fn special_kind(&self, special: &Self::Special) -> SpecialKind {
+        special.kind
+    }
+
+    fn user_special(&mut self, point: Self::Point, residual: f64) -> Self::Special {
+        EquilibriumSpecial {
+            kind: SpecialKind::UZ,
+            y: point.y.as_slice().to_vec(),
+            eigenvalues: point.analysis.eigenvalues,
+            residual,
+            normal_form: Vec::new(),
+            frequency: None,
+        }
+    }
+
+    fn parameter_component(&self, _i: usize) -> usize {
+        self.n()
+    }
+
+    fn event_names(&self) -> Vec<String> {
+        self.eval.problem().events().to_vec()
+    }
+
+    fn event_values(&self, point: &Self::Point) -> Option<Vec<f64>> {
+        Some(self.eval.event_values(point.y.as_slice()))
+    }
+
     fn header(&self) -> Header {
         let info = self.eval.problem().info();
         Header::new(

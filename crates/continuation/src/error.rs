@@ -47,6 +47,18 @@ pub enum ContinuationError {
         /// The residual max-norm there.
         residual: f64,
     },
+    /// An output value (`--at`) of a parameter that the run does not continue.
+    #[error(
+        "output values (--at) are for continuation parameters; '{parameter}' is fixed in \
+         this run, which continues {}",
+        list(continued)
+    )]
+    OutputNotContinued {
+        /// The parameter named.
+        parameter: String,
+        /// The run's continuation parameters.
+        continued: Vec<String>,
+    },
     /// The Jacobian at the start is singular in every direction (no tangent).
     #[error("the Jacobian at the start point has rank below n: no unique tangent direction")]
     SingularStart,

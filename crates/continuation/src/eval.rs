@@ -161,6 +161,14 @@ impl<'a, P: DynProblem + ?Sized> Evaluator<'a, P> {
         self.f64_p[self.free] = y[self.n];
         self.problem.derived(&y[..self.n], &self.f64_p, out);
     }
+
+    /// The problem's events at `y = (x, lambda)`.
+    pub fn event_values(&self, y: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.problem.events().len()];
+        let p = self.parameters_at(y[self.n]);
+        self.problem.event_values(&y[..self.n], &p, &mut out);
+        out
+    }
 }
 
 #[cfg(test)]

@@ -87,6 +87,22 @@ pub(crate) fn check<P: DynProblem + ?Sized>(
         }
     }
     inputs.settings.check()?;
+    let free_names: Vec<&str> = inputs
+        .free
+        .iter()
+        .map(|&k| info.parameters[k].name.as_str())
+        .collect();
+    if let Some(at) = inputs
+        .settings
+        .at
+        .iter()
+        .find(|at| !free_names.contains(&at.parameter.as_str()))
+    {
+        return Err(ContinuationError::OutputNotContinued {
+            parameter: at.parameter.clone(),
+            continued: free_names.iter().map(|s| s.to_string()).collect(),
+        });
+    }
     problem
         .validate(inputs.params)
         .map_err(|message| ContinuationError::ParametersRejected {
@@ -135,6 +151,25 @@ mod tests {
             settings: &settings,
         };
         check(&two(), &inputs)
+    }
+
+    #[test]
+    fn an_output_value_of_a_fixed_parameter_is_refused() {
+        let settings = Settings {
+            at: vec![crate::settings::ParameterValue {
+                parameter: "b".into(),
+                value: 2.0,
+            }],
+            ..Settings::default()
+        };
+        let inputs = RunInputs {
+            params: &[0.0, 1.0],
+            free: &[0],
+            state: Some(("the start vector", &[0.0])),
+            settings: &settings,
+        };
+        let err = check(&two(), &inputs).unwrap_err().to_string();
+        assert!(err.contains("'b'") && err.contains("a"), "{err}");
     }
 
     #[test]

@@ -67,13 +67,16 @@ mod normal_form;
 pub mod problem;
 pub mod progress;
 pub mod settings;
+pub mod special_kind;
 mod stepsize;
 mod switching;
 pub mod termination;
 pub mod tracer;
 
 pub use api::{Equilibria, Explore, FromPoint, ProblemInfoBuilder};
-pub use branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination};
+pub use branch::{
+    Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination, UserFunction,
+};
 pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use cycles::{
     continue_cycles, continue_period_doubled, CycleSettings, HopfPoint, PeriodDoublingPoint,
@@ -82,5 +85,6 @@ pub use equilibria::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;
 pub use family::continue_family;
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
-pub use settings::{Detect, Direction, Settings};
+pub use settings::{Detect, Direction, ParameterValue, Settings};
+pub use special_kind::StopAt;
 pub use switching::switch_branch;

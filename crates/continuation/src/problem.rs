@@ -95,6 +95,16 @@ pub trait Problem: Send + Sync {
     /// Writes the derived quantities named in `info().derived` into `out`.
     fn derived(&self, _x: &[f64], _p: &[f64], _out: &mut [f64]) {}
 
+    /// Names of the events: functions of the state and parameters whose zeros along a
+    /// branch of equilibria or a codim-2 curve are located as `UZ` points (none by
+    /// default).
+    fn events(&self) -> &[String] {
+        &[]
+    }
+
+    /// Writes the values of the [`events`](Self::events) into `out`.
+    fn event_values(&self, _x: &[f64], _p: &[f64], _out: &mut [f64]) {}
+
     /// Checks a parameter vector before a run; the message names the offending parameter.
     fn validate(&self, _p: &[f64]) -> Result<(), String> {
         Ok(())
@@ -124,6 +134,10 @@ pub trait DynProblem: Send + Sync {
     fn rhs_dual5(&self, x: &[Dual5], p: &[Dual5], f: &mut [Dual5]);
     /// Derived output quantities.
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// Names of the events.
+    fn events(&self) -> &[String];
+    /// Values of the events.
+    fn event_values(&self, x: &[f64], p: &[f64], out: &mut [f64]);
     /// Parameter check before a run.
     fn validate(&self, p: &[f64]) -> Result<(), String>;
 }
@@ -156,6 +170,12 @@ impl<P: Problem> DynProblem for P {
     }
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
         Problem::derived(self, x, p, out)
+    }
+    fn events(&self) -> &[String] {
+        Problem::events(self)
+    }
+    fn event_values(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        Problem::event_values(self, x, p, out)
     }
     fn validate(&self, p: &[f64]) -> Result<(), String> {
         Problem::validate(self, p)

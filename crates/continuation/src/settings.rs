@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::ContinuationError;
+use crate::special_kind::StopAt;
 
 /// Which way the continuation parameter moves at the start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -35,6 +36,16 @@ impl Default for Detect {
             hopf: true,
         }
     }
+}
+
+/// A value of a continuation parameter at which a run records a special point of kind
+/// `UZ`, located exactly (AUTO's `UZR`; `--at sigma=-60`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParameterValue {
+    /// The continuation parameter's name.
+    pub parameter: String,
+    /// Its value.
+    pub value: f64,
 }
 
 /// Settings of a one-parameter continuation run.
@@ -70,6 +81,12 @@ pub struct Settings {
     pub detect: Detect,
     /// Arclength tolerance of special-point location, relative to the step (default 1e-12).
     pub event_tolerance: f64,
+    /// Values of the continuation parameters at which to record `UZ` points (default none).
+    #[serde(default)]
+    pub at: Vec<ParameterValue>,
+    /// Special points that end a direction of the run, whichever comes first (default none).
+    #[serde(default)]
+    pub stop_at: Vec<StopAt>,
 }
 
 impl Default for Settings {
@@ -89,6 +106,8 @@ impl Default for Settings {
             direction: Direction::Forward,
             detect: Detect::default(),
             event_tolerance: 1e-12,
+            at: Vec::new(),
+            stop_at: Vec::new(),
         }
     }
 }
@@ -137,6 +156,21 @@ impl Settings {
                 max: self.param_max,
             });
         }
+        for at in &self.at {
+            if !at.value.is_finite() {
+                return Err(ContinuationError::NonFinite {
+                    name: format!("the output value {}", at.parameter),
+                    value: at.value,
+                });
+            }
+        }
+        if let Some(stop) = self.stop_at.iter().find(|s| s.count == 0) {
+            return Err(ContinuationError::InvalidSetting {
+                name: format!("stop_at {}", stop.kind),
+                value: 0.0,
+                requirement: "a count of 1 or more".into(),
+            });
+        }
         if self.max_newton_iterations == 0 {
             return Err(ContinuationError::InvalidSetting {
                 name: "max_newton_iterations".into(),
@@ -157,7 +191,7 @@ impl Settings {
                 serde_json::Value::Null
             }
         };
-        serde_json::json!({
+        let mut json = serde_json::json!({
             "ds": self.ds,
             "ds_min": self.ds_min,
             "ds_max": self.ds_max,
@@ -172,7 +206,15 @@ impl Settings {
             "direction": self.direction,
             "detect": self.detect,
             "event_tolerance": self.event_tolerance,
-        })
+        });
+        // Written only when given, so that files of runs without them stay as they were.
+        if !self.at.is_empty() {
+            json["at"] = serde_json::json!(self.at);
+        }
+        if !self.stop_at.is_empty() {
+            json["stop_at"] = serde_json::json!(self.stop_at);
+        }
+        json
     }
 }
 

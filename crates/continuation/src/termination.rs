@@ -5,6 +5,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::special_kind::StopAt;
+
 /// Why one direction of a run stopped. The run keeps every point computed before.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -53,6 +55,12 @@ pub enum Stop {
     MeshAdaptation {
         /// What went wrong.
         cause: String,
+    },
+    /// The special point the run was asked to stop at was reached; the last point is the
+    /// located special point.
+    SpecialPoint {
+        /// Which special point.
+        at: StopAt,
     },
     /// The run was interrupted ([`crate::interrupt::request`], e.g. by Ctrl-C); the points
     /// computed until then are kept.
@@ -107,6 +115,7 @@ impl fmt::Display for Stop {
             Stop::StateBound { bound } => write!(f, "state bound exceeded (|x| > {bound})"),
             Stop::SingularBorders => f.write_str("the bordered system became singular"),
             Stop::MeshAdaptation { cause } => write!(f, "mesh adaptation failed: {cause}"),
+            Stop::SpecialPoint { at } => write!(f, "reached {at}, the special point to stop at"),
             Stop::Interrupted => f.write_str("interrupted"),
         }
     }

@@ -6,17 +6,24 @@
 //! a test function is, what happens after a point is accepted (border updates, mesh
 //! adaptation), and what a point records in the branch file. The tracer owns everything
 //! else: the step control (`stepsize`), the location of bounds and of the zeros
-//! of test functions by Brent's method on corrected points, the stop criteria (step limit,
-//! bounds, state bound, closed curve), the runs in both directions and their join, and the
-//! assembly of the [`Branch`]. A new curve kind is a new implementation, never a new loop.
+//! of test functions by Brent's method on corrected points, the user functions (`UZ`
+//! points at given parameter values and at the zeros of the problem's events), the stop
+//! criteria (step limit, bounds, state bound, closed curve, a special point asked for),
+//! the runs in both directions and their join, and the assembly of the [`Branch`]. A new
+//! curve kind is a new implementation, never a new loop.
 
-use crate::branch::{Branch, Labeler, NamedValues, Point, SpecialPoint, BRANCH_SCHEMA};
+use std::collections::HashMap;
+
+use crate::branch::{
+    Branch, Labeler, NamedValues, Point, SpecialKind, SpecialPoint, UserFunction, BRANCH_SCHEMA,
+};
 use crate::corrector::max_norm;
 use crate::events::brent;
 use crate::interrupt;
 use crate::problem::ProblemInfo;
 use crate::progress;
 use crate::settings::{Direction, Settings};
+use crate::special_kind::StopAt;
 use crate::stepsize::StepSize;
 use crate::termination::{End, Side, StepFailure, Stop, Termination};
 
@@ -159,6 +166,21 @@ pub trait CurveSystem {
     /// The special point at a sign change of a test function, or `None` when it is no
     /// bifurcation (a pole, a neutral saddle, an unlocated zero the kind does not report).
     fn special(&mut self, crossing: Crossing<Self::Point>) -> Option<Self::Special>;
+    /// The kind of a special point.
+    fn special_kind(&self, special: &Self::Special) -> SpecialKind;
+    /// The `UZ` point at `point`, a located zero of a user function (fully analysed),
+    /// with `residual` the function's size there.
+    fn user_special(&mut self, point: Self::Point, residual: f64) -> Self::Special;
+    /// Index in the unknowns of continuation parameter `i` (0 the first, 1 the second).
+    fn parameter_component(&self, i: usize) -> usize;
+    /// Names of the problem's events this kind evaluates at its points (none by default).
+    fn event_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// The values of the events named by [`event_names`](Self::event_names) at a point.
+    fn event_values(&self, _point: &Self::Point) -> Option<Vec<f64>> {
+        None
+    }
     /// Called for every accepted point while the run goes on (after the stop tests): adapt
     /// borders or the mesh to it. An error ends the run with the point kept.
     fn accept(&mut self, _point: &mut Self::Point, _steps: usize) -> Result<(), Stop> {
@@ -190,6 +212,8 @@ pub struct Located<Q> {
     pub index: usize,
     /// What the curve kind found.
     pub special: Q,
+    /// The user function whose zero it is (`UZ` points only).
+    pub user: Option<UserFunction>,
 }
 
 /// The points of a run (or of two runs joined), its special points and its ends.
@@ -216,7 +240,14 @@ impl<P, Q> Run<P, Q> {
             s.index += 1;
         }
         if let Some(special) = special {
-            self.specials.insert(0, Located { index: 0, special });
+            self.specials.insert(
+                0,
+                Located {
+                    index: 0,
+                    special,
+                    user: None,
+                },
+            );
         }
     }
 }
@@ -295,7 +326,11 @@ pub fn assemble<S: CurveSystem>(sys: &mut S, run: Run<S::Point, S::Special>) -> 
         .map(|s| {
             let record = sys.record_special(&s.special, s.index, String::new());
             let label = labels.next(record.kind);
-            SpecialPoint { label, ..record }
+            SpecialPoint {
+                label,
+                user: s.user.clone(),
+                ..record
+            }
         })
         .collect();
     let two = header.continuation_parameters.len() == 2;
@@ -325,6 +360,9 @@ pub fn trace_side<S: CurveSystem>(
 ) -> Run<S::Point, S::Special> {
     let limits = sys.limits();
     let tests = sys.test_count();
+    let users = user_functions(sys, settings);
+    let mut met: HashMap<SpecialKind, usize> = HashMap::new();
+    let keep_points = !settings.stop_at.is_empty();
     let closes = sys.detects_closed_curves();
     let mut points = vec![start];
     let mut specials = Vec::new();
@@ -373,7 +411,7 @@ pub fn trace_side<S: CurveSystem>(
         let mut ds_taken = step.get();
 
         // Bounds: end exactly on the (last) bound crossed.
-        let mut bound_stop = None;
+        let mut ends_here = None;
         for limit in &limits {
             let c = limit.component;
             let value = sys.unknowns(&next)[c];
@@ -401,7 +439,7 @@ pub fn trace_side<S: CurveSystem>(
                 next = at;
                 ds_taken = s;
             }
-            bound_stop = Some((limit.stop)(bound));
+            ends_here = Some((limit.stop)(bound));
         }
 
         // Special points: sign changes of the test functions over the step, in arclength order.
@@ -431,6 +469,7 @@ pub fn trace_side<S: CurveSystem>(
                 None if before.abs() <= after.abs() => (0.0, prev.clone(), false),
                 None => (ds_taken, next.clone(), false),
             };
+            let kept = keep_points.then(|| point.clone());
             let crossing = Crossing {
                 test,
                 before,
@@ -439,16 +478,79 @@ pub fn trace_side<S: CurveSystem>(
                 located,
             };
             if let Some(special) = sys.special(crossing) {
-                found.push((s, special));
+                found.push(Found {
+                    s,
+                    special,
+                    user: None,
+                    point: kept,
+                });
             }
         }
-        found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (function, test) in &users {
+            let value = |sys: &S, p: &S::Point| test.value(sys, p);
+            let (Some(before), Some(after)) = (value(sys, prev), value(sys, &next)) else {
+                continue;
+            };
+            // A zero exactly at the end of the step counts here, not again at the next.
+            if before == 0.0 || before * after > 0.0 {
+                continue;
+            }
+            let crossing = (before, after);
+            let located = locate(
+                sys,
+                prev,
+                ds_taken,
+                crossing,
+                Detail::Position,
+                settings,
+                value,
+            );
+            let (s, mut point) = match located {
+                Some(located) => located,
+                None if before.abs() <= after.abs() => (0.0, prev.clone()),
+                None => (ds_taken, next.clone()),
+            };
+            let residual = value(sys, &point).map_or(f64::NAN, f64::abs);
+            if let UserTest::Component { component, value } = *test {
+                sys.unknowns_mut(&mut point)[component] = value;
+            }
+            let kept = keep_points.then(|| point.clone());
+            found.push(Found {
+                s,
+                special: sys.user_special(point, residual),
+                user: Some(function.clone()),
+                point: kept,
+            });
+        }
+        found.sort_by(|a, b| a.s.total_cmp(&b.s));
+        // The special point asked for ends the run: it becomes the last point, and what
+        // lies beyond it on this step is dropped.
+        let mut asked = None;
+        for (k, f) in found.iter_mut().enumerate() {
+            let kind = sys.special_kind(&f.special);
+            let count = met.entry(kind).or_insert(0);
+            *count += 1;
+            let at = StopAt {
+                kind,
+                count: *count,
+            };
+            if settings.stop_at.contains(&at) {
+                asked = f.point.take().map(|point| (k, at, f.s, point));
+                break;
+            }
+        }
+        if let Some((k, at, s, point)) = asked {
+            found.truncate(k + 1);
+            ends_here = Some(Stop::SpecialPoint { at });
+            next = point;
+            ds_taken = s;
+        }
         let index = points.len() - 1;
-        specials.extend(
-            found
-                .into_iter()
-                .map(|(_, special)| Located { index, special }),
-        );
+        specials.extend(found.into_iter().map(|f| Located {
+            index,
+            special: f.special,
+            user: f.user,
+        }));
 
         arclength += ds_taken;
         let near_start = closes
@@ -462,7 +564,7 @@ pub fn trace_side<S: CurveSystem>(
             ) < 0.1 * ds_taken;
         let beyond_state_bound = max_norm(sys.state(&next)) > settings.state_bound;
         points.push(next);
-        if let Some(stop) = bound_stop {
+        if let Some(stop) = ends_here {
             break stop;
         }
         if beyond_state_bound {
@@ -483,6 +585,65 @@ pub fn trace_side<S: CurveSystem>(
         specials,
         ends: vec![End { side, steps, stop }],
     }
+}
+
+/// A special point found on a step, before it is recorded.
+struct Found<P, Q> {
+    /// Arclength from the start of the step.
+    s: f64,
+    /// What the curve kind found.
+    special: Q,
+    /// The user function whose zero it is.
+    user: Option<UserFunction>,
+    /// The point itself, kept when the run may stop there.
+    point: Option<P>,
+}
+
+/// How the tracer evaluates a user function.
+#[derive(Clone, Copy, Debug)]
+enum UserTest {
+    /// Unknown `component` minus `value`.
+    Component { component: usize, value: f64 },
+    /// Event `index` of the problem.
+    Event(usize),
+}
+
+impl UserTest {
+    /// The function's value at `point`.
+    fn value<S: CurveSystem>(&self, sys: &S, point: &S::Point) -> Option<f64> {
+        match *self {
+            UserTest::Component { component, value } => {
+                Some(sys.unknowns(point)[component] - value)
+            }
+            UserTest::Event(e) => sys.event_values(point).map(|v| v[e]),
+        }
+    }
+}
+
+/// The user functions of a run: the settings' parameter values (of the curve's
+/// continuation parameters; the input check refuses others) and the problem's events.
+fn user_functions<S: CurveSystem>(sys: &S, settings: &Settings) -> Vec<(UserFunction, UserTest)> {
+    let mut users = Vec::new();
+    if !settings.at.is_empty() {
+        let names = sys.header().continuation_parameters;
+        for at in &settings.at {
+            if let Some(i) = names.iter().position(|n| *n == at.parameter) {
+                let function = UserFunction::ParameterValue {
+                    parameter: at.parameter.clone(),
+                    value: at.value,
+                };
+                let test = UserTest::Component {
+                    component: sys.parameter_component(i),
+                    value: at.value,
+                };
+                users.push((function, test));
+            }
+        }
+    }
+    for (e, name) in sys.event_names().into_iter().enumerate() {
+        users.push((UserFunction::Event { name }, UserTest::Event(e)));
+    }
+    users
 }
 
 /// The corrected point at arclength `s` from `from`, nudged by `tol` either way when the

@@ -76,6 +76,8 @@ pub struct ModelProblem {
     info: ProblemInfo,
     rhs: Program,
     derived: Program,
+    event_names: Vec<String>,
+    events: Program,
 }
 
 impl ModelProblem {
@@ -145,15 +147,24 @@ impl Problem for ModelProblem {
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
         self.derived.eval(x, p, out);
     }
+
+    fn events(&self) -> &[String] {
+        &self.event_names
+    }
+
+    fn event_values(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        self.events.eval(x, p, out);
+    }
 }
 
-const KEYS: [&str; 7] = [
+const KEYS: [&str; 8] = [
     "name",
     "description",
     "variables",
     "parameters",
     "equations",
     "derived",
+    "events",
     "start",
 ];
 
@@ -303,6 +314,17 @@ impl<'a> Reader<'a> {
         }
         let derived = self.compile(&derived_sources, &inputs)?;
 
+        let mut event_names = Vec::new();
+        let mut event_sources = Vec::new();
+        if let Some((_, value)) = entry("events") {
+            for (key, value) in self.table(value, "events")? {
+                self.add_name(&mut names, key.get_ref(), key.span())?;
+                event_names.push(key.get_ref().to_string());
+                event_sources.push(value);
+            }
+        }
+        let events = self.compile(&event_sources, &inputs)?;
+
         let mut start = vec![0.0; variables.len()];
         if let Some((_, value)) = entry("start") {
             for (key, value) in self.table(value, "start")? {
@@ -332,6 +354,8 @@ impl<'a> Reader<'a> {
             },
             rhs,
             derived,
+            event_names,
+            events,
         })
     }
 

@@ -16,6 +16,8 @@
 //! q = "-mu*q + sigma*p"
 //! [derived]                           # optional output quantities
 //! a = "sqrt(p^2 + q^2)"
+//! [events]                            # optional: zeros located as UZ points
+//! a_is_one = "p^2 + q^2 - 1"
 //! [start]                             # optional initial state (missing ones are 0)
 //! p = 0.0
 //! ```
@@ -23,7 +25,7 @@
 //! # The expression language
 //! - Numbers: `1`, `1.5`, `.5`, `2.`, `1e-3`, `1.5E+2` (no sign: `-1` is unary minus).
 //! - Names: a letter or `_`, then letters, digits or `_`: the variables, the parameters,
-//!   and the constants `pi` and `e`. Derived quantities can use the same names (not each
+//!   and the constants `pi` and `e`. Derived quantities and events can use the same names (not each
 //!   other).
 //! - Operators, loosest first: `+ -` (left-associative), `* /` (left-associative), unary
 //!   `-` and `+`, then `^` (right-associative). So `-x^2 = -(x^2)`, `2^3^2 = 2^9`,

@@ -189,6 +189,7 @@ fn branch() -> Branch {
             profile: None,
             trivial_multiplier_error: None,
             multipliers_trusted: None,
+            user: None,
         }],
         termination: Termination {
             reason: "max steps".into(),

@@ -120,14 +120,20 @@ where
         self.sys.state_dim()
     }
 
-    fn derived(&self, z: &[f64]) -> NamedValues {
-        let info = self.record.problem.info();
+    /// Every parameter's value at `z`.
+    fn parameters_at(&self, z: &[f64]) -> Vec<f64> {
         let n = self.n();
         let mut p = self.record.params.to_vec();
         p[self.record.free[0]] = z[n];
         p[self.record.free[1]] = z[n + 1];
+        p
+    }
+
+    fn derived(&self, z: &[f64]) -> NamedValues {
+        let info = self.record.problem.info();
         let mut values = vec![0.0; info.derived.len()];
-        self.record.problem.derived(&z[..n], &p, &mut values);
+        let p = self.parameters_at(z);
+        self.record.problem.derived(&z[..self.n()], &p, &mut values);
         NamedValues::from_names(&info.derived, &values)
     }
 
@@ -269,6 +275,39 @@ where
             normal_form: found.normal_form,
             frequency: found.frequency,
         })
+    }
+
+    fn special_kind(&self, special: &Self::Special) -> SpecialKind {
+        special.kind
+    }
+
+    fn user_special(&mut self, point: Self::Point, residual: f64) -> Self::Special {
+        CurveSpecial {
+            kind: SpecialKind::UZ,
+            z: point.z.as_slice().to_vec(),
+            eigenvalues: point.eigenvalues,
+            residual,
+            normal_form: Vec::new(),
+            frequency: None,
+        }
+    }
+
+    fn parameter_component(&self, i: usize) -> usize {
+        self.n() + i
+    }
+
+    fn event_names(&self) -> Vec<String> {
+        self.record.problem.events().to_vec()
+    }
+
+    fn event_values(&self, point: &Self::Point) -> Option<Vec<f64>> {
+        let z = point.z.as_slice();
+        let mut out = vec![0.0; self.record.problem.events().len()];
+        let p = self.parameters_at(z);
+        self.record
+            .problem
+            .event_values(&z[..self.n()], &p, &mut out);
+        Some(out)
     }
 
     fn accept(&mut self, point: &mut Self::Point, _steps: usize) -> Result<(), Stop> {

@@ -470,6 +470,22 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
         })
     }
 
+    fn special_kind(&self, special: &Special) -> SpecialKind {
+        special.kind
+    }
+
+    fn user_special(&mut self, cycle: Cycle, residual: f64) -> Special {
+        Special {
+            kind: SpecialKind::UZ,
+            cycle,
+            residual,
+        }
+    }
+
+    fn parameter_component(&self, _i: usize) -> usize {
+        self.disc.param_index()
+    }
+
     fn accept(&mut self, point: &mut Cycle, steps: usize) -> Result<(), Stop> {
         if self.cycle.adapt_every > 0 && steps % self.cycle.adapt_every == 0 {
             self.adapt(point)
