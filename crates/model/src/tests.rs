@@ -232,3 +232,29 @@ fn duffing_program_is_small() {
     assert_eq!(p.registers(), 6 + 3 + p.ops().len());
     assert!(p.ops().len() <= 16, "{:?}", p.ops());
 }
+
+#[test]
+fn events_compile_evaluate_and_report_errors_with_their_position() {
+    use continuation::Problem;
+    let text = "variables = [\"x\", \"y\"]\n[parameters]\nc = 2.0\n[equations]\nx = \"y\"\n\
+                y = \"-x\"\n[events]\nhigh = \"x - c\"\nquadrant = \"x*y\"\n";
+    let m = crate::ModelProblem::parse(text, "events.toml", "events").unwrap();
+    assert_eq!(m.events(), ["high".to_string(), "quadrant".to_string()]);
+    let mut out = [0.0; 2];
+    m.event_values(&[3.0, -0.5], &[2.0], &mut out);
+    assert_eq!(out, [1.0, -1.5]);
+    // A model without events has none.
+    let plain = crate::ModelProblem::parse(
+        "variables = [\"x\"]\n[equations]\nx = \"-x\"\n",
+        "plain.toml",
+        "plain",
+    )
+    .unwrap();
+    assert!(plain.events().is_empty());
+    let bad = text.replace("x*y", "x*z");
+    let err = crate::ModelProblem::parse(&bad, "events.toml", "events")
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("events.toml: line 9, column"), "{err}");
+    assert!(err.contains("'z'"), "{err}");
+}
