@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use continuation::Branch;
 
 use crate::output::Destination;
@@ -15,8 +15,7 @@ pub fn read(path: &Path) -> Result<Branch> {
     if path.is_dir() {
         bail!("{shown}: is a folder, not a branch file");
     }
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
-    let branch = Branch::from_json(&text, &shown.to_string())?;
+    let branch = Branch::read(path)?;
     branch
         .check_consistency()
         .map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;

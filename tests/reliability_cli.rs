@@ -279,6 +279,22 @@ fn a_model_file_above_the_size_limit_is_refused_fast() {
 }
 
 #[test]
+fn a_branch_file_that_never_ends_is_refused_fast() {
+    // Found by the campaign's rerun: `continue /dev/zero --from H1` read forever.
+    for args in [
+        &["continue", "/dev/zero", "--from", "H1", "--param", "mu"][..],
+        &["export", "/dev/zero", "--csv", "-"][..],
+        &["plot", "/dev/zero", "--x", "mu", "--y", "x"][..],
+    ] {
+        let err = fails_fast(args);
+        assert!(
+            err.contains("/dev/zero") && err.contains("not a regular file"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
 fn messages_name_the_cause_once_and_in_words() {
     let dir = temp_dir("messages");
     let missing = dir.join("missing.json");

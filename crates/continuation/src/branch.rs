@@ -7,7 +7,7 @@
 
 use std::collections::HashMap;
 use std::fmt;
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::Path;
 
 use nalgebra::Complex;
@@ -72,6 +72,10 @@ impl<'de> Deserialize<'de> for NamedValues {
         deserializer.deserialize_map(NamedValuesVisitor)
     }
 }
+
+/// Most bytes [`Branch::read`] takes from a path that is no regular file (a device, a
+/// FIFO) before it gives up.
+pub const MAX_STREAMED_BRANCH_BYTES: u64 = 256 << 20;
 
 /// Labels special points in the order they are found, numbered per kind: `LP1`, `H1`,
 /// `LP2`, ...
@@ -344,6 +348,16 @@ pub enum BranchFileError {
         /// The schema found.
         found: String,
     },
+    /// A path that is no regular file (a device, a FIFO) gave more than
+    /// [`MAX_STREAMED_BRANCH_BYTES`].
+    #[error(
+        "{path}: not a regular file, and more than {} MiB read from it: no branch file",
+        MAX_STREAMED_BRANCH_BYTES >> 20
+    )]
+    Endless {
+        /// The path.
+        path: String,
+    },
     /// The branch holds a NaN or infinity where JSON needs a number.
     #[error("{path}: not written: {place} is not a finite number (a NaN or infinity)")]
     NonFinite {
@@ -459,13 +473,31 @@ impl Branch {
         }
     }
 
-    /// Reads and checks a branch file.
+    /// Reads and checks a branch file; a path that is no regular file is read up to
+    /// [`MAX_STREAMED_BRANCH_BYTES`].
     pub fn read(path: &Path) -> Result<Branch, BranchFileError> {
-        let text = std::fs::read_to_string(path).map_err(|source| BranchFileError::Io {
-            path: path.display().to_string(),
+        let shown = path.display().to_string();
+        let io = |source| BranchFileError::Io {
+            path: shown.clone(),
             source,
-        })?;
-        Self::from_json(&text, &path.display().to_string())
+        };
+        // A regular file's length is known; `/dev/zero` never ends.
+        let regular = std::fs::metadata(path).is_ok_and(|m| m.is_file());
+        let limit = if regular {
+            u64::MAX
+        } else {
+            MAX_STREAMED_BRANCH_BYTES
+        };
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(limit).read_to_end(&mut bytes))
+            .map_err(io)?;
+        if bytes.len() as u64 >= limit {
+            return Err(BranchFileError::Endless { path: shown });
+        }
+        let text = String::from_utf8(bytes)
+            .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
+        Self::from_json(&text, &shown)
     }
 
     /// Parses branch JSON; `origin` names the source in error messages.

@@ -657,6 +657,15 @@ where
         })
     }
 
+    fn special_detail(&self, test: usize) -> Detail {
+        // A fold is refined and analysed anew; a Hopf test's trials carry the eigenvalues
+        // already; a branch point records the trial's eigenvalues.
+        match test {
+            FOLD | HOPF => Detail::Test(test),
+            _ => Detail::Full,
+        }
+    }
+
     fn special_kind(&self, special: &Self::Special) -> SpecialKind {
         special.kind
     }

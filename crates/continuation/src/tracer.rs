@@ -166,6 +166,12 @@ pub trait CurveSystem {
     /// The special point at a sign change of a test function, or `None` when it is no
     /// bifurcation (a pole, a neutral saddle, an unlocated zero the kind does not report).
     fn special(&mut self, crossing: Crossing<Self::Point>) -> Option<Self::Special>;
+    /// How far [`special`](Self::special) needs the located point at a zero of test
+    /// `test` analysed (`Full` by default): the last location trial is handed over as it
+    /// is when it was analysed so far, instead of being computed again.
+    fn special_detail(&self, _test: usize) -> Detail {
+        Detail::Full
+    }
     /// The kind of a special point.
     fn special_kind(&self, special: &Self::Special) -> SpecialKind;
     /// The `UZ` point at `point`, a located zero of a user function (fully analysed),
@@ -430,7 +436,7 @@ pub fn trace_side<S: CurveSystem>(
                 prev,
                 ds_taken,
                 crossing,
-                Detail::Position,
+                (Detail::Position, Detail::Full),
                 settings,
                 on_bound,
             );
@@ -455,12 +461,18 @@ pub fn trace_side<S: CurveSystem>(
                 continue;
             }
             let value = |sys: &S, p: &S::Point| sys.test_value(test, p);
+            // A point the run may end on is recorded, so analysed in full.
+            let needed = if keep_points {
+                Detail::Full
+            } else {
+                sys.special_detail(test)
+            };
             let located = locate(
                 sys,
                 prev,
                 ds_taken,
                 (before, after),
-                Detail::Test(test),
+                (Detail::Test(test), needed),
                 settings,
                 value,
             );
@@ -501,7 +513,7 @@ pub fn trace_side<S: CurveSystem>(
                 prev,
                 ds_taken,
                 crossing,
-                Detail::Position,
+                (Detail::Position, Detail::Full),
                 settings,
                 value,
             );
@@ -662,14 +674,15 @@ fn trial<S: CurveSystem>(
 }
 
 /// The zero of `value` along the step of length `ds` from `from`, by Brent's method on
-/// corrected points (trials analysed as far as `detail` asks; `ends` are the values at
-/// both ends), with the point there fully analysed and its arclength from `from`.
+/// corrected points (`before` and `after` are the values at both ends; trials analysed as
+/// far as `detail` asks), with the point there analysed as far as `needed` asks (the last
+/// trial when it lies at the zero and `needed` is `detail`) and its arclength from `from`.
 fn locate<S: CurveSystem>(
     sys: &mut S,
     from: &S::Point,
     ds: f64,
     (before, after): (f64, f64),
-    detail: Detail,
+    (detail, needed): (Detail, Detail),
     settings: &Settings,
     value: impl Fn(&S, &S::Point) -> Option<f64>,
 ) -> Option<(f64, S::Point)> {
@@ -690,8 +703,8 @@ fn locate<S: CurveSystem>(
         LOCATION_ITERATIONS,
     )?;
     match last {
-        Some((s, at, point)) if s == root && detail == Detail::Full => Some((at, point)),
-        _ => trial(sys, from, root, tol, Detail::Full),
+        Some((s, at, point)) if s == root && detail == needed => Some((at, point)),
+        _ => trial(sys, from, root, tol, needed),
     }
 }
 
