@@ -507,7 +507,7 @@ pub fn continue_family_run(
         model.info().name
     );
     let run = equilibria(&model, param, steps, &sets, &starts);
-    let outcome = interrupt::run(py, || run.family(member, &values))?;
+    let outcome = interrupt::run_parallel(py, || run.family(member, &values))?;
     let results = outcome.value.map_err(|e| errors::engine(&what, e))?;
     let branch = |b| of_model(b, &model);
     if let Some(signal) = outcome.interrupted {
@@ -616,7 +616,7 @@ pub fn explore_range(
         max_steps,
     };
     let run = with_step_control!(run, steps);
-    let outcome = interrupt::run(py, || run.run())?;
+    let outcome = interrupt::run_parallel(py, || run.run())?;
     let what = format!("cannot explore '{}' in {param}", model.info().name);
     let exploration = outcome.value.map_err(|e| errors::engine(&what, e))?;
     let curves = exploration

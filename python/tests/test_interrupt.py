@@ -100,3 +100,64 @@ def test_an_uncaught_interrupt_ends_the_script_as_ctrl_c_does():
         process.kill()
     assert process.returncode == 1
     assert err.strip().splitlines()[-1] == "bifurcar.Interrupted: interrupted by Ctrl-C"
+
+
+def test_a_python_sigint_handler_of_ones_own_ends_the_run_with_its_exception():
+    # The handler in force during the run passes SIGINT on to Python's handler, and puts
+    # it back afterwards: the next SIGINT goes to the same Python handler.
+    script = f"""
+import json, os, signal
+import bifurcar
+
+def handler(signum, frame):
+    raise RuntimeError("own handler")
+
+signal.signal(signal.SIGINT, handler)
+print("running", flush=True)
+try:
+    bifurcar.continuation(bifurcar.problem("duffing"), "sigma", {LONG})
+    ran = "to its end"
+except RuntimeError as e:
+    ran = str(e)
+try:
+    os.kill(os.getpid(), signal.SIGINT)
+    after = "nothing"
+except RuntimeError as e:
+    after = str(e)
+print(json.dumps({{"ran": ran, "after": after, "same": signal.getsignal(signal.SIGINT) is handler}}))
+"""
+    process = subprocess.Popen(
+        [sys.executable, "-c", script],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert process.stdout.readline().strip() == "running"
+        time.sleep(0.3)
+        process.send_signal(signal.SIGINT)
+        out, err = process.communicate(timeout=30)
+    finally:
+        process.kill()
+    assert process.returncode == 0, err
+    assert json.loads(out) == {"ran": "own handler", "after": "own handler", "same": True}
+
+
+def test_a_run_from_another_python_thread_gives_the_main_threads_branch():
+    import threading
+
+    import bifurcar
+
+    model = bifurcar.problem("duffing")
+    found = {}
+
+    def run():
+        found["branch"] = bifurcar.continuation(model, "sigma", min=-1, max=3)
+        found["family"] = bifurcar.family(model, "sigma", "k", [0.2, 0.3], min=-1, max=3)
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    thread.join()
+    assert found["branch"].to_json() == bifurcar.continuation(model, "sigma", min=-1, max=3).to_json()
+    family = bifurcar.family(model, "sigma", "k", [0.2, 0.3], min=-1, max=3)
+    assert [b.to_json() for b in found["family"]] == [b.to_json() for b in family]
