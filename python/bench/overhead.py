@@ -1,8 +1,10 @@
 """Call overhead of the Python package per branch: `bifurcar.continuation` on the Duffing
 branch (sigma from -1 to 3) against the engine's `Equilibria` builder run from Rust in the
 same extension on the calling thread (`_bench_engine`), both on the same compiled engine.
-The Python call adds the argument conversion, the hand-off of the run to a pool thread
-(for Ctrl-C) and the Branch it returns.
+Both times include freeing the branch (the Python loop drops each result at once). The
+Python call adds the argument conversion, the SIGINT handler it installs for the run's
+duration (the run stays on the calling thread, Python's main one) and the Branch object
+it returns.
 
     python python/bench/overhead.py [ROUNDS] [CALLS]
 

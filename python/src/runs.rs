@@ -636,7 +636,8 @@ pub fn explore_range(
 /// Seconds of each of `repeat` runs of the engine's [`Equilibria`] builder on `model` in
 /// `param` over `[min, max]` from Rust, with the defaults of `continuation` otherwise,
 /// on the calling thread: the reference of the call-overhead bench
-/// (`python/bench/overhead.py`).
+/// (`python/bench/overhead.py`). Each time ends when the branch has been dropped, as the
+/// bench's Python calls end when their unused `Branch` has been freed.
 #[pyfunction]
 pub fn _bench_engine(
     py: Python<'_>,
@@ -651,9 +652,8 @@ pub fn _bench_engine(
         (0..repeat)
             .map(|_| {
                 let started = std::time::Instant::now();
-                let branch = run.run();
-                let seconds = started.elapsed().as_secs_f64();
-                branch.map(|_| seconds)
+                drop(run.run()?);
+                Ok(started.elapsed().as_secs_f64())
             })
             .collect::<Result<Vec<f64>, _>>()
     })
