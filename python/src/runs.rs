@@ -507,7 +507,7 @@ pub fn continue_family_run(
         model.info().name
     );
     let run = equilibria(&model, param, steps, &sets, &starts);
-    let outcome = interrupt::run(py, || run.family(member, &values))?;
+    let outcome = interrupt::run_parallel(py, || run.family(member, &values))?;
     let results = outcome.value.map_err(|e| errors::engine(&what, e))?;
     let branch = |b| of_model(b, &model);
     if let Some(signal) = outcome.interrupted {
@@ -616,7 +616,7 @@ pub fn explore_range(
         max_steps,
     };
     let run = with_step_control!(run, steps);
-    let outcome = interrupt::run(py, || run.run())?;
+    let outcome = interrupt::run_parallel(py, || run.run())?;
     let what = format!("cannot explore '{}' in {param}", model.info().name);
     let exploration = outcome.value.map_err(|e| errors::engine(&what, e))?;
     let curves = exploration
@@ -636,7 +636,8 @@ pub fn explore_range(
 /// Seconds of each of `repeat` runs of the engine's [`Equilibria`] builder on `model` in
 /// `param` over `[min, max]` from Rust, with the defaults of `continuation` otherwise,
 /// on the calling thread: the reference of the call-overhead bench
-/// (`python/bench/overhead.py`).
+/// (`python/bench/overhead.py`). Each time ends when the branch has been dropped, as the
+/// bench's Python calls end when their unused `Branch` has been freed.
 #[pyfunction]
 pub fn _bench_engine(
     py: Python<'_>,
@@ -651,9 +652,8 @@ pub fn _bench_engine(
         (0..repeat)
             .map(|_| {
                 let started = std::time::Instant::now();
-                let branch = run.run();
-                let seconds = started.elapsed().as_secs_f64();
-                branch.map(|_| seconds)
+                drop(run.run()?);
+                Ok(started.elapsed().as_secs_f64())
             })
             .collect::<Result<Vec<f64>, _>>()
     })
