@@ -1,7 +1,8 @@
 //! Fuzz target for the model-file reader, as a property test that runs inside `cargo
 //! test`: the shipped model files (`problems/models/*.toml`) mutated byte by byte and line
 //! by line either compile or give an error naming the file (never a panic), and a model
-//! that compiles evaluates its right-hand side and derived quantities without panicking.
+//! that compiles evaluates its right-hand side, derived quantities and events without
+//! panicking.
 //!
 //! By default 20,000 cases (about a second); run longer with, e.g.,
 //! `PROPTEST_CASES=200000 cargo test -p model --test fuzz_model_files`.
@@ -122,7 +123,8 @@ fn apply(text: &str, edit: &Edit) -> String {
     }
 }
 
-/// Compiles `text`; a model that compiles is evaluated at its start and defaults.
+/// Compiles `text`; a model that compiles is evaluated (right-hand side, derived
+/// quantities, events) at its start and defaults.
 fn exercise(text: &str) -> Result<(), TestCaseError> {
     match ModelProblem::parse(text, "fuzz.toml", "fuzz") {
         Err(e) => prop_assert!(e.to_string().starts_with("fuzz.toml: "), "{e}"),
@@ -133,6 +135,8 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
             problem.rhs(&info.start, &params, &mut f);
             let mut derived = vec![0.0; info.derived.len()];
             problem.derived(&info.start, &params, &mut derived);
+            let mut events = vec![0.0; problem.events().len()];
+            problem.event_values(&info.start, &params, &mut events);
         }
     }
     Ok(())
