@@ -101,6 +101,7 @@ impl<'a, P: DynProblem + ?Sized> Equilibria<'a, P> {
 
     run_setters!();
     step_setters!();
+    user_point_setters!();
 
     /// Traces the branch: Newton onto an equilibrium from the start guess, then
     /// continuation until a stop criterion. Errors only when the run cannot start (an
@@ -182,6 +183,7 @@ mod tests {
     use super::*;
     use crate::api::test_problems::cusp;
     use crate::settings::{Direction, Settings};
+    use crate::SpecialKind;
 
     #[test]
     fn names_become_the_indices_and_values_of_the_engine_call() {
@@ -211,6 +213,33 @@ mod tests {
             assert!((fold.parameter.abs() - mu).abs() < 1e-10, "{fold:?}");
         }
         assert_eq!(branch.special_points.len(), 2);
+    }
+
+    #[test]
+    fn output_values_and_stops_reach_the_run() {
+        // x' = mu + x - x^3 from x = -1.3: at mu = 0 the equilibrium is x = -1; the fold
+        // LP1 at mu = 2 / (3 sqrt 3), x = -1 / sqrt 3 ends the run.
+        let problem = cusp();
+        let branch = Equilibria::new(&problem, "mu")
+            .bounds(-2.0, 2.0)
+            .output_at("mu", 0.0)
+            .stop_at(crate::StopAt {
+                kind: SpecialKind::LP,
+                count: 1,
+            })
+            .tolerance(1e-12)
+            .residual_tolerance(1e-13)
+            .run()
+            .unwrap();
+        let uz: Vec<_> = branch.special_points_of(SpecialKind::UZ).collect();
+        assert_eq!(uz.len(), 1);
+        assert_eq!(uz[0].parameter, 0.0);
+        assert!((uz[0].x[0] + 1.0).abs() < 1e-12, "{:?}", uz[0]);
+        let last = branch.points.last().unwrap();
+        let fold = 2.0 / (3.0 * 3f64.sqrt());
+        assert!((last.parameter - fold).abs() < 1e-10, "{last:?}");
+        assert!((last.x[0] + 1.0 / 3f64.sqrt()).abs() < 1e-5, "{last:?}");
+        assert_eq!(branch.settings["tolerance"], 1e-12);
     }
 
     #[test]

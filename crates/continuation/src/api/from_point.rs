@@ -155,6 +155,7 @@ impl<'a, P: DynProblem + ?Sized> FromPoint<'a, P> {
 
     run_setters!();
     step_setters!();
+    user_point_setters!();
 
     /// Continues the fold curve (from an `LP`) or the Hopf curve (from an `H`) in the
     /// continuation parameter and `parameter2`, the first bounded by

@@ -115,8 +115,8 @@ pub(crate) fn finite_bound(
     }
 }
 
-/// Setters of the step control and detection, for a builder whose field `options` has a
-/// `settings: Settings` field.
+/// Setters of the step control, detection and Newton's tolerances, for a builder whose
+/// field `options` has a `settings: Settings` field.
 macro_rules! step_setters {
     () => {
         /// Initial arclength step ([`Settings::ds`](crate::Settings::ds), default 0.01).
@@ -147,6 +147,44 @@ macro_rules! step_setters {
         /// default all).
         pub fn detect(mut self, detect: $crate::Detect) -> Self {
             self.options.settings.detect = detect;
+            self
+        }
+
+        /// Newton's step tolerance ([`Settings::tolerance`](crate::Settings::tolerance),
+        /// default 1e-10).
+        pub fn tolerance(mut self, tolerance: f64) -> Self {
+            self.options.settings.tolerance = tolerance;
+            self
+        }
+
+        /// Newton's residual tolerance
+        /// ([`Settings::residual_tolerance`](crate::Settings::residual_tolerance), default
+        /// 1e-9).
+        pub fn residual_tolerance(mut self, tolerance: f64) -> Self {
+            self.options.settings.residual_tolerance = tolerance;
+            self
+        }
+    };
+}
+
+/// Setters of the output values and the stops of a run that traces one curve, for a
+/// builder whose field `options` is a [`RunOptions`].
+macro_rules! user_point_setters {
+    () => {
+        /// Records a `UZ` point where the continuation parameter `name` equals `value`
+        /// ([`Settings::at`](crate::Settings::at); repeatable).
+        pub fn output_at(mut self, name: &str, value: f64) -> Self {
+            self.options.settings.at.push($crate::ParameterValue {
+                parameter: name.to_owned(),
+                value,
+            });
+            self
+        }
+
+        /// Ends each direction at this special point
+        /// ([`Settings::stop_at`](crate::Settings::stop_at); repeatable).
+        pub fn stop_at(mut self, at: $crate::StopAt) -> Self {
+            self.options.settings.stop_at.push(at);
             self
         }
     };
