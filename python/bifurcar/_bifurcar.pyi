@@ -181,6 +181,10 @@ def continuation(
     ds_max: float | None = None,
     ds_min: float | None = None,
     max_steps: int | None = None,
+    tolerance: float | None = None,
+    residual_tolerance: float | None = None,
+    outputs: Mapping[str, float | Sequence[float]] | None = None,
+    stop_at: str | Sequence[str] | None = None,
     at: str | None = None,
     model: Model | None = None,
     param2: str | None = None,
@@ -193,7 +197,9 @@ def continuation(
     profile_every: int | None = None,
 ) -> Branch:
     """A branch of equilibria, or from a special point (`at=`) of a branch: fold or Hopf
-    curve (`param2=`), branch switching (BP), cycles (`cycles=True`)."""
+    curve (`param2=`), branch switching (BP), cycles (`cycles=True`). `outputs=` records
+    `UZ` points at values of a continuation parameter (`--at`), `stop_at=` ends each
+    direction at a special point such as `"LP2"` (`--stop-at`)."""
 
 def family(
     model: Model,
@@ -210,6 +216,8 @@ def family(
     ds_max: float | None = None,
     ds_min: float | None = None,
     max_steps: int | None = None,
+    tolerance: float | None = None,
+    residual_tolerance: float | None = None,
 ) -> list[Branch]:
     """One branch per value of parameter `member`, traced in parallel."""
 
@@ -234,5 +242,7 @@ def explore(
     ds_max: float | None = None,
     ds_min: float | None = None,
     max_steps: int | None = None,
+    tolerance: float | None = None,
+    residual_tolerance: float | None = None,
 ) -> list[Branch]:
     """Every branch of equilibria in [min, max], isolas included."""

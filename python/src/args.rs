@@ -10,6 +10,21 @@ pub fn numbers(dict: Option<&Bound<'_, PyDict>>, what: &str) -> PyResult<Vec<(St
     entries(dict, what, "a number", |v| v.extract::<f64>().ok())
 }
 
+/// The entries of `dict` (argument `what`) as `(name, value)` pairs, in order, a
+/// sequence of numbers giving one pair per number (`outputs={"sigma": [-60, -58.5]}`).
+pub fn number_lists(dict: Option<&Bound<'_, PyDict>>, what: &str) -> PyResult<Vec<(String, f64)>> {
+    let lists = entries(dict, what, "a number or a list of numbers", |v| {
+        v.extract::<f64>()
+            .map(|x| vec![x])
+            .or_else(|_| v.extract::<Vec<f64>>())
+            .ok()
+    })?;
+    Ok(lists
+        .into_iter()
+        .flat_map(|(name, values)| values.into_iter().map(move |v| (name.clone(), v)))
+        .collect())
+}
+
 /// The entries of `dict` (argument `what`) as `(name, text)` pairs, in order.
 pub fn texts(dict: Option<&Bound<'_, PyDict>>, what: &str) -> PyResult<Vec<(String, String)>> {
     entries(dict, what, "a string", |v| v.extract::<String>().ok())

@@ -7,7 +7,7 @@
 use continuation::termination::Stop;
 use continuation::{
     Branch as EngineBranch, ContinuationError, Direction, Equilibria, Explore, FromPoint,
-    SpecialKind,
+    SpecialKind, StopAt,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -37,7 +37,7 @@ fn check_finite_entries(entries: &[(String, f64)]) -> PyResult<()> {
 }
 
 /// The step options shared by every run (`bifurcar continue`'s step flags).
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 struct Steps {
     min: Option<f64>,
     max: Option<f64>,
@@ -46,13 +46,20 @@ struct Steps {
     ds_max: Option<f64>,
     ds_min: Option<f64>,
     max_steps: Option<usize>,
+    tolerance: Option<f64>,
+    residual_tolerance: Option<f64>,
+    /// Output values of continuation parameters (`UZ` points), as `--at`.
+    outputs: Vec<(String, f64)>,
+    /// Special points to stop at, as `--stop-at`.
+    stop_at: Vec<StopAt>,
 }
 
 /// `$run` (a builder) with the step control of `$steps` that was given; the others keep
 /// the builder's defaults.
 macro_rules! with_step_control {
     ($run:expr, $steps:expr) => {{
-        let (steps, mut run): (Steps, _) = ($steps, $run);
+        let steps: &Steps = &$steps;
+        let mut run = $run;
         if let Some(ds) = steps.ds {
             run = run.ds(ds);
         }
@@ -65,6 +72,12 @@ macro_rules! with_step_control {
         if let Some(max_steps) = steps.max_steps {
             run = run.max_steps(max_steps);
         }
+        if let Some(tolerance) = steps.tolerance {
+            run = run.tolerance(tolerance);
+        }
+        if let Some(tolerance) = steps.residual_tolerance {
+            run = run.residual_tolerance(tolerance);
+        }
         run
     }};
 }
@@ -73,8 +86,14 @@ macro_rules! with_step_control {
 /// direction and step control.
 macro_rules! with_steps {
     ($run:expr, $steps:expr) => {{
-        let steps: Steps = $steps;
+        let steps: &Steps = &$steps;
         let mut run = with_step_control!($run.direction(steps.direction), steps);
+        for (name, value) in &steps.outputs {
+            run = run.output_at(name, *value);
+        }
+        for &at in &steps.stop_at {
+            run = run.stop_at(at);
+        }
         if let Some(min) = steps.min {
             run = run.min(min);
         }
@@ -83,6 +102,28 @@ macro_rules! with_steps {
         }
         run
     }};
+}
+
+/// `stop_at=` (a code such as `"LP2"`, or a list of them) as the engine's stops.
+fn stops(stop_at: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<StopAt>> {
+    let Some(value) = stop_at else {
+        return Ok(Vec::new());
+    };
+    let codes: Vec<String> = match value.extract::<String>() {
+        Ok(code) => vec![code],
+        Err(_) => value.extract::<Vec<String>>().map_err(|_| {
+            pyo3::exceptions::PyTypeError::new_err(
+                "stop_at must be a special point's code such as 'LP2', or a list of them",
+            )
+        })?,
+    };
+    codes
+        .iter()
+        .map(|code| {
+            code.parse::<StopAt>()
+                .map_err(|e| input(format!("stop_at: {e}")))
+        })
+        .collect()
 }
 
 /// `direction=` as the engine's direction.
@@ -169,7 +210,7 @@ fn interrupted<'py>(py: Python<'py>, signal: PyErr, partial: Option<Bound<'py, P
 /// the periodic orbits born at a Hopf point (or the doubled ones at a period doubling).
 /// The keyword arguments are the options of `bifurcar continue`.
 #[pyfunction]
-#[pyo3(signature = (source, param, *, min=None, max=None, direction="forward", set=None, start=None, ds=None, ds_max=None, ds_min=None, max_steps=None, at=None, model=None, param2=None, min2=None, max2=None, cycles=false, ntst=None, ncol=None, max_period=None, profile_every=None))]
+#[pyo3(signature = (source, param, *, min=None, max=None, direction="forward", set=None, start=None, ds=None, ds_max=None, ds_min=None, max_steps=None, tolerance=None, residual_tolerance=None, outputs=None, stop_at=None, at=None, model=None, param2=None, min2=None, max2=None, cycles=false, ntst=None, ncol=None, max_period=None, profile_every=None))]
 #[pyo3(name = "continuation")]
 #[allow(clippy::too_many_arguments)]
 pub fn continue_run(
@@ -185,6 +226,10 @@ pub fn continue_run(
     ds_max: Option<f64>,
     ds_min: Option<f64>,
     max_steps: Option<usize>,
+    tolerance: Option<f64>,
+    residual_tolerance: Option<f64>,
+    outputs: Option<&Bound<'_, PyDict>>,
+    stop_at: Option<&Bound<'_, PyAny>>,
     at: Option<&str>,
     model: Option<Model>,
     param2: Option<&str>,
@@ -204,6 +249,10 @@ pub fn continue_run(
         ds_max,
         ds_min,
         max_steps,
+        tolerance,
+        residual_tolerance,
+        outputs: args::number_lists(outputs, "outputs")?,
+        stop_at: stops(stop_at)?,
     };
     let sets = args::numbers(set, "set")?;
     let starts = args::numbers(start, "start")?;
@@ -374,7 +423,7 @@ impl Start<'_> {
         param2: &str,
         (min2, max2): (Option<f64>, Option<f64>),
     ) -> PyResult<Branch> {
-        let steps = self.steps;
+        let steps = &self.steps;
         check_finite(&[
             ("min", steps.min),
             ("max", steps.max),
@@ -454,7 +503,7 @@ impl Start<'_> {
 /// raises a StartError naming them, with the list (None for a failed member) as its
 /// `branches`.
 #[pyfunction]
-#[pyo3(signature = (model, param, member, values, *, min=None, max=None, direction="forward", set=None, start=None, ds=None, ds_max=None, ds_min=None, max_steps=None))]
+#[pyo3(signature = (model, param, member, values, *, min=None, max=None, direction="forward", set=None, start=None, ds=None, ds_max=None, ds_min=None, max_steps=None, tolerance=None, residual_tolerance=None))]
 #[pyo3(name = "family")]
 #[allow(clippy::too_many_arguments)]
 pub fn continue_family_run(
@@ -472,6 +521,8 @@ pub fn continue_family_run(
     ds_max: Option<f64>,
     ds_min: Option<f64>,
     max_steps: Option<usize>,
+    tolerance: Option<f64>,
+    residual_tolerance: Option<f64>,
 ) -> PyResult<Vec<Branch>> {
     let model = model_of(model)?;
     let steps = Steps {
@@ -482,6 +533,10 @@ pub fn continue_family_run(
         ds_max,
         ds_min,
         max_steps,
+        tolerance,
+        residual_tolerance,
+        outputs: Vec::new(),
+        stop_at: Vec::new(),
     };
     let sets = args::numbers(set, "set")?;
     let starts = args::numbers(start, "start")?;
@@ -551,7 +606,7 @@ pub fn continue_family_run(
 /// guess box `start +- scale max(1, |start|)` per variable or `box={"x": (low, high)}`.
 /// Returns the curves in the order they were found.
 #[pyfunction]
-#[pyo3(signature = (model, param, *, min, max, set=None, start=None, r#box=None, scale=1.0, samples=20, guesses=40, seed=1, merge_tolerance=0.1, free_newton=true, batch=2, threads=None, ds=None, ds_max=None, ds_min=None, max_steps=None))]
+#[pyo3(signature = (model, param, *, min, max, set=None, start=None, r#box=None, scale=1.0, samples=20, guesses=40, seed=1, merge_tolerance=0.1, free_newton=true, batch=2, threads=None, ds=None, ds_max=None, ds_min=None, max_steps=None, tolerance=None, residual_tolerance=None))]
 #[pyo3(name = "explore")]
 #[allow(clippy::too_many_arguments)]
 pub fn explore_range(
@@ -575,6 +630,8 @@ pub fn explore_range(
     ds_max: Option<f64>,
     ds_min: Option<f64>,
     max_steps: Option<usize>,
+    tolerance: Option<f64>,
+    residual_tolerance: Option<f64>,
 ) -> PyResult<Vec<Branch>> {
     let model = model_of(model)?;
     let sets = args::numbers(set, "set")?;
@@ -614,6 +671,10 @@ pub fn explore_range(
         ds_max,
         ds_min,
         max_steps,
+        tolerance,
+        residual_tolerance,
+        outputs: Vec::new(),
+        stop_at: Vec::new(),
     };
     let run = with_step_control!(run, steps);
     let outcome = interrupt::run_parallel(py, || run.run())?;

@@ -31,6 +31,26 @@ def test_duffing_options_map_onto_the_cli_flags(cli, tmp_path):
     assert_same_branch(br, tmp_path / "d.json", tmp_path)
 
 
+def test_tolerances_outputs_and_stops_map_onto_the_cli_flags(cli, tmp_path):
+    cli(
+        "continue", "duffing", "--param", "sigma", "--min", "-1", "--max", "3",
+        "--tolerance", "1e-12", "--residual-tolerance", "1e-11", "--at", "sigma=0,0.5",
+        "--stop-at", "LP2", "--out", "d.json",
+    )
+    br = bifurcar.continuation(
+        bifurcar.problem("duffing"), "sigma", min=-1, max=3, tolerance=1e-12,
+        residual_tolerance=1e-11, outputs={"sigma": [0.0, 0.5]}, stop_at="LP2",
+    )
+    assert [sp.label for sp in br.special_points] == ["UZ1", "UZ2", "LP1", "UZ3", "LP2"]
+    assert abs(br["sigma"][-1] - br.special_point("LP2").parameter) < 1e-8
+    assert_same_branch(br, tmp_path / "d.json", tmp_path)
+    one = bifurcar.continuation(
+        bifurcar.problem("duffing"), "sigma", min=-1, max=3, outputs={"sigma": 0.5},
+        stop_at=["UZ2", "H"],
+    )
+    assert [sp.kind for sp in one.special_points] == ["UZ", "LP", "UZ"]
+
+
 def test_model_file_hopf_point_and_its_cycles_equal_the_cli(cli, tmp_path):
     model_file = MODELS / "brusselator.toml"
     cli("continue", model_file, "--param", "B", "--max", "3", "--out", "b.json")

@@ -215,6 +215,25 @@ def test_engine_errors_of_families_and_explorations_are_input_errors():
 
 
 def test_a_start_the_numerics_cannot_make_is_a_start_error():
-    # x' = x^2 + 1 has no equilibrium: Newton cannot start.
+    # x' = x^2 + 1 has no equilibrium: Newton cannot start. From x = 0, where f_x = 0, it has
+    # no step at all; from x = 3 it wanders.
+    model = bifurcar.Model(equations={"x": "x^2 + 1 + 0*a"}, parameters={"a": 1.0})
+    with pytest.raises(
+        bifurcar.StartError,
+        match="^cannot start the continuation of 'model' in a: the Jacobian f_x is singular at Newton iteration 0",
+    ):
+        bifurcar.continuation(model, "a")
     with pytest.raises(bifurcar.StartError, match="^cannot start the continuation of 'model' in a: Newton"):
-        bifurcar.continuation(bifurcar.Model(equations={"x": "x^2 + 1 + 0*a"}, parameters={"a": 1.0}), "a")
+        bifurcar.continuation(model, "a", start={"x": 3.0})
+
+
+def test_bad_outputs_and_stops_are_named():
+    duffing = bifurcar.problem("duffing")
+    with pytest.raises(bifurcar.InputError, match="stop_at: 'XY' is no kind of special point"):
+        bifurcar.continuation(duffing, "sigma", stop_at="XY")
+    with pytest.raises(TypeError, match="stop_at must be"):
+        bifurcar.continuation(duffing, "sigma", stop_at=3)
+    with pytest.raises(bifurcar.InputError, match="'k' is fixed in this run, which continues sigma"):
+        bifurcar.continuation(duffing, "sigma", outputs={"k": 0.1})
+    with pytest.raises(bifurcar.InputError, match="tolerance"):
+        bifurcar.continuation(duffing, "sigma", tolerance=-1.0)
