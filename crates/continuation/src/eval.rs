@@ -1,6 +1,8 @@
 //! Evaluation of `F(y) = f(x, p)` on the extended state `y = (x, lambda)`, where `lambda`
 //! is the continuation parameter, and of its exact derivatives by forward-mode automatic
-//! differentiation. Buffers are allocated once, so evaluations do not allocate.
+//! differentiation; for a forced system also `f(x, t, p)` with its derivative in `t`, and
+//! the forcing period `T(lambda)` with its derivative. Buffers are allocated once, so
+//! evaluations do not allocate.
 
 use num_dual::{Dual64, HyperDual64, HyperHyperDual64};
 
@@ -115,6 +117,55 @@ impl<'a, P: DynProblem + ?Sized> Evaluator<'a, P> {
         if cols == 0 {
             self.residual(y, f);
         }
+    }
+
+    /// `f(x, t, p)` of a forced system at `y = (x, lambda)` into `f` (`n` entries).
+    pub fn residual_at(&mut self, y: &[f64], t: f64, f: &mut [f64]) {
+        self.f64_p[self.free] = y[self.n];
+        self.problem
+            .rhs_at_f64(&y[..self.n], t, &self.f64_p, &mut f[..self.n]);
+    }
+
+    /// `f(x, t, p)` into `f` and its `n + 2` derivative columns into `jac` (column `j` at
+    /// `jac[j * ld .. j * ld + n]`): `f_x` (columns `0..n`), `f_lambda` (column `n`) and
+    /// `f_t` (column `n + 1`).
+    pub fn jacobian_at(&mut self, y: &[f64], t: f64, f: &mut [f64], jac: &mut [f64], ld: usize) {
+        let n = self.n;
+        for (d, &v) in self.dual_x.iter_mut().zip(&y[..n]) {
+            *d = Dual64::from(v);
+        }
+        self.dual_p[self.free] = Dual64::from(y[n]);
+        for j in 0..n + 2 {
+            let mut time = Dual64::from(t);
+            match j {
+                j if j < n => self.dual_x[j].eps = 1.0,
+                j if j == n => self.dual_p[self.free].eps = 1.0,
+                _ => time.eps = 1.0,
+            }
+            self.problem
+                .rhs_at_dual(&self.dual_x, time, &self.dual_p, &mut self.dual_f);
+            match j {
+                j if j < n => self.dual_x[j].eps = 0.0,
+                j if j == n => self.dual_p[self.free].eps = 0.0,
+                _ => {}
+            }
+            let col = &mut jac[j * ld..j * ld + n];
+            for (c, d) in col.iter_mut().zip(&self.dual_f) {
+                *c = d.eps;
+            }
+        }
+        for (fi, d) in f[..n].iter_mut().zip(&self.dual_f) {
+            *fi = d.re;
+        }
+    }
+
+    /// The forcing period `T(lambda)` and its derivative `dT/dlambda`, `None` for an
+    /// autonomous problem.
+    pub fn forcing_period(&mut self, lambda: f64) -> Option<(f64, f64)> {
+        self.dual_p[self.free] = Dual64::new(lambda, 1.0);
+        let period = self.problem.forcing_period_dual(&self.dual_p);
+        self.dual_p[self.free] = Dual64::from(lambda);
+        period.map(|t| (t.re, t.eps))
     }
 
     /// Second directional derivative `D^2 F(y)[u, v]` into `out`, for directions `u`, `v`

@@ -1,4 +1,5 @@
-//! The interface a dynamical system implements to be continued: `x' = f(x, p)`.
+//! The interface a dynamical system implements to be continued: `x' = f(x, p)`, or a
+//! forced system `x' = f(x, t, p)` periodic in `t` with a period `T(p)` it declares.
 //!
 //! A problem writes its right-hand side once, generic over [`Scalar`], so that the engine
 //! can evaluate it with plain `f64` and with forward-mode dual numbers (exact Jacobians,
@@ -92,6 +93,20 @@ pub trait Problem: Send + Sync {
     /// Writes `f(x, p)` into `f`. `x` has `info().dim()` entries, `p` one per parameter.
     fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]);
 
+    /// Writes `f(x, t, p)` of a forced system into `f`; the default ignores `t` and
+    /// writes [`rhs`](Self::rhs). A forced system implements this, [`rhs`](Self::rhs) as
+    /// its value at `t = 0`, and [`forcing_period`](Self::forcing_period).
+    fn rhs_at<S: Scalar>(&self, x: &[S], _t: S, p: &[S], f: &mut [S]) {
+        self.rhs(x, p, f)
+    }
+
+    /// The forcing period `T(p)` of a forced system, `None` for an autonomous one (the
+    /// default). `f(x, t + T(p), p) = f(x, t, p)` must hold; a value that is not positive
+    /// and finite is refused by the runs that need it.
+    fn forcing_period<S: Scalar>(&self, _p: &[S]) -> Option<S> {
+        None
+    }
+
     /// Writes the derived quantities named in `info().derived` into `out`.
     fn derived(&self, _x: &[f64], _p: &[f64], _out: &mut [f64]) {}
 
@@ -132,6 +147,14 @@ pub trait DynProblem: Send + Sync {
     );
     /// `f` with [`Dual5`] numbers (mixed derivatives up to order five).
     fn rhs_dual5(&self, x: &[Dual5], p: &[Dual5], f: &mut [Dual5]);
+    /// `f(x, t, p)` of a forced system in `f64` (`f(x, p)` for an autonomous one).
+    fn rhs_at_f64(&self, x: &[f64], t: f64, p: &[f64], f: &mut [f64]);
+    /// `f(x, t, p)` with first-order dual numbers (a derivative in `x`, `t` or `p`).
+    fn rhs_at_dual(&self, x: &[Dual64], t: Dual64, p: &[Dual64], f: &mut [Dual64]);
+    /// The forcing period `T(p)`, `None` for an autonomous system.
+    fn forcing_period_f64(&self, p: &[f64]) -> Option<f64>;
+    /// `T(p)` with first-order dual numbers (its derivative in a parameter).
+    fn forcing_period_dual(&self, p: &[Dual64]) -> Option<Dual64>;
     /// Derived output quantities.
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]);
     /// Names of the events.
@@ -167,6 +190,20 @@ impl<P: Problem> DynProblem for P {
     }
     fn rhs_dual5(&self, x: &[Dual5], p: &[Dual5], f: &mut [Dual5]) {
         self.rhs(x, p, f)
+    }
+    #[inline]
+    fn rhs_at_f64(&self, x: &[f64], t: f64, p: &[f64], f: &mut [f64]) {
+        self.rhs_at(x, t, p, f)
+    }
+    #[inline]
+    fn rhs_at_dual(&self, x: &[Dual64], t: Dual64, p: &[Dual64], f: &mut [Dual64]) {
+        self.rhs_at(x, t, p, f)
+    }
+    fn forcing_period_f64(&self, p: &[f64]) -> Option<f64> {
+        self.forcing_period(p)
+    }
+    fn forcing_period_dual(&self, p: &[Dual64]) -> Option<Dual64> {
+        self.forcing_period(p)
     }
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
         Problem::derived(self, x, p, out)

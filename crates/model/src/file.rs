@@ -78,6 +78,7 @@ pub struct ModelProblem {
     derived: Program,
     event_names: Vec<String>,
     events: Program,
+    period: Option<Program>,
 }
 
 impl ModelProblem {
@@ -144,6 +145,19 @@ impl Problem for ModelProblem {
         self.rhs.eval(x, p, f);
     }
 
+    #[inline]
+    fn rhs_at<S: Scalar>(&self, x: &[S], t: S, p: &[S], f: &mut [S]) {
+        self.rhs.eval_at(x, p, t, f);
+    }
+
+    fn forcing_period<S: Scalar>(&self, p: &[S]) -> Option<S> {
+        self.period.as_ref().map(|program| {
+            let mut out = [S::from(0.0)];
+            program.eval(&[], p, &mut out);
+            out[0]
+        })
+    }
+
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
         self.derived.eval(x, p, out);
     }
@@ -157,7 +171,7 @@ impl Problem for ModelProblem {
     }
 }
 
-const KEYS: [&str; 8] = [
+const KEYS: [&str; 9] = [
     "name",
     "description",
     "variables",
@@ -165,8 +179,12 @@ const KEYS: [&str; 8] = [
     "equations",
     "derived",
     "events",
+    "forcing",
     "start",
 ];
+
+/// The name of the time in the equations of a forced model.
+const TIME: &str = "t";
 
 struct Reader<'a> {
     text: &'a str,
@@ -264,6 +282,22 @@ impl<'a> Reader<'a> {
 
         let mut inputs = variables.clone();
         inputs.extend(parameters.iter().map(|p| p.name.clone()));
+        // A forced model: the period is an expression of the parameters, and the
+        // equations (only they) may use the time as their last input.
+        let forcing = entry("forcing");
+        let period = match forcing {
+            Some((key, value)) => {
+                let source = self.forcing_period(key, value)?;
+                let names: Vec<String> = parameters.iter().map(|p| p.name.clone()).collect();
+                Some(self.compile(&[source], &names)?)
+            }
+            None => None,
+        };
+        let mut equation_inputs = inputs.clone();
+        if forcing.is_some() {
+            self.time_is_free(&names)?;
+            equation_inputs.push(TIME.into());
+        }
 
         // Equations: exactly one per variable, compiled in the variables' order.
         let Some((eq_key, eq_value)) = entry("equations") else {
@@ -301,7 +335,7 @@ impl<'a> Reader<'a> {
             };
             sources.push(*value);
         }
-        let rhs = self.compile(&sources, &inputs)?;
+        let rhs = self.compile(&sources, &equation_inputs)?;
 
         let mut derived_names = Vec::new();
         let mut derived_sources = Vec::new();
@@ -343,6 +377,10 @@ impl<'a> Reader<'a> {
             }
         }
 
+        if forcing.is_some() {
+            self.time_is_free(&names)?;
+        }
+
         Ok(ModelProblem {
             info: ProblemInfo {
                 name,
@@ -356,6 +394,54 @@ impl<'a> Reader<'a> {
             derived,
             event_names,
             events,
+            period,
+        })
+    }
+
+    /// Refuses a name `t` (the time of a forced model) among `names`.
+    fn time_is_free(&self, names: &[(String, Range<usize>)]) -> Result<(), ModelError> {
+        match names.iter().find(|(n, _)| n == TIME) {
+            Some((_, span)) => Err(self.err(
+                span,
+                ErrorKind::DuplicateName,
+                format!(
+                    "'{TIME}' is the time in the equations of a forced model (one with \
+                     [forcing]); choose another name"
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// The `period` expression of the `[forcing]` table `value` (at `key`).
+    fn forcing_period<'v>(
+        &self,
+        key: &Spanned<std::borrow::Cow<'_, str>>,
+        value: &'v Spanned<DeValue<'v>>,
+    ) -> Result<&'v Spanned<DeValue<'v>>, ModelError> {
+        let mut period = None;
+        for (k, v) in self.table(value, "forcing")? {
+            if k.get_ref() != "period" {
+                return Err(self.err(
+                    &k.span(),
+                    ErrorKind::Invalid,
+                    format!(
+                        "unknown key '{}' in [forcing]; it has one key, period = \"...\" \
+                         (an expression of the parameters)",
+                        k.get_ref()
+                    ),
+                ));
+            }
+            period = Some(v);
+        }
+        period.ok_or_else(|| {
+            self.err(
+                &key.span(),
+                ErrorKind::Invalid,
+                "[forcing] has no period = \"...\" (the forcing period, an expression of the \
+                 parameters, e.g. \"2*pi/Omega\")"
+                    .into(),
+            )
         })
     }
 

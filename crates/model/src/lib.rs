@@ -1,4 +1,4 @@
-//! Model files: systems of ODEs `x' = f(x, p)` written as text equations in a TOML file,
+//! Model files: systems of ODEs `x' = f(x, p)` (or forced systems `x' = f(x, t, p)`) written as text equations in a TOML file,
 //! compiled once and evaluated generically over the engine's [`Scalar`] types, so that
 //! Jacobians and the higher derivatives for normal forms are exact (forward-mode automatic
 //! differentiation), never finite differences.
@@ -18,6 +18,8 @@
 //! a = "sqrt(p^2 + q^2)"
 //! [events]                            # optional: zeros located as UZ points
 //! a_is_one = "p^2 + q^2 - 1"
+//! [forcing]                           # optional: a forced system x' = f(x, t, p)
+//! period = "2*pi/sigma"               # its period, an expression of the parameters
 //! [start]                             # optional initial state (missing ones are 0)
 //! p = 0.0
 //! ```
@@ -25,8 +27,9 @@
 //! # The expression language
 //! - Numbers: `1`, `1.5`, `.5`, `2.`, `1e-3`, `1.5E+2` (no sign: `-1` is unary minus).
 //! - Names: a letter or `_`, then letters, digits or `_`: the variables, the parameters,
-//!   and the constants `pi` and `e`. Derived quantities and events can use the same names (not each
-//!   other).
+//!   and the constants `pi` and `e`; in the equations of a model with `[forcing]` also the
+//!   time `t` (which is then no other name). Derived quantities and events can use the
+//!   same names but `t` (not each other).
 //! - Operators, loosest first: `+ -` (left-associative), `* /` (left-associative), unary
 //!   `-` and `+`, then `^` (right-associative). So `-x^2 = -(x^2)`, `2^3^2 = 2^9`,
 //!   `a/b*c = (a/b)*c`, and `2^-1` is allowed. Products need `*` (`2x` is an error).

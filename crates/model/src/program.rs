@@ -150,7 +150,7 @@ pub enum Op {
 }
 
 /// Compiled expressions in register form: registers `0..inputs` are the inputs (state,
-/// then parameters), then the constants, then one register per instruction. Evaluation
+/// then parameters, then the time of a forced system), then the constants, then one register per instruction. Evaluation
 /// allocates nothing: the registers live in a stack array (or, for programs with more than
 /// 256 registers, in a reused thread-local buffer).
 #[derive(Clone, Debug, PartialEq)]
@@ -176,7 +176,7 @@ impl Program {
         }
     }
 
-    /// Number of inputs (state variables plus parameters).
+    /// Number of inputs (state variables plus parameters, plus the time when forced).
     pub fn inputs(&self) -> usize {
         self.inputs
     }
@@ -205,23 +205,37 @@ impl Program {
     /// `out`. Missing inputs count as 0; extra inputs and outputs beyond `out` are ignored.
     #[inline]
     pub fn eval<S: Scalar>(&self, x: &[S], p: &[S], out: &mut [S]) {
+        self.eval_inputs(x, p, &[], out);
+    }
+
+    /// Evaluates every output of a program of a forced system, whose inputs are the
+    /// state, the parameters and then the time `t`, into `out` (as [`eval`](Self::eval);
+    /// `t` is ignored by a program without that input).
+    #[inline]
+    pub fn eval_at<S: Scalar>(&self, x: &[S], p: &[S], t: S, out: &mut [S]) {
+        self.eval_inputs(x, p, &[t], out);
+    }
+
+    #[inline(always)]
+    fn eval_inputs<S: Scalar>(&self, x: &[S], p: &[S], tail: &[S], out: &mut [S]) {
         let n = self.registers();
         let zero = S::from(0.0);
+        let inputs = (x, p, tail);
         // Fixed-size tiers keep the zeroing of the stack array close to the size needed.
         if n <= 16 {
-            self.exec(&mut [zero; 16][..n], x, p, out);
+            self.exec(&mut [zero; 16][..n], inputs, out);
         } else if n <= 32 {
-            self.exec(&mut [zero; 32][..n], x, p, out);
+            self.exec(&mut [zero; 32][..n], inputs, out);
         } else if n <= 64 {
-            self.exec(&mut [zero; 64][..n], x, p, out);
+            self.exec(&mut [zero; 64][..n], inputs, out);
         } else if n <= 256 {
-            self.exec(&mut [zero; 256][..n], x, p, out);
+            self.exec(&mut [zero; 256][..n], inputs, out);
         } else {
-            self.eval_large(x, p, out);
+            self.eval_large(inputs, out);
         }
     }
 
-    fn eval_large<S: Scalar>(&self, x: &[S], p: &[S], out: &mut [S]) {
+    fn eval_large<S: Scalar>(&self, inputs: (&[S], &[S], &[S]), out: &mut [S]) {
         let n = self.registers();
         let done = LARGE.with(|cell| {
             let Ok(mut buffers) = cell.try_borrow_mut() else {
@@ -236,23 +250,27 @@ impl Program {
             };
             if let Some(regs) = buffers[index].downcast_mut::<Vec<S>>() {
                 regs.resize(n, S::from(0.0));
-                self.exec(regs, x, p, out);
+                self.exec(regs, inputs, out);
                 return true;
             }
             false
         });
         if !done {
-            self.exec(&mut vec![S::from(0.0); n], x, p, out);
+            self.exec(&mut vec![S::from(0.0); n], inputs, out);
         }
     }
 
     #[inline(always)]
-    fn exec<S: Scalar>(&self, r: &mut [S], x: &[S], p: &[S], out: &mut [S]) {
+    fn exec<S: Scalar>(&self, r: &mut [S], (x, p, tail): (&[S], &[S], &[S]), out: &mut [S]) {
         let nx = x.len().min(self.inputs);
         for (dst, src) in r[..nx].iter_mut().zip(x) {
             *dst = *src;
         }
-        for (dst, src) in r[nx..self.inputs].iter_mut().zip(p) {
+        let np = p.len().min(self.inputs - nx);
+        for (dst, src) in r[nx..nx + np].iter_mut().zip(p) {
+            *dst = *src;
+        }
+        for (dst, src) in r[nx + np..self.inputs].iter_mut().zip(tail) {
             *dst = *src;
         }
         let base = self.inputs + self.constants.len();

@@ -257,3 +257,65 @@ fn a_missing_file_is_an_io_error() {
         "{err}"
     );
 }
+
+const FORCED: &str = r#"name = "forced"
+variables = ["x", "v"]
+[parameters]
+Omega = 2.0
+F = 0.5
+[equations]
+x = "v"
+v = "-x + F*cos(Omega*t)"
+[forcing]
+period = "2*pi/Omega"
+"#;
+
+#[test]
+fn a_forced_model_has_its_time_and_period() {
+    let m = ModelProblem::load(&write("forced.toml", FORCED)).unwrap();
+    let p = [2.0, 0.5];
+    let period: f64 = Problem::forcing_period(&m, &p).unwrap();
+    assert!((period - std::f64::consts::PI).abs() < 1e-15);
+    let mut f = [0.0; 2];
+    m.rhs_at_f64(&[0.25, 1.5], 0.3, &p, &mut f);
+    assert_eq!(f[0], 1.5);
+    assert!((f[1] - (-0.25 + 0.5 * 0.6f64.cos())).abs() < 1e-15);
+    // Its value at t = 0 is the autonomous view.
+    m.rhs_f64(&[0.25, 1.5], &p, &mut f);
+    assert!((f[1] - (-0.25 + 0.5)).abs() < 1e-15);
+    // The derivative in t is exact: d/dt F cos(Omega t) = -F Omega sin(Omega t).
+    let t = num_dual::Dual64::new(0.3, 1.0);
+    let x = [0.25, 1.5].map(num_dual::Dual64::from);
+    let pd = p.map(num_dual::Dual64::from);
+    let mut fd = [num_dual::Dual64::from(0.0); 2];
+    m.rhs_at_dual(&x, t, &pd, &mut fd);
+    assert!((fd[1].eps + 0.5 * 2.0 * 0.6f64.sin()).abs() < 1e-15);
+    // An autonomous model declares no period.
+    let m = ModelProblem::load(&write("autonomous.toml", GOOD)).unwrap();
+    assert!(DynProblem::forcing_period_f64(&m, &[-1.0, 0.1, 1.0, 1.0]).is_none());
+}
+
+#[test]
+fn forcing_errors_name_line_and_column() {
+    // The time without [forcing] is an unknown name.
+    let text = FORCED.replace("[forcing]\nperiod = \"2*pi/Omega\"\n", "");
+    let err = load_err("no-forcing.toml", &text);
+    let col = text.lines().nth(7).unwrap().find("t)").unwrap() + 1;
+    check(&err, ErrorKind::UnknownName, 8, col, "unknown name 't'");
+    // The period is a function of the parameters only.
+    let text = FORCED.replace("2*pi/Omega", "2*pi/x");
+    let err = load_err("state-period.toml", &text);
+    let col = text.lines().nth(9).unwrap().find("x\"").unwrap() + 1;
+    check(&err, ErrorKind::UnknownName, 10, col, "unknown name 'x'");
+    // [forcing] needs its period and nothing else.
+    let text = FORCED.replace("period = ", "periode = ");
+    let err = load_err("bad-key.toml", &text);
+    check(&err, ErrorKind::Invalid, 10, 1, "unknown key 'periode' in [forcing]");
+    let text = FORCED.replace("period = \"2*pi/Omega\"\n", "");
+    let err = load_err("no-period.toml", &text);
+    check(&err, ErrorKind::Invalid, 9, 2, "no period");
+    // In a forced model, t is the time and no other name.
+    let text = FORCED.replace("F = 0.5", "t = 0.5");
+    let err = load_err("t-parameter.toml", &text);
+    check(&err, ErrorKind::DuplicateName, 5, 1, "'t' is the time");
+}

@@ -73,6 +73,9 @@ const SNIPPETS: &[&str] = &[
     "/0",
     "[equations]",
     "[parameters]",
+    "[forcing]",
+    "period = \"t\"",
+    "t",
     "variables = []",
     "é",
     "\\",
@@ -123,8 +126,8 @@ fn apply(text: &str, edit: &Edit) -> String {
     }
 }
 
-/// Compiles `text`; a model that compiles is evaluated (right-hand side, derived
-/// quantities, events) at its start and defaults.
+/// Compiles `text`; a model that compiles is evaluated (right-hand side, also at a time,
+/// derived quantities, events, forcing period) at its start and defaults.
 fn exercise(text: &str) -> Result<(), TestCaseError> {
     match ModelProblem::parse(text, "fuzz.toml", "fuzz") {
         Err(e) => prop_assert!(e.to_string().starts_with("fuzz.toml: "), "{e}"),
@@ -133,6 +136,8 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
             let params = info.default_parameters();
             let mut f = vec![0.0; info.variables.len()];
             problem.rhs(&info.start, &params, &mut f);
+            problem.rhs_at(&info.start, 0.7, &params, &mut f);
+            let _ = problem.forcing_period(&params);
             let mut derived = vec![0.0; info.derived.len()];
             problem.derived(&info.start, &params, &mut derived);
             let mut events = vec![0.0; problem.events().len()];
