@@ -36,7 +36,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let options = ode_options(args.rtol, args.atol)?;
     let rec = integrate_flow(
-        |x, dx| problem.rhs_f64(x, &p, dx),
+        |t, x, dx| problem.rhs_at_f64(x, t, &p, dx),
         &x0,
         time,
         record,

@@ -1,5 +1,6 @@
 //! Cycle continuation: whole runs from a Hopf point (time per step = median / steps) on a
-//! 2-D and a 4-D system, and the condensed collocation solve against a dense LU of the
+//! 2-D and a 4-D system, and a whole forced-response run of the forced Duffing oscillator
+//! on the same mesh (2-D, 200 steps, its start's 50-period integration included), and the condensed collocation solve against a dense LU of the
 //! whole collocation system (the baseline it replaces), NTST 20, NCOL 4; and the Floquet
 //! multipliers of 60 transfer matrices of size 4 by the periodic QR algorithm against the
 //! eigenvalues of their explicit product (fast but inaccurate).
@@ -8,12 +9,13 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
-use continuation::cycles::collocation::{Border, Discretisation};
+use continuation::cycles::collocation::{Border, Discretisation, Time};
 use continuation::cycles::periodic_schur::product_eigenvalues;
 use continuation::eval::Evaluator;
 use continuation::linalg::eigenvalues;
 use continuation::{
-    continue_cycles, CycleSettings, HopfPoint, Parameter, Problem, ProblemInfo, Scalar, Settings,
+    continue_cycles, continue_forced, CycleSettings, ForcedSettings, HopfPoint, Parameter,
+    Problem, ProblemInfo, Scalar, Settings,
 };
 use nalgebra::DMatrix;
 
@@ -46,6 +48,25 @@ impl Problem for Pair {
             f[2 * cell] = a - (b + 1.0) * u + u2v + (other - u) * d;
             f[2 * cell + 1] = b * u - u2v;
         }
+    }
+}
+
+/// Forced Duffing `x'' + 2 mu x' + x + alpha x^3 = F cos(Omega t)`, period `2 pi / Omega`.
+struct Duffing(ProblemInfo);
+impl Problem for Duffing {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        self.rhs_at(x, S::from(0.0), p, f)
+    }
+    fn rhs_at<S: Scalar>(&self, x: &[S], t: S, p: &[S], f: &mut [S]) {
+        let (omega, mu, alpha, force) = (p[0], p[1], p[2], p[3]);
+        f[0] = x[1];
+        f[1] = -x[1] * mu * 2.0 - x[0] - x[0] * x[0] * x[0] * alpha + force * (omega * t).cos();
+    }
+    fn forcing_period<S: Scalar>(&self, p: &[S]) -> Option<S> {
+        Some(p[0].recip() * (2.0 * std::f64::consts::PI))
     }
 }
 
@@ -96,6 +117,23 @@ fn runs(c: &mut Criterion) {
         parameter: 2.0,
         frequency: 1.0,
     };
+    let duffing = Duffing(info(
+        &["x", "v"],
+        &[("Omega", 0.9), ("mu", 0.01), ("alpha", 0.1), ("F", 0.03)],
+    ));
+    let forced = ForcedSettings {
+        collocation: cycle.clone(),
+        transient_periods: 50,
+    };
+    let params = [0.9, 0.01, 0.1, 0.03];
+    group.bench_function("forced duffing 2-D", |b| {
+        b.iter(|| {
+            let branch =
+                continue_forced(&duffing, &params, 0, &[0.0, 0.0], &settings, &forced).unwrap();
+            assert_eq!(branch.points.len(), STEPS + 1);
+            branch
+        })
+    });
     group.bench_function("coupled brusselators 4-D", |b| {
         b.iter(|| {
             let branch =
@@ -130,9 +168,9 @@ fn solves(c: &mut Criterion) {
             coefficients: vec![1.0 / disc.unknowns() as f64; disc.unknowns()],
             rhs: 0.0,
         };
-        let system = disc.assemble(&mut eval, &y, [&phase, &arclength], true);
+        let system = disc.assemble(&mut eval, Time::Autonomous, &y, [&phase, &arclength], true);
         group.bench_with_input(BenchmarkId::new("assemble", ntst), &ntst, |b, _| {
-            b.iter(|| disc.assemble(&mut eval, &y, [&phase, &arclength], true))
+            b.iter(|| disc.assemble(&mut eval, Time::Autonomous, &y, [&phase, &arclength], true))
         });
         group.bench_with_input(BenchmarkId::new("condensed", ntst), &ntst, |b, _| {
             b.iter(|| system.clone().solve().unwrap())

@@ -1,4 +1,4 @@
-//! The recording of an autonomous flow `x' = f(x)`: integrate over `[0, time]`, sample the
+//! The recording of a flow `x' = f(t, x)` (autonomous or forced): integrate over `[0, time]`, sample the
 //! last `record` time units, and measure the period of the final oscillation from the upward
 //! crossings of a variable's mean (each located on the cubic Hermite interpolant between two
 //! samples).
@@ -49,7 +49,7 @@ impl fmt::Display for FlowError {
 
 impl std::error::Error for FlowError {}
 
-/// Integrates `x' = rhs(x)` from `x0` over `[0, time]` and samples the last `record` time
+/// Integrates `x' = rhs(t, x)` from `x0` at `t = 0` over `[0, time]` and samples the last `record` time
 /// units at `samples` equal intervals (`samples + 1` samples, both ends included).
 pub fn integrate_flow<F>(
     rhs: F,
@@ -60,7 +60,7 @@ pub fn integrate_flow<F>(
     options: OdeOptions,
 ) -> Result<FlowRecord, FlowError>
 where
-    F: Fn(&[f64], &mut [f64]),
+    F: Fn(f64, &[f64], &mut [f64]),
 {
     macro_rules! dispatch {
         ($($n:literal),*) => {
@@ -82,9 +82,9 @@ fn run_fixed<const N: usize, F>(
     options: OdeOptions,
 ) -> Result<FlowRecord, FlowError>
 where
-    F: Fn(&[f64], &mut [f64]),
+    F: Fn(f64, &[f64], &mut [f64]),
 {
-    let mut f = |_t: f64, x: &[f64; N], dx: &mut [f64; N]| rhs(x, dx);
+    let mut f = |t: f64, x: &[f64; N], dx: &mut [f64; N]| rhs(t, x, dx);
     let mut solver = DormandPrince::<N>::new(options);
     let mut t = 0.0;
     let mut x = [0.0; N];
@@ -105,7 +105,7 @@ where
             .advance(&mut f, &mut t, &mut x, target)
             .map_err(FlowError::InWindow)?;
         let mut dx = [0.0; N];
-        rhs(&x, &mut dx);
+        rhs(t, &x, &mut dx);
         out.t.push(t);
         out.x.push(x.to_vec());
         out.dx.push(dx.to_vec());
@@ -207,7 +207,7 @@ mod tests {
     #[test]
     fn an_integrated_oscillator_has_its_period_and_amplitude() {
         let w = 2.0;
-        let rhs = |x: &[f64], dx: &mut [f64]| {
+        let rhs = |_t: f64, x: &[f64], dx: &mut [f64]| {
             dx[0] = x[1];
             dx[1] = -w * w * x[0];
         };
@@ -228,7 +228,7 @@ mod tests {
     #[test]
     fn an_unsupported_dimension_is_named() {
         let e =
-            integrate_flow(|_, _| {}, &[0.0; 17], 1.0, 1.0, 2, OdeOptions::default()).unwrap_err();
+            integrate_flow(|_, _, _| {}, &[0.0; 17], 1.0, 1.0, 2, OdeOptions::default()).unwrap_err();
         assert_eq!(e, FlowError::Dimension(17));
         assert!(e.to_string().contains("not 17"), "{e}");
     }

@@ -1,7 +1,9 @@
 //! The collocation equations of a periodic orbit and their Jacobian, interval by interval.
 //!
 //! Time is rescaled to `t in [0, 1]`, so a `T`-periodic orbit of `x' = f(x, lambda)` is
-//! a solution of `u' = T f(u, lambda)`, `u(0) = u(1)`. The mesh `0 = tau_0 < ... <
+//! a solution of `u' = T f(u, lambda)`, `u(0) = u(1)`; the `T`-periodic response of a
+//! forced system `x' = f(x, s, lambda)` (period `T` in `s`) solves `u' = T f(u, T t,
+//! lambda)` ([`Time::Forced`]). The mesh `0 = tau_0 < ... <
 //! tau_N = 1` has `N = NTST` intervals; on interval `j` the orbit is the polynomial of
 //! degree `m = NCOL` through the values at the nodes `tau_j + h_j i / m`, `i = 0..m`, and
 //! the differential equation holds at the `m` Gauss points of the interval.
@@ -16,6 +18,16 @@ use crate::problem::DynProblem;
 
 use super::basis::{lagrange, Basis};
 use super::condense::System;
+
+/// How the collocation equations depend on the rescaled time `t`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Time {
+    /// `u' = T f(u, lambda)`: cycles of an autonomous system.
+    Autonomous,
+    /// `u' = T f(u, T t, lambda)`: the response of a system forced with period `T`, with
+    /// the Jacobian's `T` column `-f - T t f_t`.
+    Forced,
+}
 
 /// A collocation mesh with its basis, for a system of dimension `n`.
 #[derive(Clone, Debug)]
@@ -112,6 +124,33 @@ impl Discretisation {
         sum + a[p] * b[p] + a[p + 1] * b[p + 1]
     }
 
+    /// The pseudo-arclength row `<y - prev, tangent> = ds` in the inner product of
+    /// [`dot`](Self::dot) with the node weights `weights`, at the iterate `y` (the
+    /// right-hand side is minus its residual).
+    pub fn arclength_border(
+        &self,
+        weights: &[f64],
+        (prev, tangent, ds): (&[f64], &[f64], f64),
+        y: &[f64],
+    ) -> Border {
+        let n = self.n;
+        let mut coefficients = tangent.to_vec();
+        for (k, w) in weights.iter().enumerate() {
+            for c in &mut coefficients[k * n..(k + 1) * n] {
+                *c *= w;
+            }
+        }
+        let value: f64 = coefficients
+            .iter()
+            .zip(y.iter().zip(prev))
+            .map(|(c, (a, b))| c * (a - b))
+            .sum();
+        Border {
+            coefficients,
+            rhs: ds - value,
+        }
+    }
+
     /// Coefficients of the phase condition `integral_0^1 <u(t), v'(t)> dt = 0` for the
     /// reference profile `v` (a full unknown vector; only its nodes are used).
     pub fn phase_coefficients(&self, v: &[f64]) -> Vec<f64> {
@@ -153,10 +192,16 @@ impl Discretisation {
         }
     }
 
+    /// Rescaled time of collocation point `k` of interval `j`.
+    fn collocation_time(&self, j: usize, k: usize) -> f64 {
+        self.mesh[j] + (self.mesh[j + 1] - self.mesh[j]) * self.basis.gauss[k]
+    }
+
     /// The collocation and periodicity residuals (`N m n + n` values) at `y`.
     pub fn residual<P: DynProblem + ?Sized>(
         &self,
         eval: &mut Evaluator<P>,
+        time: Time,
         y: &[f64],
         out: &mut [f64],
     ) {
@@ -182,7 +227,12 @@ impl Discretisation {
                         row[c] += derivatives[i] / h * u;
                     }
                 }
-                eval.residual(&v, &mut f);
+                match time {
+                    Time::Autonomous => eval.residual(&v, &mut f),
+                    Time::Forced => {
+                        eval.residual_at(&v, period * self.collocation_time(j, k), &mut f)
+                    }
+                }
                 for c in 0..n {
                     row[c] -= period * f[c];
                 }
@@ -200,6 +250,7 @@ impl Discretisation {
     pub fn assemble<P: DynProblem + ?Sized>(
         &self,
         eval: &mut Evaluator<P>,
+        time: Time,
         y: &[f64],
         borders: [&Border; 2],
         newton: bool,
@@ -210,7 +261,7 @@ impl Discretisation {
         let (period, lambda) = (y[self.period_index()], y[self.param_index()]);
         let mut v = vec![0.0; n + 1];
         let mut f = vec![0.0; n];
-        let mut jac = vec![0.0; n * (n + 1)];
+        let mut jac = vec![0.0; n * (n + 2)];
         let mut du = vec![0.0; n];
         v[n] = lambda;
         for j in 0..ntst {
@@ -230,7 +281,18 @@ impl Discretisation {
                         du[c] += derivatives[i] / h * u;
                     }
                 }
-                eval.jacobian(&v, &mut f, &mut jac, n, n + 1);
+                // f_t times dt/dT = t enters the T column of a forced system.
+                let time_column = match time {
+                    Time::Autonomous => {
+                        eval.jacobian(&v, &mut f, &mut jac, n, n + 1);
+                        None
+                    }
+                    Time::Forced => {
+                        let t = self.collocation_time(j, k);
+                        eval.jacobian_at(&v, period * t, &mut f, &mut jac, n);
+                        Some(t)
+                    }
+                };
                 for c in 0..n {
                     let row = block.row(k * n + c);
                     for i in 0..q {
@@ -241,7 +303,10 @@ impl Discretisation {
                         row[col + c] += derivatives[i] / h;
                     }
                     let tail = System::tail_column(n, m);
-                    row[tail] = -f[c];
+                    row[tail] = match time_column {
+                        None => -f[c],
+                        Some(t) => -f[c] - period * t * jac[(n + 1) * n + c],
+                    };
                     row[tail + 1] = -period * jac[n * n + c];
                     row[tail + 2] = if newton {
                         -(du[c] - period * f[c])

@@ -15,7 +15,7 @@ use crate::eval::Evaluator;
 use crate::linalg::real_null_vectors;
 use crate::problem::DynProblem;
 
-use super::collocation::{Border, Discretisation};
+use super::collocation::{Border, Discretisation, Time};
 use super::floquet::Multipliers;
 
 /// A multiplier this close to -1 identifies a period-doubling point.
@@ -35,7 +35,7 @@ pub fn period_doubled_start<P: DynProblem + ?Sized>(
         coefficients: disc.phase_coefficients(y),
         rhs: 0.0,
     };
-    let system = disc.assemble(eval, y, [&border, &border], false);
+    let system = disc.assemble(eval, Time::Autonomous, y, [&border, &border], false);
     let monodromy = system
         .clone()
         .monodromy()

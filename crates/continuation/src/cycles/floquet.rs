@@ -35,14 +35,16 @@ impl Monodromy {
     }
 }
 
-/// The multipliers of one orbit, with the trivial one identified.
+/// The multipliers of one orbit, with the trivial one identified on a cycle of an
+/// autonomous system.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Multipliers {
     /// All `n` multipliers, sorted by decreasing real part.
     pub values: Vec<Complex<f64>>,
     /// Index of the multiplier closest to 1 (the trivial multiplier of an autonomous
-    /// system, 1 up to the discretisation error).
-    pub trivial: usize,
+    /// system, 1 up to the discretisation error); `None` for the response of a forced
+    /// system, which has no trivial multiplier.
+    pub trivial: Option<usize>,
 }
 
 impl Multipliers {
@@ -50,6 +52,19 @@ impl Multipliers {
     /// factors (the eigenvalues of the explicit product if that fails to converge),
     /// sorted by decreasing real part; `None` if any is not finite.
     pub fn from_monodromy(monodromy: &Monodromy) -> Option<Self> {
+        let mut multipliers = Self::without_trivial(monodromy)?;
+        let values = &multipliers.values;
+        multipliers.trivial = (0..values.len()).min_by(|&a, &b| {
+            let da = (values[a] - 1.0).norm();
+            let db = (values[b] - 1.0).norm();
+            da.partial_cmp(&db).unwrap_or(std::cmp::Ordering::Equal)
+        });
+        multipliers.trivial.is_some().then_some(multipliers)
+    }
+
+    /// The multipliers of a forced response (none of them trivial), computed and sorted
+    /// as by [`from_monodromy`](Self::from_monodromy).
+    pub fn without_trivial(monodromy: &Monodromy) -> Option<Self> {
         let mut values = match product_eigenvalues(&monodromy.factors) {
             Some(values) => values,
             None => eigenvalues(monodromy.matrix().as_slice(), monodromy.dim()).ok()?,
@@ -61,25 +76,24 @@ impl Multipliers {
             return None;
         }
         values.sort_by(|x, y| y.re.total_cmp(&x.re).then(y.im.total_cmp(&x.im)));
-        let trivial = (0..values.len()).min_by(|&a, &b| {
-            let da = (values[a] - 1.0).norm();
-            let db = (values[b] - 1.0).norm();
-            da.partial_cmp(&db).unwrap_or(std::cmp::Ordering::Equal)
-        })?;
-        Some(Multipliers { values, trivial })
+        Some(Multipliers {
+            values,
+            trivial: None,
+        })
     }
 
-    /// `|mu_trivial - 1|`, a measure of the discretisation error.
-    pub fn trivial_error(&self) -> f64 {
-        (self.values[self.trivial] - 1.0).norm()
+    /// `|mu_trivial - 1|`, a measure of the discretisation error (`None` without a
+    /// trivial multiplier).
+    pub fn trivial_error(&self) -> Option<f64> {
+        self.trivial.map(|k| (self.values[k] - 1.0).norm())
     }
 
-    /// The non-trivial multipliers.
+    /// The non-trivial multipliers (all of them for a forced response).
     pub fn nontrivial(&self) -> impl Iterator<Item = Complex<f64>> + '_ {
         self.values
             .iter()
             .enumerate()
-            .filter(move |(i, _)| *i != self.trivial)
+            .filter(move |(i, _)| Some(*i) != self.trivial)
             .map(|(_, v)| *v)
     }
 
@@ -150,7 +164,7 @@ mod tests {
         let m = |a: f64| [1.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 0.5];
         let before = of(&m(-0.9), 3).unwrap();
         let after = of(&m(-1.1), 3).unwrap();
-        assert_eq!(before.values[before.trivial], Complex::new(1.0, 0.0));
+        assert_eq!(before.values[before.trivial.unwrap()], Complex::new(1.0, 0.0));
         assert!(before.period_doubling_test() > 0.0 && after.period_doubling_test() < 0.0);
         assert_eq!((before.unstable(), after.unstable()), (0, 1));
         // A rotation by 1 rad scaled by r beside the trivial multiplier: NS at r = 1.

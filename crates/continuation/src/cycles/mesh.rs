@@ -100,6 +100,26 @@ pub fn interpolate(disc: &Discretisation, v: &[f64], mesh: &[f64]) -> Vec<f64> {
     out
 }
 
+/// Adapts the mesh of `disc` to the orbit `y` and carries `y` and its unit tangent
+/// `tangent` over (the tangent renormalised on the new mesh); returns the new mesh's node
+/// weights.
+pub fn adapt_orbit(
+    disc: &mut Discretisation,
+    y: &mut Vec<f64>,
+    tangent: &mut Vec<f64>,
+) -> Result<Vec<f64>, String> {
+    let mesh = adapted_mesh(disc, y)?;
+    *y = interpolate(disc, y, &mesh);
+    *tangent = interpolate(disc, tangent, &mesh);
+    disc.mesh = mesh;
+    let weights = disc.node_weights();
+    let norm = disc.dot(&weights, tangent, tangent).sqrt();
+    for t in tangent.iter_mut() {
+        *t /= norm;
+    }
+    Ok(weights)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -12,18 +12,21 @@
 //! - `start`: the start at a Hopf point from the critical eigenvector;
 //! - `doubling`: the start of the doubled-period branch at a period-doubling point;
 //! - `trace`: the pseudo-arclength loop, event location and the output branch.
+//!
+//! The forced responses of [`crate::forced`] use the same collocation, condensation,
+//! multipliers and mesh adaptation with [`collocation::Time::Forced`].
 
-mod basis;
+pub(crate) mod basis;
 #[doc(hidden)]
 pub mod collocation;
 mod condense;
 mod doubling;
-mod floquet;
-mod mesh;
+pub(crate) mod floquet;
+pub(crate) mod mesh;
 #[doc(hidden)]
 pub mod periodic_schur;
 mod start;
-mod trace;
+pub(crate) mod trace;
 
 pub use trace::{continue_cycles, continue_period_doubled, MULTIPLIER_TRUST};
 

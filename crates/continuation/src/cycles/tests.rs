@@ -3,7 +3,7 @@
 
 use nalgebra::DMatrix;
 
-use super::collocation::{Border, Discretisation};
+use super::collocation::{Border, Discretisation, Time};
 use crate::eval::Evaluator;
 use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
 
@@ -76,7 +76,7 @@ fn condensed_solve_equals_dense_lu_of_the_whole_collocation_system() {
             coefficients: (0..disc.unknowns()).map(|k| noise(k + 5000)).collect(),
             rhs: -0.2,
         };
-        let system = disc.assemble(&mut eval, &y, [&phase, &arclength], true);
+        let system = disc.assemble(&mut eval, Time::Autonomous, &y, [&phase, &arclength], true);
         let (a, b) = system.to_dense();
         let dense = a.clone().lu().solve(&b).unwrap();
         let condensed = system.solve().unwrap().x;
@@ -92,12 +92,12 @@ fn condensed_solve_equals_dense_lu_of_the_whole_collocation_system() {
         let rows = disc.unknowns() - 2;
         let mut r0 = vec![0.0; rows];
         let mut r1 = vec![0.0; rows];
-        disc.residual(&mut eval, &y, &mut r0);
+        disc.residual(&mut eval, Time::Autonomous, &y, &mut r0);
         for (i, col) in [0, 4, disc.unknowns() / 2, pi, li].into_iter().enumerate() {
             let h = 1e-6;
             let mut z = y.clone();
             z[col] += h;
-            disc.residual(&mut eval, &z, &mut r1);
+            disc.residual(&mut eval, Time::Autonomous, &z, &mut r1);
             for r in 0..rows {
                 let fd = (r1[r] - r0[r]) / h;
                 assert!(
@@ -134,7 +134,7 @@ fn monodromy_of_a_linear_system_is_the_matrix_exponential() {
             rhs: 0.0,
         };
         let m = disc
-            .assemble(&mut eval, &y, [&border, &border], false)
+            .assemble(&mut eval, Time::Autonomous, &y, [&border, &border], false)
             .monodromy()
             .unwrap();
         let m = m.matrix();
@@ -156,7 +156,7 @@ fn monodromy_of_a_linear_system_is_the_matrix_exponential() {
         rhs: 0.0,
     };
     let m = disc
-        .assemble(&mut eval, &y, [&border, &border], false)
+        .assemble(&mut eval, Time::Autonomous, &y, [&border, &border], false)
         .monodromy()
         .unwrap();
     let error = (m.matrix() - exact).amax();

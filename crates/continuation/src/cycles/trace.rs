@@ -22,10 +22,10 @@ use crate::settings::{Direction, Settings};
 use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
 
-use super::collocation::{Border, Discretisation};
+use super::collocation::{Border, Discretisation, Time};
 use super::doubling::period_doubled_start;
 use super::floquet::Multipliers;
-use super::mesh::{adapted_mesh, interpolate};
+use super::mesh::adapt_orbit;
 use super::start::hopf_start;
 use super::{CycleSettings, HopfPoint, PeriodDoublingPoint};
 
@@ -194,22 +194,8 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
     }
 
     fn arclength_border(&self, prev: &[f64], tangent: &[f64], ds: f64, y: &[f64]) -> Border {
-        let n = self.disc.n;
-        let mut coefficients = tangent.to_vec();
-        for (k, w) in self.weights.iter().enumerate() {
-            for c in &mut coefficients[k * n..(k + 1) * n] {
-                *c *= w;
-            }
-        }
-        let value: f64 = coefficients
-            .iter()
-            .zip(y.iter().zip(prev))
-            .map(|(c, (a, b))| c * (a - b))
-            .sum();
-        Border {
-            coefficients,
-            rhs: ds - value,
-        }
+        self.disc
+            .arclength_border(&self.weights, (prev, tangent, ds), y)
     }
 
     /// Newton from `prev + ds tangent` on the cycle with `<y - prev, tangent> = ds`.
@@ -225,7 +211,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
             let arclength = self.arclength_border(prev, tangent, ds, &y);
             let system = self
                 .disc
-                .assemble(&mut self.eval, &y, [&phase, &arclength], true);
+                .assemble(&mut self.eval, Time::Autonomous, &y, [&phase, &arclength], true);
             let step = system.solve()?.x;
             for (a, d) in y.iter_mut().zip(&step) {
                 *a += d;
@@ -235,7 +221,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
                 return None;
             }
             if size.min(size * size) <= self.settings.tolerance * (1.0 + max_norm(&y)) {
-                self.disc.residual(&mut self.eval, &y, &mut residual);
+                self.disc.residual(&mut self.eval, Time::Autonomous, &y, &mut residual);
                 let borders = dot(&phase.coefficients, &y)
                     .abs()
                     .max(self.arclength_border(prev, tangent, ds, &y).rhs.abs());
@@ -257,7 +243,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         arclength.rhs = 1.0;
         let system = self
             .disc
-            .assemble(&mut self.eval, y, [&phase, &arclength], false);
+            .assemble(&mut self.eval, Time::Autonomous, y, [&phase, &arclength], false);
         let solution = system.solve()?;
         let mut tangent = solution.x;
         let norm = self.disc.dot(&self.weights, &tangent, &tangent).sqrt();
@@ -299,7 +285,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         let arclength = self.arclength_border(&y0, &tangent0, 0.0, &y0);
         let multipliers = self
             .disc
-            .assemble(&mut self.eval, &y0, [&phase, &arclength], false)
+            .assemble(&mut self.eval, Time::Autonomous, &y0, [&phase, &arclength], false)
             .monodromy()
             .and_then(|m| Multipliers::from_monodromy(&m));
         Cycle {
@@ -312,17 +298,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
 
     /// Adapts the mesh to the cycle `c` and carries `c` and its tangent over.
     fn adapt(&mut self, c: &mut Cycle) -> Result<(), String> {
-        let mesh = adapted_mesh(&self.disc, &c.y)?;
-        let y = interpolate(&self.disc, &c.y, &mesh);
-        let mut tangent = interpolate(&self.disc, &c.tangent, &mesh);
-        self.disc.mesh = mesh;
-        self.weights = self.disc.node_weights();
-        let norm = self.disc.dot(&self.weights, &tangent, &tangent).sqrt();
-        for t in &mut tangent {
-            *t /= norm;
-        }
-        c.y = y;
-        c.tangent = tangent;
+        self.weights = adapt_orbit(&mut self.disc, &mut c.y, &mut c.tangent)?;
         c.mesh = self.disc.mesh.clone();
         Ok(())
     }
@@ -526,7 +502,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
             period: Some(c.y[disc.period_index()]),
             multipliers: c.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
             profile: store_profile.then(|| profile(&disc, &c.y)),
-            trivial_multiplier_error: c.multipliers.as_ref().map(|m| m.trivial_error()),
+            trivial_multiplier_error: c.multipliers.as_ref().and_then(|m| m.trivial_error()),
             multipliers_trusted: Some(trusted(c)),
             ..Point::default()
         }
@@ -541,7 +517,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
             period: Some(c.y[disc.period_index()]),
             multipliers: c.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
             profile: Some(profile(&disc, &c.y)),
-            trivial_multiplier_error: c.multipliers.as_ref().map(|m| m.trivial_error()),
+            trivial_multiplier_error: c.multipliers.as_ref().and_then(|m| m.trivial_error()),
             multipliers_trusted: Some(trusted(c)),
             ..SpecialPoint::new(s.kind, label, index, at, s.residual)
         }
@@ -549,7 +525,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
 }
 
 /// The orbit `y` on the mesh of `disc`, as a branch file stores it.
-fn profile(disc: &Discretisation, y: &[f64]) -> Profile {
+pub(crate) fn profile(disc: &Discretisation, y: &[f64]) -> Profile {
     let n = disc.n;
     Profile {
         ncol: disc.ncol(),
@@ -576,15 +552,16 @@ pub const MULTIPLIER_TRUST: f64 = 1e-3;
 fn trusted(c: &Cycle) -> bool {
     c.multipliers
         .as_ref()
-        .is_some_and(|m| m.trivial_error() < MULTIPLIER_TRUST)
+        .and_then(|m| m.trivial_error())
+        .is_some_and(|e| e < MULTIPLIER_TRUST)
 }
 
 /// Below this the tangent's parameter component (of a unit tangent) is rounding noise.
-const FOLD_TEST_NOISE: f64 = 1e-10;
+pub(crate) const FOLD_TEST_NOISE: f64 = 1e-10;
 
 /// A located PD (NS) point must have a multiplier within this of -1 (a complex pair this
 /// close to the unit circle); otherwise the test function changed sign some other way.
-const EVENT_MULTIPLIER_TOLERANCE: f64 = 1e-6;
+pub(crate) const EVENT_MULTIPLIER_TOLERANCE: f64 = 1e-6;
 
 /// Samples per mesh interval for the maxima and minima of the profile.
 const EXTREMA_SAMPLES: usize = 32;
@@ -592,7 +569,7 @@ const EXTREMA_SAMPLES: usize = 32;
 /// Largest and smallest value of each state component, then of each of the `nd` derived
 /// quantities (`derived(u, out)`), along the piecewise polynomial, sampled at
 /// `EXTREMA_SAMPLES` points per interval.
-fn extremes(
+pub(crate) fn extremes(
     disc: &Discretisation,
     y: &[f64],
     nd: usize,

@@ -182,7 +182,7 @@ fn flow(
     options: OdeOptions,
 ) -> Option<FlowRecord> {
     integrate_flow(
-        |x, dx| problem.rhs_f64(x, p, dx),
+        |_t, x, dx| problem.rhs_f64(x, p, dx),
         x0,
         time,
         record,
