@@ -142,6 +142,7 @@ pub fn s_curve(problem: &str) -> Branch {
     Branch {
         schema: BRANCH_SCHEMA.into(),
         problem: problem.into(),
+        kind: None,
         variables: vec!["x".into()],
         derived: vec!["amp".into()],
         parameters: NamedValues(vec![("mu".into(), 0.0), ("lambda".into(), 1.0)]),

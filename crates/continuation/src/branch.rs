@@ -273,6 +273,15 @@ impl SpecialPoint {
     }
 }
 
+/// What a branch is a curve of, where its other fields do not say it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BranchKind {
+    /// Periodic responses of a forced system `x' = f(x, t, p)`, period fixed by the
+    /// forcing (points carry `period` and `multipliers` like a cycle branch's).
+    Forced,
+}
+
 /// A branch with everything needed to plot and restart it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Branch {
@@ -280,6 +289,10 @@ pub struct Branch {
     pub schema: String,
     /// Name of the problem (built-in name or model-file name).
     pub problem: String,
+    /// What the branch is a curve of, where its other fields do not tell (absent: an
+    /// equilibrium branch, a codim-2 curve or a cycle family, told apart by their fields).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<BranchKind>,
     /// State variable names.
     pub variables: Vec<String>,
     /// Derived quantity names.
@@ -639,6 +652,7 @@ mod tests {
         Branch {
             schema: BRANCH_SCHEMA.into(),
             problem: "duffing".into(),
+            kind: None,
             variables: vec!["p".into(), "q".into()],
             derived: vec!["a".into()],
             parameters: NamedValues(vec![("sigma".into(), -1.0), ("k".into(), 0.3)]),

@@ -323,6 +323,43 @@ pub enum ContinuationError {
         /// The problem's state dimension.
         dim: usize,
     },
+    /// A forced-response run of a problem that declares no forcing period.
+    #[error(
+        "problem '{problem}' is autonomous (it declares no forcing period): it has no forced \
+         response to continue"
+    )]
+    NotForced {
+        /// The problem.
+        problem: String,
+    },
+    /// A forcing period that is not a positive finite number.
+    #[error("the forcing period T = {value} at {parameter} = {at} is not a positive finite number")]
+    InvalidForcingPeriod {
+        /// The period the problem gives.
+        value: f64,
+        /// The continuation parameter.
+        parameter: String,
+        /// Its value.
+        at: f64,
+    },
+    /// The time integration to the attracting forced response failed.
+    #[error("the time integration to the forced response failed: {cause}")]
+    StartIntegration {
+        /// What the integrator reported.
+        cause: String,
+    },
+    /// Newton's method did not turn the last integrated period into a periodic response.
+    #[error(
+        "the last of {periods} integrated forcing periods did not converge to a periodic \
+         response (residual {residual:.3e}): the response is not yet periodic or not of the \
+         forcing period; integrate longer or start elsewhere"
+    )]
+    ForcedStartNotConverged {
+        /// Forcing periods integrated.
+        periods: usize,
+        /// The collocation residual max-norm reached.
+        residual: f64,
+    },
     /// A problem without state variables.
     #[error("problem '{problem}' has no state variables")]
     NoStateVariables {

@@ -3,8 +3,9 @@
 //! folds (LP), branch points (BP), Hopf points (H) and neutral saddles (NSE), and
 //! normal-form coefficients; fold and Hopf curves in two parameters with their codim-2
 //! points (`codim2`), branch switching (`switching`), parallel families (`family`), the
-//! search for every branch by deflated Newton (`deflation`, `explore`) and periodic orbits
-//! by orthogonal collocation (`cycles`). It knows nothing about any particular system.
+//! search for every branch by deflated Newton (`deflation`, `explore`), periodic orbits
+//! by orthogonal collocation (`cycles`) and the periodic responses of forced systems
+//! (`forced`). It knows nothing about any particular system.
 //!
 //! The library API ([`api`]) sets runs up by name. A problem written in Rust, continued
 //! in one parameter, with its folds printed:
@@ -58,6 +59,7 @@ pub mod eval;
 mod events;
 pub mod explore;
 mod family;
+pub mod forced;
 mod fold;
 mod input;
 pub mod interrupt;
@@ -73,9 +75,9 @@ mod switching;
 pub mod termination;
 pub mod tracer;
 
-pub use api::{Equilibria, Explore, FromPoint, ProblemInfoBuilder};
+pub use api::{Equilibria, Explore, ForcedResponse, FromPoint, ProblemInfoBuilder};
 pub use branch::{
-    Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination, UserFunction,
+    Branch, BranchKind, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination, UserFunction,
 };
 pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use cycles::{
@@ -84,6 +86,7 @@ pub use cycles::{
 pub use equilibria::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;
 pub use family::continue_family;
+pub use forced::{continue_forced, ForcedSettings};
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 pub use settings::{Detect, Direction, ParameterValue, Settings};
 pub use special_kind::StopAt;

@@ -15,7 +15,7 @@
 use std::collections::HashMap;
 
 use crate::branch::{
-    Branch, Labeler, NamedValues, Point, SpecialKind, SpecialPoint, UserFunction, BRANCH_SCHEMA,
+    Branch, BranchKind, Labeler, NamedValues, Point, SpecialKind, SpecialPoint, UserFunction, BRANCH_SCHEMA,
 };
 use crate::corrector::max_norm;
 use crate::events::brent;
@@ -76,6 +76,8 @@ pub struct Crossing<P> {
 pub struct Header {
     /// The problem's name.
     pub problem: String,
+    /// The branch kind a file records (`None` where its fields tell it).
+    pub kind: Option<BranchKind>,
     /// State variable names.
     pub variables: Vec<String>,
     /// Names of the derived quantities of every point.
@@ -100,6 +102,7 @@ impl Header {
     ) -> Self {
         Header {
             problem: info.name.clone(),
+            kind: None,
             variables: info.variables.clone(),
             derived,
             parameters: NamedValues(
@@ -343,6 +346,7 @@ pub fn assemble<S: CurveSystem>(sys: &mut S, run: Run<S::Point, S::Special>) -> 
     Branch {
         schema: BRANCH_SCHEMA.into(),
         problem: header.problem,
+        kind: header.kind,
         variables: header.variables,
         derived: header.derived,
         parameters: header.parameters,

@@ -165,6 +165,7 @@ fn branch() -> Branch {
     Branch {
         schema: continuation::branch::BRANCH_SCHEMA.into(),
         problem: "test".into(),
+        kind: None,
         variables: vec!["p".into(), "q".into()],
         derived: vec!["a".into()],
         parameters: NamedValues(vec![("sigma".into(), 0.0), ("k".into(), 0.3)]),

@@ -6,6 +6,7 @@
 //!   second parameter, the other branch at a branch point, the cycles of a Hopf point and
 //!   the period-doubled cycles of a period-doubling point;
 //! - [`Explore`]: every branch of a parameter range, isolas included;
+//! - [`ForcedResponse`]: the periodic response of a forced problem in one parameter;
 //! - [`ProblemInfoBuilder`] (from [`ProblemInfo::builder`](crate::ProblemInfo::builder)):
 //!   the names and defaults of a problem written in Rust;
 //! - accessors on [`Branch`](crate::Branch) by name: [`values`](crate::Branch::values),
@@ -21,6 +22,7 @@ mod options;
 mod access;
 mod equilibria;
 mod explore;
+mod forced;
 mod from_point;
 mod info;
 mod names;
@@ -29,5 +31,6 @@ mod test_problems;
 
 pub use equilibria::Equilibria;
 pub use explore::Explore;
+pub use forced::ForcedResponse;
 pub use from_point::FromPoint;
 pub use info::ProblemInfoBuilder;

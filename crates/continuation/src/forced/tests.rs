@@ -1,0 +1,156 @@
+//! Forced responses against closed forms: the linear oscillator's amplitude and Floquet
+//! multipliers, and the bad inputs.
+
+use std::f64::consts::PI;
+
+use nalgebra::Complex;
+
+use super::*;
+use crate::branch::BranchKind;
+use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
+use crate::settings::{Direction, Settings};
+
+/// `x'' + 2 mu x' + x = F cos(Omega t)` as `x' = v, v' = -x - 2 mu v + F cos(Omega t)`,
+/// period `2 pi / Omega`; parameters `Omega, mu, F`.
+struct Linear(ProblemInfo);
+
+impl Problem for Linear {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        self.rhs_at(x, S::from(0.0), p, f)
+    }
+    fn rhs_at<S: Scalar>(&self, x: &[S], t: S, p: &[S], f: &mut [S]) {
+        let (omega, mu, force) = (p[0], p[1], p[2]);
+        f[0] = x[1];
+        f[1] = -x[0] - x[1] * mu * 2.0 + force * (omega * t).cos();
+    }
+    fn forcing_period<S: Scalar>(&self, p: &[S]) -> Option<S> {
+        Some((p[0]).recip() * (2.0 * PI))
+    }
+}
+
+fn linear(omega: f64, mu: f64) -> Linear {
+    Linear(ProblemInfo {
+        name: "linear-forced".into(),
+        description: String::new(),
+        variables: vec!["x".into(), "v".into()],
+        parameters: vec![
+            Parameter::new("Omega", omega, ""),
+            Parameter::new("mu", mu, ""),
+            Parameter::new("F", 0.1, ""),
+        ],
+        derived: vec![],
+        start: vec![0.0, 0.0],
+    })
+}
+
+/// The same oscillator without forcing: autonomous, no period.
+struct Free(ProblemInfo);
+
+impl Problem for Free {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        f[0] = x[1];
+        f[1] = -x[0] - x[1] * p[1] * 2.0;
+    }
+}
+
+fn settings(min: f64, max: f64) -> Settings {
+    Settings {
+        ds: 0.02,
+        ds_max: 0.05,
+        param_min: min,
+        param_max: max,
+        direction: Direction::Both,
+        tolerance: 1e-12,
+        residual_tolerance: 1e-10,
+        ..Settings::default()
+    }
+}
+
+fn mesh(ntst: usize, ncol: usize) -> ForcedSettings {
+    ForcedSettings {
+        collocation: crate::cycles::CycleSettings {
+            ntst,
+            ncol,
+            ..Default::default()
+        },
+        transient_periods: 150,
+    }
+}
+
+#[test]
+fn linear_oscillator_amplitude_and_multipliers_match_the_closed_forms() {
+    let (mu, force) = (0.1, 0.1);
+    let problem = linear(1.0, mu);
+    let p = problem.info().default_parameters();
+    let branch = continue_forced(
+        &problem,
+        &p,
+        0,
+        &[0.0, 0.0],
+        &settings(0.6, 1.4),
+        &mesh(40, 6),
+    )
+    .unwrap();
+    assert_eq!(branch.kind, Some(BranchKind::Forced));
+    assert!(branch.points.len() > 20, "{} points", branch.points.len());
+    let (first, last) = (&branch.points[0], branch.points.last().unwrap());
+    assert!((first.parameter - 0.6).abs() < 1e-12 && (last.parameter - 1.4).abs() < 1e-12);
+    let (mut worst_amplitude, mut worst_multiplier) = (0.0f64, 0.0f64);
+    for point in &branch.points {
+        let w = point.parameter;
+        let amplitude = force / ((1.0 - w * w).powi(2) + (2.0 * mu * w).powi(2)).sqrt();
+        let h1 = point.derived.get("h1_x").unwrap();
+        worst_amplitude = worst_amplitude.max((h1 - amplitude).abs());
+        let hv = point.derived.get("h1_v").unwrap();
+        worst_amplitude = worst_amplitude.max((hv - w * amplitude).abs());
+        assert!((point.period.unwrap() - 2.0 * PI / w).abs() < 1e-12);
+        // exp((-mu +- i sqrt(1 - mu^2)) T)
+        let period = 2.0 * PI / w;
+        let exact = (Complex::new(-mu, (1.0 - mu * mu).sqrt()) * period).exp();
+        let exact = Complex::new(exact.re, exact.im.abs());
+        assert_eq!(point.multipliers.len(), 2);
+        for m in &point.multipliers {
+            let z = Complex::new(m[0], m[1].abs());
+            worst_multiplier = worst_multiplier.max((z - exact).norm());
+        }
+        assert!(point.stable && point.unstable == 0);
+    }
+    eprintln!("worst errors: amplitude {worst_amplitude:e}, multiplier {worst_multiplier:e}");
+    assert!(worst_amplitude < 1e-10, "amplitude error {worst_amplitude:e}");
+    assert!(worst_multiplier < 1e-10, "multiplier error {worst_multiplier:e}");
+    // A linear response has no fold, period doubling or torus point.
+    assert!(branch.special_points.iter().all(|s| s.kind == SpecialKind::EP
+        || s.kind == SpecialKind::UZ), "{:?}", branch.special_points);
+}
+
+#[test]
+fn an_autonomous_problem_has_no_forced_response() {
+    let problem = Free(linear(1.0, 0.1).0);
+    let p = problem.info().default_parameters();
+    let e = continue_forced(&problem, &p, 0, &[0.0, 0.0], &settings(0.6, 1.4), &mesh(20, 4))
+        .unwrap_err();
+    assert!(matches!(e, ContinuationError::NotForced { .. }), "{e}");
+    assert!(e.to_string().contains("linear-forced"), "{e}");
+}
+
+#[test]
+fn a_period_that_is_not_positive_and_finite_is_refused() {
+    for omega in [0.0, -1.0] {
+        let problem = linear(omega, 0.1);
+        let p = problem.info().default_parameters();
+        let e = continue_forced(&problem, &p, 0, &[0.0, 0.0], &settings(-2.0, 2.0), &mesh(20, 4))
+            .unwrap_err();
+        assert!(
+            matches!(e, ContinuationError::InvalidForcingPeriod { at, .. } if at == omega),
+            "{e}"
+        );
+    }
+}
+
+use crate::branch::SpecialKind;
