@@ -18,7 +18,10 @@ use crate::numbers::shown;
     From a special point of a branch file (the positional argument is then the file):\n  \
     bifurcar continue output/cusp-mu.json --from LP1 --param mu --param2 lambda\n  \
     bifurcar continue output/pitchfork-mu.json --from BP1 --param mu\n  \
-    bifurcar continue output/brusselator-B.json --from H1 --cycles --param B")]
+    bifurcar continue output/brusselator-B.json --from H1 --cycles --param B\n\n\
+    The periodic response of a forced problem (a model file with [forcing]), from a time \
+    integration of the attracting response:\n  \
+    bifurcar continue problems/models/duffing-forced.toml --forced --param Omega --min 0.8 --max 1.3 --direction both")]
 pub struct Args {
     /// Built-in problem name (see `bifurcar problems`) or model file (.toml); with
     /// `--from`, a branch file (JSON).
@@ -42,7 +45,14 @@ pub struct Args {
     /// Continue the periodic orbits born at a Hopf point (`--from H1`).
     #[arg(long)]
     pub cycles: bool,
-    /// Collocation mesh intervals of a cycle.
+    /// Continue the periodic response of a forced problem x' = f(x, t, p), period fixed
+    /// by the forcing, from a time integration of the attracting response.
+    #[arg(long)]
+    pub forced: bool,
+    /// Forcing periods integrated before the last one starts a --forced run.
+    #[arg(long = "transient-periods", value_name = "N")]
+    pub transient_periods: Option<usize>,
+    /// Collocation mesh intervals of a cycle or forced response.
     #[arg(long)]
     pub ntst: Option<usize>,
     /// Collocation points per mesh interval.

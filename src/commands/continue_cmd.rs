@@ -10,6 +10,9 @@ use crate::output::Destination;
 /// Runs the continuation, writes the branch and prints a summary to stderr.
 pub fn run(args: &Args) -> Result<()> {
     if args.from.is_some() {
+        if args.forced {
+            bail!("--forced starts from a time integration of a problem, not from a branch file's --from point");
+        }
         if args.family.is_some() || args.out_dir.is_some() {
             bail!("--family and --out-dir start from a problem, not from a branch file's --from point");
         }
@@ -39,6 +42,24 @@ pub fn run(args: &Args) -> Result<()> {
     crate::assign::parameter_index(info, &args.param)?;
     crate::assign::parameters(info, &args.sets)?;
     crate::assign::start_state(info, &args.starts)?;
+    let forced = problem
+        .forcing_period_f64(&info.default_parameters())
+        .is_some();
+    if args.forced {
+        if args.family.is_some() || args.out_dir.is_some() {
+            bail!("--family is for equilibria; a --forced run traces one response curve");
+        }
+        let mut branch = super::continue_forced::run(args, problem.as_ref())?;
+        branch.model = model;
+        return write(args, &branch);
+    }
+    if forced {
+        bail!(
+            "'{}' is a forced problem x' = f(x, t, p) (it declares a forcing period): continue \
+             its periodic response with --forced",
+            info.name
+        );
+    }
     let setup = setup(args, problem.as_ref())?;
     if args.family.is_some() {
         return super::continue_family::run(args, problem.as_ref(), &setup, model.as_ref());
@@ -52,11 +73,16 @@ pub fn run(args: &Args) -> Result<()> {
             )
         })?;
     branch.model = model;
+    write(args, &branch)
+}
+
+/// Writes `branch` to `--out` (default `output/<problem>-<param>.json`) with a summary.
+fn write(args: &Args, branch: &continuation::Branch) -> Result<()> {
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| format!("output/{}-{}.json", info.name, args.param));
-    crate::summary::write_and_summarise(&branch, &Destination::parse(&out, "--out")?)
+        .unwrap_or_else(|| format!("output/{}-{}.json", branch.problem, args.param));
+    crate::summary::write_and_summarise(branch, &Destination::parse(&out, "--out")?)
 }
 
 /// The run these options ask for: `--param`, the `--set` and `--start` values and the

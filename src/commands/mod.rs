@@ -4,6 +4,7 @@ pub mod continue_cmd;
 pub mod continue_codim2;
 pub mod continue_cycles;
 pub mod continue_family;
+pub mod continue_forced;
 pub mod continue_from;
 pub mod continue_switch;
 pub mod explore;

@@ -14,8 +14,8 @@ use continuation::cycles::periodic_schur::product_eigenvalues;
 use continuation::eval::Evaluator;
 use continuation::linalg::eigenvalues;
 use continuation::{
-    continue_cycles, continue_forced, CycleSettings, ForcedSettings, HopfPoint, Parameter,
-    Problem, ProblemInfo, Scalar, Settings,
+    continue_cycles, continue_forced, CycleSettings, ForcedSettings, HopfPoint, Parameter, Problem,
+    ProblemInfo, Scalar, Settings,
 };
 use nalgebra::DMatrix;
 

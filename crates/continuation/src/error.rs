@@ -333,7 +333,9 @@ pub enum ContinuationError {
         problem: String,
     },
     /// A forcing period that is not a positive finite number.
-    #[error("the forcing period T = {value} at {parameter} = {at} is not a positive finite number")]
+    #[error(
+        "the forcing period T = {value} at {parameter} = {at} is not a positive finite number"
+    )]
     InvalidForcingPeriod {
         /// The period the problem gives.
         value: f64,

@@ -59,8 +59,8 @@ pub mod eval;
 mod events;
 pub mod explore;
 mod family;
-pub mod forced;
 mod fold;
+pub mod forced;
 mod input;
 pub mod interrupt;
 #[doc(hidden)]
@@ -77,7 +77,8 @@ pub mod tracer;
 
 pub use api::{Equilibria, Explore, ForcedResponse, FromPoint, ProblemInfoBuilder};
 pub use branch::{
-    Branch, BranchKind, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination, UserFunction,
+    Branch, BranchKind, NamedValues, Point, Profile, SpecialKind, SpecialPoint, Termination,
+    UserFunction,
 };
 pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use cycles::{

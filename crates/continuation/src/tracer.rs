@@ -15,7 +15,8 @@
 use std::collections::HashMap;
 
 use crate::branch::{
-    Branch, BranchKind, Labeler, NamedValues, Point, SpecialKind, SpecialPoint, UserFunction, BRANCH_SCHEMA,
+    Branch, BranchKind, Labeler, NamedValues, Point, SpecialKind, SpecialPoint, UserFunction,
+    BRANCH_SCHEMA,
 };
 use crate::corrector::max_norm;
 use crate::events::brent;

@@ -310,7 +310,13 @@ fn forcing_errors_name_line_and_column() {
     // [forcing] needs its period and nothing else.
     let text = FORCED.replace("period = ", "periode = ");
     let err = load_err("bad-key.toml", &text);
-    check(&err, ErrorKind::Invalid, 10, 1, "unknown key 'periode' in [forcing]");
+    check(
+        &err,
+        ErrorKind::Invalid,
+        10,
+        1,
+        "unknown key 'periode' in [forcing]",
+    );
     let text = FORCED.replace("period = \"2*pi/Omega\"\n", "");
     let err = load_err("no-period.toml", &text);
     check(&err, ErrorKind::Invalid, 9, 2, "no period");

@@ -227,8 +227,8 @@ mod tests {
 
     #[test]
     fn an_unsupported_dimension_is_named() {
-        let e =
-            integrate_flow(|_, _, _| {}, &[0.0; 17], 1.0, 1.0, 2, OdeOptions::default()).unwrap_err();
+        let e = integrate_flow(|_, _, _| {}, &[0.0; 17], 1.0, 1.0, 2, OdeOptions::default())
+            .unwrap_err();
         assert_eq!(e, FlowError::Dimension(17));
         assert!(e.to_string().contains("not 17"), "{e}");
     }

@@ -164,7 +164,10 @@ mod tests {
         let m = |a: f64| [1.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 0.5];
         let before = of(&m(-0.9), 3).unwrap();
         let after = of(&m(-1.1), 3).unwrap();
-        assert_eq!(before.values[before.trivial.unwrap()], Complex::new(1.0, 0.0));
+        assert_eq!(
+            before.values[before.trivial.unwrap()],
+            Complex::new(1.0, 0.0)
+        );
         assert!(before.period_doubling_test() > 0.0 && after.period_doubling_test() < 0.0);
         assert_eq!((before.unstable(), after.unstable()), (0, 1));
         // A rotation by 1 rad scaled by r beside the trivial multiplier: NS at r = 1.

@@ -209,9 +209,13 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         for iteration in 1..=self.settings.max_newton_iterations {
             phase.rhs = -dot(&phase.coefficients, &y);
             let arclength = self.arclength_border(prev, tangent, ds, &y);
-            let system = self
-                .disc
-                .assemble(&mut self.eval, Time::Autonomous, &y, [&phase, &arclength], true);
+            let system = self.disc.assemble(
+                &mut self.eval,
+                Time::Autonomous,
+                &y,
+                [&phase, &arclength],
+                true,
+            );
             let step = system.solve()?.x;
             for (a, d) in y.iter_mut().zip(&step) {
                 *a += d;
@@ -221,7 +225,8 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
                 return None;
             }
             if size.min(size * size) <= self.settings.tolerance * (1.0 + max_norm(&y)) {
-                self.disc.residual(&mut self.eval, Time::Autonomous, &y, &mut residual);
+                self.disc
+                    .residual(&mut self.eval, Time::Autonomous, &y, &mut residual);
                 let borders = dot(&phase.coefficients, &y)
                     .abs()
                     .max(self.arclength_border(prev, tangent, ds, &y).rhs.abs());
@@ -241,9 +246,13 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         };
         let mut arclength = self.arclength_border(previous, previous, 0.0, previous);
         arclength.rhs = 1.0;
-        let system = self
-            .disc
-            .assemble(&mut self.eval, Time::Autonomous, y, [&phase, &arclength], false);
+        let system = self.disc.assemble(
+            &mut self.eval,
+            Time::Autonomous,
+            y,
+            [&phase, &arclength],
+            false,
+        );
         let solution = system.solve()?;
         let mut tangent = solution.x;
         let norm = self.disc.dot(&self.weights, &tangent, &tangent).sqrt();
@@ -285,7 +294,13 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         let arclength = self.arclength_border(&y0, &tangent0, 0.0, &y0);
         let multipliers = self
             .disc
-            .assemble(&mut self.eval, Time::Autonomous, &y0, [&phase, &arclength], false)
+            .assemble(
+                &mut self.eval,
+                Time::Autonomous,
+                &y0,
+                [&phase, &arclength],
+                false,
+            )
             .monodromy()
             .and_then(|m| Multipliers::from_monodromy(&m));
         Cycle {

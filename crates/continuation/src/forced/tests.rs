@@ -122,19 +122,38 @@ fn linear_oscillator_amplitude_and_multipliers_match_the_closed_forms() {
         assert!(point.stable && point.unstable == 0);
     }
     eprintln!("worst errors: amplitude {worst_amplitude:e}, multiplier {worst_multiplier:e}");
-    assert!(worst_amplitude < 1e-10, "amplitude error {worst_amplitude:e}");
-    assert!(worst_multiplier < 1e-10, "multiplier error {worst_multiplier:e}");
+    assert!(
+        worst_amplitude < 1e-10,
+        "amplitude error {worst_amplitude:e}"
+    );
+    assert!(
+        worst_multiplier < 1e-10,
+        "multiplier error {worst_multiplier:e}"
+    );
     // A linear response has no fold, period doubling or torus point.
-    assert!(branch.special_points.iter().all(|s| s.kind == SpecialKind::EP
-        || s.kind == SpecialKind::UZ), "{:?}", branch.special_points);
+    assert!(
+        branch
+            .special_points
+            .iter()
+            .all(|s| s.kind == SpecialKind::EP || s.kind == SpecialKind::UZ),
+        "{:?}",
+        branch.special_points
+    );
 }
 
 #[test]
 fn an_autonomous_problem_has_no_forced_response() {
     let problem = Free(linear(1.0, 0.1).0);
     let p = problem.info().default_parameters();
-    let e = continue_forced(&problem, &p, 0, &[0.0, 0.0], &settings(0.6, 1.4), &mesh(20, 4))
-        .unwrap_err();
+    let e = continue_forced(
+        &problem,
+        &p,
+        0,
+        &[0.0, 0.0],
+        &settings(0.6, 1.4),
+        &mesh(20, 4),
+    )
+    .unwrap_err();
     assert!(matches!(e, ContinuationError::NotForced { .. }), "{e}");
     assert!(e.to_string().contains("linear-forced"), "{e}");
 }
@@ -144,8 +163,15 @@ fn a_period_that_is_not_positive_and_finite_is_refused() {
     for omega in [0.0, -1.0] {
         let problem = linear(omega, 0.1);
         let p = problem.info().default_parameters();
-        let e = continue_forced(&problem, &p, 0, &[0.0, 0.0], &settings(-2.0, 2.0), &mesh(20, 4))
-            .unwrap_err();
+        let e = continue_forced(
+            &problem,
+            &p,
+            0,
+            &[0.0, 0.0],
+            &settings(-2.0, 2.0),
+            &mesh(20, 4),
+        )
+        .unwrap_err();
         assert!(
             matches!(e, ContinuationError::InvalidForcingPeriod { at, .. } if at == omega),
             "{e}"

@@ -74,7 +74,8 @@ pub fn continue_forced<P: DynProblem + ?Sized>(
             })
         }
     };
-    let disc = Discretisation::uniform(info.dim(), forced.collocation.ntst, forced.collocation.ncol);
+    let disc =
+        Discretisation::uniform(info.dim(), forced.collocation.ntst, forced.collocation.ncol);
     let y = integrated_response(&eval, &disc, x0, (lambda, period), forced.transient_periods)?;
     let weights = disc.node_weights();
     let mut response = Response {
@@ -223,9 +224,9 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
         };
         let mut along = fixed(&self.disc, &y);
         along.rhs = 1.0;
-        let (tangent, multipliers) =
-            self.analyse(&y, &along)
-                .ok_or(ContinuationError::SingularStart)?;
+        let (tangent, multipliers) = self
+            .analyse(&y, &along)
+            .ok_or(ContinuationError::SingularStart)?;
         Ok(Orbit {
             y,
             mesh: self.disc.mesh.clone(),
@@ -248,9 +249,11 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
         };
         let (y, iterations) =
             self.newton(guess, &arclength, self.settings.max_newton_iterations)?;
-        let mut along = self
-            .disc
-            .arclength_border(&self.weights, (&from.tangent, &from.tangent, 0.0), &from.tangent);
+        let mut along = self.disc.arclength_border(
+            &self.weights,
+            (&from.tangent, &from.tangent, 0.0),
+            &from.tangent,
+        );
         along.rhs = 1.0;
         let (tangent, multipliers) = self.analyse(&y, &along)?;
         Some((
