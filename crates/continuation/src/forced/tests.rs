@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use nalgebra::Complex;
 
 use super::*;
-use crate::branch::BranchKind;
+use crate::branch::{BranchKind, SpecialKind};
 use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
 use crate::settings::{Direction, Settings};
 
@@ -27,7 +27,7 @@ impl Problem for Linear {
         f[1] = -x[0] - x[1] * mu * 2.0 + force * (omega * t).cos();
     }
     fn forcing_period<S: Scalar>(&self, p: &[S]) -> Option<S> {
-        Some((p[0]).recip() * (2.0 * PI))
+        Some(p[0].recip() * (2.0 * PI))
     }
 }
 
@@ -178,5 +178,3 @@ fn a_period_that_is_not_positive_and_finite_is_refused() {
         );
     }
 }
-
-use crate::branch::SpecialKind;
