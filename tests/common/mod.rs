@@ -111,6 +111,7 @@ pub fn s_curve(problem: &str) -> Branch {
                 stable,
                 unstable: usize::from(!stable),
                 eigenvalues: vec![[1.0 - 3.0 * x * x, 0.0]],
+                stability_unknown: false,
                 parameters: None,
                 period: None,
                 multipliers: vec![],

@@ -162,6 +162,10 @@ pub struct Point {
     /// Eigenvalues of the Jacobian `f_x` as `[re, im]` pairs.
     #[serde(default)]
     pub eigenvalues: Vec<[f64; 2]>,
+    /// Whether stability was not computed at this point (the sparse path of large
+    /// systems): `stable` and `unstable` then carry no information.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub stability_unknown: bool,
     /// Both parameter values on a codim-2 branch.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub parameters: Option<NamedValues>,
@@ -653,6 +657,7 @@ mod tests {
                 stable: true,
                 unstable: 0,
                 eigenvalues: vec![[-0.1, 1.0], [-0.1, -1.0]],
+                stability_unknown: false,
                 parameters: None,
                 period: None,
                 multipliers: vec![],

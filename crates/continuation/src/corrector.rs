@@ -32,7 +32,7 @@ pub fn max_norm(v: &[f64]) -> f64 {
 /// the next correction of a quadratically converging iteration is about `step^2`, so the
 /// iteration has converged once `min(step, step^2) <= tolerance (1 + scale)` (the caller
 /// then also checks the residual).
-fn converged(step: f64, scale: f64, settings: &Settings) -> bool {
+pub(crate) fn converged(step: f64, scale: f64, settings: &Settings) -> bool {
     step.min(step * step) <= settings.tolerance * (1.0 + scale)
 }
 

@@ -18,7 +18,8 @@ use crate::input::{self, RunInputs};
 use crate::linalg::{count_unstable, real_null_vectors, smallest_singular_value, AugDim, Storage};
 use crate::normal_form::{first_lyapunov_coefficient, fold_coefficient};
 use crate::problem::DynProblem;
-use crate::settings::{Direction, Settings};
+use crate::settings::{Direction, LinearAlgebra, Settings};
+use crate::sparse_equilibria::run_sparse;
 use crate::termination::{Side, Stop};
 use crate::tracer::{
     assemble, join, trace, trace_side, Crossing, CurveSystem, Detail, Header, Limit, Run,
@@ -41,6 +42,23 @@ pub fn continue_branch<P: DynProblem + ?Sized>(
     settings: &Settings,
 ) -> Result<Branch, ContinuationError> {
     check_inputs(problem, params, free, start, settings)?;
+    let n = problem.info().dim();
+    if let Some(pattern) = problem.jacobian_pattern() {
+        if pattern.dim() != n {
+            return Err(ContinuationError::Dimension {
+                what: "the declared Jacobian pattern".into(),
+                expected: n,
+                found: pattern.dim(),
+            });
+        }
+        if settings.linear_algebra.sparse(n, Some(&pattern)) {
+            return run_sparse(problem, params, free, start, pattern, settings);
+        }
+    } else if settings.linear_algebra == LinearAlgebra::Sparse {
+        return Err(ContinuationError::NoSparsityPattern {
+            problem: problem.info().name.clone(),
+        });
+    }
     dispatch(problem, params, free, Start::Guess(start), settings)
 }
 

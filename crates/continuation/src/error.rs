@@ -59,6 +59,20 @@ pub enum ContinuationError {
         /// The run's continuation parameters.
         continued: Vec<String>,
     },
+    /// Sparse linear algebra was asked for a problem that declares no Jacobian pattern.
+    #[error(
+        "sparse linear algebra needs a Jacobian pattern, and problem '{problem}' declares none"
+    )]
+    NoSparsityPattern {
+        /// The problem's name.
+        problem: String,
+    },
+    /// The sparse LU's symbolic analysis of the bordered Jacobian failed (memory).
+    #[error("the symbolic analysis of the sparse {dim} x {dim} bordered Jacobian failed (out of memory)")]
+    SparseAnalysis {
+        /// Dimension of the bordered Jacobian, `n + 1`.
+        dim: usize,
+    },
     /// The Jacobian at the start is singular in every direction (no tangent).
     #[error("the Jacobian at the start point has rank below n: no unique tangent direction")]
     SingularStart,

@@ -5,6 +5,7 @@
 use num_dual::{Dual64, HyperDual64, HyperHyperDual64};
 
 use crate::problem::DynProblem;
+use crate::sparsity::{Colouring, Pattern};
 
 /// Evaluates a problem at fixed parameters with one of them free.
 pub struct Evaluator<'a, P: ?Sized> {
@@ -117,6 +118,50 @@ impl<'a, P: DynProblem + ?Sized> Evaluator<'a, P> {
         }
     }
 
+    /// `F(y)` into `f`, the entries of `f_x` on `pattern` into `values` (in the pattern's
+    /// column order, [`Pattern::row_indices`]) and `f_lambda` into `f_lambda`: one dual pass
+    /// per colour of `colouring` (a colouring of `pattern`) and one for the parameter.
+    /// Entries of `f_x` outside the pattern must vanish (the problem's declaration).
+    pub fn jacobian_compressed(
+        &mut self,
+        y: &[f64],
+        f: &mut [f64],
+        (pattern, colouring): (&Pattern, &Colouring),
+        values: &mut [f64],
+        f_lambda: &mut [f64],
+    ) {
+        let n = self.n;
+        for (d, &v) in self.dual_x.iter_mut().zip(&y[..n]) {
+            *d = Dual64::from(v);
+        }
+        self.dual_p[self.free] = Dual64::from(y[n]);
+        for c in 0..colouring.count() {
+            for &j in colouring.group(c) {
+                self.dual_x[j].eps = 1.0;
+            }
+            self.problem
+                .rhs_dual(&self.dual_x, &self.dual_p, &mut self.dual_f);
+            for &j in colouring.group(c) {
+                self.dual_x[j].eps = 0.0;
+                let range = pattern.col_start()[j]..pattern.col_start()[j + 1];
+                for (v, &i) in values[range.clone()]
+                    .iter_mut()
+                    .zip(&pattern.row_indices()[range])
+                {
+                    *v = self.dual_f[i].eps;
+                }
+            }
+        }
+        self.dual_p[self.free].eps = 1.0;
+        self.problem
+            .rhs_dual(&self.dual_x, &self.dual_p, &mut self.dual_f);
+        self.dual_p[self.free].eps = 0.0;
+        for ((fi, dfi), d) in f[..n].iter_mut().zip(&mut f_lambda[..n]).zip(&self.dual_f) {
+            *fi = d.re;
+            *dfi = d.eps;
+        }
+    }
+
     /// Second directional derivative `D^2 F(y)[u, v]` into `out`, for directions `u`, `v`
     /// in the extended space (`n + 1` entries each).
     pub fn second(&mut self, y: &[f64], u: &[f64], v: &[f64], out: &mut [f64]) {
@@ -175,6 +220,7 @@ impl<'a, P: DynProblem + ?Sized> Evaluator<'a, P> {
 mod tests {
     use super::*;
     use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
+    use proptest::prelude::*;
 
     /// f(x, y; a) = (a x^2 y, sin(x) + a^3)
     struct Poly(ProblemInfo);
@@ -242,5 +288,71 @@ mod tests {
             &mut out,
         );
         assert!((out[0] - 2.0 * a).abs() < 1e-14);
+    }
+
+    /// `f_i = sum_j a_ij sin(x_j + (j + 1) p0) x_j` over the entries `(j, a_ij)` of row `i`.
+    struct RandomSparse {
+        info: ProblemInfo,
+        rows: Vec<Vec<(usize, f64)>>,
+    }
+    impl Problem for RandomSparse {
+        fn info(&self) -> &ProblemInfo {
+            &self.info
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            for (fi, row) in f.iter_mut().zip(&self.rows) {
+                *fi = S::from(0.0);
+                for &(j, a) in row {
+                    *fi += (x[j] + p[0] * (j as f64 + 1.0)).sin() * x[j] * a;
+                }
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn the_compressed_jacobian_equals_the_dense_one(
+            (n, entries, y) in (1usize..30).prop_flat_map(|n| (
+                Just(n),
+                proptest::collection::vec((0..n, 0..n, -2.0f64..2.0), 0..5 * n),
+                proptest::collection::vec(-1.5f64..1.5, n + 1),
+            ))
+        ) {
+            let mut rows = vec![Vec::new(); n];
+            for &(i, j, a) in &entries {
+                rows[i].push((j, a));
+            }
+            let pattern = Pattern::from_entries(n, entries.iter().map(|&(i, j, _)| (i, j))).unwrap();
+            let colouring = Colouring::greedy(&pattern);
+            let problem = RandomSparse {
+                info: ProblemInfo {
+                    name: "random".into(),
+                    description: String::new(),
+                    variables: (0..n).map(|i| format!("x{i}")).collect(),
+                    parameters: vec![Parameter::new("p", 0.3, "")],
+                    derived: vec![],
+                    start: vec![0.0; n],
+                },
+                rows,
+            };
+            let mut e = Evaluator::new(&problem, &[0.3], 0);
+            let (mut f_dense, mut jac) = (vec![0.0; n], vec![0.0; n * (n + 1)]);
+            e.jacobian(&y, &mut f_dense, &mut jac, n, n + 1);
+            let (mut f, mut values, mut f_lambda) = (vec![0.0; n], vec![0.0; pattern.nnz()], vec![0.0; n]);
+            e.jacobian_compressed(&y, &mut f, (&pattern, &colouring), &mut values, &mut f_lambda);
+            prop_assert_eq!(&f, &f_dense);
+            prop_assert_eq!(&f_lambda[..], &jac[n * n..]);
+            // Every entry of the dense Jacobian: on the pattern from the compressed values,
+            // zero off it.
+            let mut expanded = vec![0.0; n * n];
+            for j in 0..n {
+                for (k, &i) in pattern.column(j).iter().enumerate() {
+                    expanded[j * n + i] = values[pattern.col_start()[j] + k];
+                }
+            }
+            for (a, b) in expanded.iter().zip(&jac[..n * n]) {
+                prop_assert!((a - b).abs() <= 1e-14 * (1.0 + b.abs()), "{} vs {}", a, b);
+            }
+        }
     }
 }

@@ -7,6 +7,8 @@
 
 use num_dual::{Dual, Dual64, DualNum, HyperDual64, HyperHyperDual64};
 
+use crate::sparsity::Pattern;
+
 /// First-order dual numbers nested five deep: evaluating `f` at `x + t1 u1 + ... + t5 u5`
 /// (direction `u_k` seeded at nesting level `k`) gives every mixed partial in `t`, up to
 /// the fifth derivative `D^5 f[u1, ..., u5]` (for normal forms of order five).
@@ -109,6 +111,13 @@ pub trait Problem: Send + Sync {
     fn validate(&self, _p: &[f64]) -> Result<(), String> {
         Ok(())
     }
+
+    /// The structure of `f_x`: every entry that can be non-zero for some `x` and `p`
+    /// (`None`, the default: dense). A declared pattern lets large systems use compressed
+    /// Jacobians and sparse factorisations; an entry missing from it is a wrong Jacobian.
+    fn jacobian_pattern(&self) -> Option<Pattern> {
+        None
+    }
 }
 
 /// Object-safe view of a [`Problem`]: the right-hand side at each scalar type the engine
@@ -140,6 +149,8 @@ pub trait DynProblem: Send + Sync {
     fn event_values(&self, x: &[f64], p: &[f64], out: &mut [f64]);
     /// Parameter check before a run.
     fn validate(&self, p: &[f64]) -> Result<(), String>;
+    /// The structure of `f_x`, `None` when dense.
+    fn jacobian_pattern(&self) -> Option<Pattern>;
 }
 
 impl<P: Problem> DynProblem for P {
@@ -179,5 +190,8 @@ impl<P: Problem> DynProblem for P {
     }
     fn validate(&self, p: &[f64]) -> Result<(), String> {
         Problem::validate(self, p)
+    }
+    fn jacobian_pattern(&self) -> Option<Pattern> {
+        Problem::jacobian_pattern(self)
     }
 }

@@ -17,6 +17,47 @@ pub enum Direction {
     Both,
 }
 
+/// Which linear algebra a branch of equilibria uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LinearAlgebra {
+    /// Sparse when the problem declares a Jacobian pattern, has at least
+    /// [`SPARSE_MIN_DIM`] unknowns and a density of at most [`SPARSE_MAX_DENSITY`];
+    /// dense otherwise (the default).
+    #[default]
+    Auto,
+    /// Dense LU, eigenvalues at every point, every test function.
+    Dense,
+    /// Sparse LU of the bordered Jacobian with compressed AD Jacobians (the problem must
+    /// declare a pattern): folds only, no eigenvalues, so no stability, branch points or
+    /// Hopf points.
+    Sparse,
+}
+
+/// Smallest dimension for which `LinearAlgebra::Auto` takes the sparse path. The sparse
+/// path computes no stability yet, so the automatic choice keeps the dense path (with
+/// eigenvalues) until its `O(n^3)` work per step becomes the obstacle (about 0.5 s per
+/// step at n = 500 extrapolated from the dense timings, growing like n^2.5).
+pub const SPARSE_MIN_DIM: usize = 500;
+
+/// Largest fraction of non-zero entries of `f_x` for which `LinearAlgebra::Auto` takes
+/// the sparse path.
+pub const SPARSE_MAX_DENSITY: f64 = 0.05;
+
+impl LinearAlgebra {
+    /// Whether a run of a problem of dimension `n` with Jacobian pattern `pattern`
+    /// (`None`: dense) takes the sparse path.
+    pub fn sparse(self, n: usize, pattern: Option<&crate::sparsity::Pattern>) -> bool {
+        match (self, pattern) {
+            (LinearAlgebra::Dense, _) | (_, None) => false,
+            (LinearAlgebra::Sparse, Some(_)) => true,
+            (LinearAlgebra::Auto, Some(p)) => {
+                n >= SPARSE_MIN_DIM && p.density() <= SPARSE_MAX_DENSITY
+            }
+        }
+    }
+}
+
 /// Which special points to detect and locate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Detect {
@@ -87,6 +128,9 @@ pub struct Settings {
     /// Special points that end a direction of the run, whichever comes first (default none).
     #[serde(default)]
     pub stop_at: Vec<StopAt>,
+    /// Dense or sparse linear algebra for branches of equilibria (default automatic).
+    #[serde(default)]
+    pub linear_algebra: LinearAlgebra,
 }
 
 impl Default for Settings {
@@ -108,6 +152,7 @@ impl Default for Settings {
             event_tolerance: 1e-12,
             at: Vec::new(),
             stop_at: Vec::new(),
+            linear_algebra: LinearAlgebra::Auto,
         }
     }
 }

@@ -5,6 +5,7 @@ use std::io::Read;
 use std::ops::Range;
 use std::path::Path;
 
+use continuation::sparsity::Pattern;
 use continuation::{Parameter, Problem, ProblemInfo, Scalar};
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
@@ -146,6 +147,19 @@ impl Problem for ModelProblem {
 
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
         self.derived.eval(x, p, out);
+    }
+
+    /// From the compiled equations: equation `i` has an entry in column `j` when its
+    /// program reads variable `j` (parameters are not columns of `f_x`).
+    fn jacobian_pattern(&self) -> Option<Pattern> {
+        let n = self.info.dim();
+        let reads: Vec<Vec<usize>> = self
+            .rhs
+            .dependencies()
+            .into_iter()
+            .map(|inputs| inputs.into_iter().filter(|&k| k < n).collect())
+            .collect();
+        Pattern::from_rows(n, &reads).ok()
     }
 
     fn events(&self) -> &[String] {

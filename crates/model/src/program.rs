@@ -201,6 +201,31 @@ impl Program {
         self.inputs + self.constants.len() + self.ops.len()
     }
 
+    /// For each output, the sorted inputs it reads (structurally: through any chain of
+    /// instructions, whatever their values), the sparsity of the program's Jacobian.
+    pub fn dependencies(&self) -> Vec<Vec<usize>> {
+        let mut reads: Vec<Vec<usize>> = (0..self.inputs).map(|i| vec![i]).collect();
+        reads.extend(std::iter::repeat_n(Vec::new(), self.constants.len()));
+        for op in &self.ops {
+            let operands: (u32, Option<u32>) = match *op {
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => (a, Some(b)),
+                Op::PowD(a, b) | Op::F2(_, a, b) => (a, Some(b)),
+                Op::Neg(a) | Op::PowI(a, _) | Op::PowF(a, _) | Op::F1(_, a) => (a, None),
+            };
+            let mut merged = reads[operands.0 as usize].clone();
+            if let Some(b) = operands.1 {
+                merged.extend_from_slice(&reads[b as usize]);
+                merged.sort_unstable();
+                merged.dedup();
+            }
+            reads.push(merged);
+        }
+        self.outputs
+            .iter()
+            .map(|&r| reads[r as usize].clone())
+            .collect()
+    }
+
     /// Evaluates every output at inputs `x` followed by `p` (state, then parameters) into
     /// `out`. Missing inputs count as 0; extra inputs and outputs beyond `out` are ignored.
     #[inline]

@@ -258,3 +258,39 @@ fn events_compile_evaluate_and_report_errors_with_their_position() {
     assert!(err.starts_with("events.toml: line 9, column"), "{err}");
     assert!(err.contains("'z'"), "{err}");
 }
+
+#[test]
+fn dependencies_follow_every_instruction_and_ignore_constants() {
+    // Inputs x, y, z, then the parameter p (index 3).
+    let inputs = names(&["x", "y", "z", "p"]);
+    let program = compile(
+        &["2 * x + sin(z) ^ 2", "p * y", "3 + 4", "atan2(y, x) - x"],
+        &inputs,
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+    assert_eq!(
+        program.dependencies(),
+        [vec![0, 2], vec![1, 3], vec![], vec![0, 1]]
+    );
+}
+
+#[test]
+fn a_model_declares_the_pattern_its_equations_read() {
+    use continuation::Problem;
+    let text = r#"
+variables = ["a", "b", "c"]
+[parameters]
+k = 1.0
+[equations]
+a = "-a + k*b"
+b = "k"
+c = "sin(c) * a"
+"#;
+    let model = crate::ModelProblem::parse(text, "chain.toml", "chain").unwrap();
+    let pattern = model.jacobian_pattern().unwrap();
+    assert_eq!(pattern.dim(), 3);
+    // Column by column: a is read by equations a and c, b by a, c by c.
+    assert_eq!(pattern.column(0), [0, 2]);
+    assert_eq!(pattern.column(1), [0]);
+    assert_eq!(pattern.column(2), [2]);
+}

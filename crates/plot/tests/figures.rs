@@ -141,6 +141,7 @@ fn point(index: usize, parameter: f64, x: f64, stable: bool) -> Point {
         stable,
         unstable: usize::from(!stable),
         eigenvalues: vec![],
+        stability_unknown: false,
         parameters: None,
         period: None,
         multipliers: vec![],

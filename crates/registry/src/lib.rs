@@ -22,6 +22,16 @@ pub enum RegistryError {
         /// The built-in names, in listing order.
         known: Vec<String>,
     },
+    /// A sized family's name with a size that is no usable grid size.
+    #[error("problem '{name}': {reason} (write the size as {family}:n=N, N from 1 to {MAX_SIZE})")]
+    Size {
+        /// The name asked for.
+        name: String,
+        /// The family's name.
+        family: String,
+        /// What is wrong with the size.
+        reason: String,
+    },
     /// The model file does not read or compile.
     #[error(transparent)]
     Model(#[from] model::ModelError),
@@ -49,8 +59,64 @@ pub fn builtin() -> Vec<Box<dyn DynProblem>> {
     v
 }
 
-/// The built-in problem called `name`, or an error listing the known names.
+/// Largest grid size of a sized family (the state vector and its names must fit in memory).
+pub const MAX_SIZE: usize = 10_000_000;
+
+/// A built-in family of discretised problems, one per grid size.
+struct SizedFamily {
+    name: &'static str,
+    default_size: usize,
+    build: fn(usize) -> Box<dyn DynProblem>,
+}
+
+/// The sized families: `FAMILY` alone is the default size, `FAMILY:n=N` size `N`.
+const SIZED: [SizedFamily; 1] = [SizedFamily {
+    name: samples::Bratu1d::FAMILY,
+    default_size: samples::Bratu1d::DEFAULT_SIZE,
+    build: |n| Box::new(samples::Bratu1d::new(n)),
+}];
+
+/// The problem of a sized family when `name` is `FAMILY` or `FAMILY:n=N`; `None` when it
+/// names no sized family.
+fn find_sized(name: &str) -> Option<Result<Box<dyn DynProblem>, RegistryError>> {
+    let (family_name, options) = match name.split_once(':') {
+        Some((family, options)) => (family, Some(options)),
+        None => (name, None),
+    };
+    let family = SIZED.iter().find(|f| f.name == family_name)?;
+    let size = match options {
+        None => Ok(family.default_size),
+        Some(options) => parse_size(options),
+    };
+    Some(
+        size.map(family.build)
+            .map_err(|reason| RegistryError::Size {
+                name: name.to_owned(),
+                family: family.name.to_owned(),
+                reason,
+            }),
+    )
+}
+
+/// The grid size of `n=N`, or what is wrong with it.
+fn parse_size(options: &str) -> Result<usize, String> {
+    let Some(value) = options.strip_prefix("n=") else {
+        return Err(format!("unknown size option '{options}'"));
+    };
+    match value.parse::<usize>() {
+        Ok(n) if (1..=MAX_SIZE).contains(&n) => Ok(n),
+        Ok(n) => Err(format!("grid size n = {n} is out of range")),
+        Err(_) => Err(format!("grid size '{value}' is no positive integer")),
+    }
+}
+
+/// The built-in problem called `name`, or an error listing the known names. Sized
+/// families take their grid size in the name: `bratu-1d:n=200` (`bratu-1d` alone is the
+/// default size); their problems are named that way, so branch files find them again.
 pub fn find(name: &str) -> Result<Box<dyn DynProblem>, RegistryError> {
+    if let Some(sized) = find_sized(name) {
+        return sized;
+    }
     let all = builtin();
     let known: Vec<String> = all.iter().map(|p| p.info().name.clone()).collect();
     match all.into_iter().find(|p| p.info().name == name) {
@@ -92,6 +158,30 @@ mod tests {
         let err = find("nope").err().unwrap().to_string();
         assert!(err.starts_with("unknown problem 'nope'; built-in problems: "));
         assert!(err.contains("duffing"), "{err}");
+    }
+
+    #[test]
+    fn sized_families_take_their_grid_size_from_the_name() {
+        assert_eq!(find("bratu-1d:n=200").unwrap().info().dim(), 200);
+        let default = find("bratu-1d").unwrap();
+        assert_eq!(default.info().name, "bratu-1d:n=100");
+        assert_eq!(default.info().dim(), 100);
+        for (name, reason) in [
+            ("bratu-1d:n=abc", "grid size 'abc' is no positive integer"),
+            ("bratu-1d:n=0", "grid size n = 0 is out of range"),
+            ("bratu-1d:n=-3", "grid size '-3' is no positive integer"),
+            ("bratu-1d:m=3", "unknown size option 'm=3'"),
+        ] {
+            let err = find(name).err().unwrap().to_string();
+            assert_eq!(
+                err,
+                format!("problem '{name}': {reason} (write the size as bratu-1d:n=N, N from 1 to 10000000)")
+            );
+        }
+        assert!(matches!(
+            find("duffing:n=3"),
+            Err(RegistryError::Unknown { .. })
+        ));
     }
 
     #[test]

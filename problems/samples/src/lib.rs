@@ -3,6 +3,9 @@
 
 use continuation::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 
+mod bratu;
+pub use bratu::Bratu1d;
+
 fn info(
     name: &str,
     description: &str,
@@ -355,5 +358,6 @@ pub fn all() -> Vec<Box<dyn DynProblem>> {
         Box::new(BogdanovTakens::default()),
         Box::new(Bautin::default()),
         Box::new(FoldHopf::default()),
+        Box::new(Bratu1d::default()),
     ]
 }

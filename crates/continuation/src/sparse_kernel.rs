@@ -1,0 +1,175 @@
+//! The Newton kernel of equilibria of large sparse systems: the bordered Jacobian
+//! `A = [f_x f_lambda; r^T]` as a sparse matrix (its structure built once from the pattern
+//! of `f_x`, its entries by compressed AD), factored by faer's sparse LU (symbolic
+//! analysis once per run, numeric factorisation per Newton iteration), with the
+//! pseudo-arclength corrector and the tangent on it. No dense `n x n` matrix is formed.
+//!
+//! The bordered matrix is factored as a whole rather than by block elimination on `f_x`:
+//! `f_x` is singular at a fold, exactly where the corrector must still solve, while `A`
+//! stays regular along the branch through folds. Its dense last row and column are the
+//! only non-sparse part, and the fill-reducing column ordering puts them last.
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+
+use crate::corrector::{converged, max_norm};
+use crate::eval::Evaluator;
+use crate::problem::DynProblem;
+use crate::settings::Settings;
+use crate::sparsity::{Colouring, Pattern};
+
+/// The bordered sparse Jacobian of a problem of dimension `n` and its factorisation.
+pub(crate) struct SparseKernel {
+    n: usize,
+    pattern: Pattern,
+    colouring: Colouring,
+    /// Column offsets of `A` (`n + 2` entries): column `j < n` holds `f_x`'s column `j`,
+    /// then the border entry in row `n`; column `n` holds `f_lambda` (every row) and the
+    /// border's last entry.
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    values: Vec<f64>,
+    fx_values: Vec<f64>,
+    f_lambda: Vec<f64>,
+    f: Vec<f64>,
+    symbolic: SymbolicLu<usize>,
+}
+
+impl SparseKernel {
+    /// The kernel for `f_x` of structure `pattern`; `None` when the symbolic analysis
+    /// fails (out of memory).
+    pub fn new(pattern: Pattern) -> Option<Self> {
+        let n = pattern.dim();
+        let mut col_ptr = Vec::with_capacity(n + 2);
+        let mut row_idx = Vec::with_capacity(pattern.nnz() + 2 * n + 1);
+        col_ptr.push(0);
+        for j in 0..n {
+            row_idx.extend_from_slice(pattern.column(j));
+            row_idx.push(n);
+            col_ptr.push(row_idx.len());
+        }
+        row_idx.extend(0..=n);
+        col_ptr.push(row_idx.len());
+        let structure =
+            SymbolicSparseColMatRef::new_checked(n + 1, n + 1, &col_ptr, None, &row_idx);
+        let symbolic = SymbolicLu::try_new(structure).ok()?;
+        Some(SparseKernel {
+            n,
+            colouring: Colouring::greedy(&pattern),
+            values: vec![0.0; row_idx.len()],
+            fx_values: vec![0.0; pattern.nnz()],
+            f_lambda: vec![0.0; n],
+            f: vec![0.0; n],
+            pattern,
+            col_ptr,
+            row_idx,
+            symbolic,
+        })
+    }
+
+    /// Evaluates `f` and the Jacobian at `y`, bordered by `border`, and factors it; `None`
+    /// when the factorisation fails.
+    fn factor<P: DynProblem + ?Sized>(
+        &mut self,
+        eval: &mut Evaluator<P>,
+        y: &[f64],
+        border: &[f64],
+    ) -> Option<Lu<usize, f64>> {
+        let n = self.n;
+        eval.jacobian_compressed(
+            y,
+            &mut self.f,
+            (&self.pattern, &self.colouring),
+            &mut self.fx_values,
+            &mut self.f_lambda,
+        );
+        for (j, &b) in border[..n].iter().enumerate() {
+            let (from, to) = (self.pattern.col_start()[j], self.pattern.col_start()[j + 1]);
+            let start = self.col_ptr[j];
+            self.values[start..start + to - from].copy_from_slice(&self.fx_values[from..to]);
+            self.values[start + to - from] = b;
+        }
+        let last = self.col_ptr[n];
+        self.values[last..last + n].copy_from_slice(&self.f_lambda);
+        self.values[last + n] = border[n];
+        if self.values.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let structure =
+            SymbolicSparseColMatRef::new_checked(n + 1, n + 1, &self.col_ptr, None, &self.row_idx);
+        let matrix = SparseColMatRef::new(structure, &self.values);
+        Lu::try_new_with_symbolic(self.symbolic.clone(), matrix).ok()
+    }
+
+    /// Solves `A x = b` in place with a factorisation; `false` when `x` is not finite.
+    fn solve(lu: &Lu<usize, f64>, b: &mut [f64]) -> bool {
+        let mut rhs = faer::MatMut::from_column_major_slice_mut(b, b.len(), 1);
+        lu.solve_in_place(rhs.as_mut());
+        b.iter().all(|v| v.is_finite())
+    }
+
+    /// Pseudo-arclength corrector: from the predictor `y0 + ds t`, Newton on
+    /// `[f(y); t.(y - y0) - ds] = 0` with the convergence test of the dense kernel. The
+    /// corrected point and the iteration count, or `None`.
+    pub fn correct<P: DynProblem + ?Sized>(
+        &mut self,
+        eval: &mut Evaluator<P>,
+        y0: &[f64],
+        t: &[f64],
+        ds: f64,
+        settings: &Settings,
+    ) -> Option<(Vec<f64>, usize)> {
+        let n = self.n;
+        let mut y: Vec<f64> = y0.iter().zip(t).map(|(a, b)| a + ds * b).collect();
+        let mut r = vec![0.0; n + 1];
+        for it in 1..=settings.max_newton_iterations {
+            let lu = self.factor(eval, &y, t)?;
+            let constraint = -ds
+                + t.iter()
+                    .zip(y.iter().zip(y0))
+                    .map(|(ti, (a, b))| ti * (a - b))
+                    .sum::<f64>();
+            for (ri, fi) in r.iter_mut().zip(&self.f) {
+                *ri = -fi;
+            }
+            r[n] = -constraint;
+            if !Self::solve(&lu, &mut r) {
+                return None;
+            }
+            let step = max_norm(&r);
+            for (yi, d) in y.iter_mut().zip(&r) {
+                *yi += d;
+            }
+            if converged(step, max_norm(&y), settings) {
+                eval.residual(&y, &mut self.f);
+                if max_norm(&self.f) <= settings.residual_tolerance {
+                    return Some((y, it));
+                }
+            }
+        }
+        None
+    }
+
+    /// The unit null vector of `F_y` at `y` oriented along `reference`: the solution of
+    /// `[F_y; reference^T] t = e_(n+1)`, normalised; `None` when that matrix is singular.
+    pub fn tangent<P: DynProblem + ?Sized>(
+        &mut self,
+        eval: &mut Evaluator<P>,
+        y: &[f64],
+        reference: &[f64],
+    ) -> Option<Vec<f64>> {
+        let lu = self.factor(eval, y, reference)?;
+        let mut t = vec![0.0; self.n + 1];
+        t[self.n] = 1.0;
+        if !Self::solve(&lu, &mut t) {
+            return None;
+        }
+        let norm = t.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        t.iter_mut().for_each(|v| *v /= norm);
+        Some(t)
+    }
+}
