@@ -3,7 +3,7 @@
 //! their values.
 
 use anyhow::{bail, Result};
-use continuation::{Direction, ParameterValue, Settings, StopAt};
+use continuation::{Direction, LinearAlgebra, ParameterValue, Settings, StopAt};
 
 use crate::assign::parse_assignment;
 use crate::numbers::shown;
@@ -96,6 +96,22 @@ pub struct Args {
     /// (default output/).
     #[arg(long = "out-dir", value_name = "DIR")]
     pub out_dir: Option<String>,
+    /// Linear algebra of a branch of equilibria: auto (sparse for problems that declare a
+    /// Jacobian pattern with at least 500 unknowns and at most 5% non-zeros), dense, or
+    /// sparse (folds only: no eigenvalues, so no stability, BP or Hopf points).
+    #[arg(long = "linear-algebra", value_enum, default_value = "auto")]
+    pub linear_algebra: LinearAlgebraArg,
+}
+
+/// `--linear-algebra` values.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum LinearAlgebraArg {
+    /// Sparse for large problems with a sparse declared Jacobian pattern, else dense.
+    Auto,
+    /// Dense LU and eigenvalues at every point.
+    Dense,
+    /// Sparse LU of the bordered Jacobian; folds only, no stability.
+    Sparse,
 }
 
 /// `--direction` values.
@@ -236,6 +252,11 @@ impl Args {
                 })
                 .collect(),
             stop_at: self.stop_at.clone(),
+            linear_algebra: match self.linear_algebra {
+                LinearAlgebraArg::Auto => LinearAlgebra::Auto,
+                LinearAlgebraArg::Dense => LinearAlgebra::Dense,
+                LinearAlgebraArg::Sparse => LinearAlgebra::Sparse,
+            },
             ..defaults
         };
         self.steps.apply(settings)

@@ -22,7 +22,7 @@ pub fn listing() -> String {
         let info = problem.info();
         let _ = writeln!(out, "{}", info.name);
         let _ = writeln!(out, "  {}", info.description);
-        let _ = writeln!(out, "  variables: {}", info.variables.join(", "));
+        let _ = writeln!(out, "  variables: {}", abbreviated(&info.variables));
         if !info.derived.is_empty() {
             let _ = writeln!(out, "  derived:   {}", info.derived.join(", "));
         }
@@ -40,8 +40,25 @@ pub fn listing() -> String {
             .zip(&info.start)
             .map(|(v, x)| format!("{v}={x}"))
             .collect();
-        let _ = writeln!(out, "  start:     {}", start.join(", "));
+        let _ = writeln!(out, "  start:     {}", abbreviated(&start));
         let _ = writeln!(out);
     }
     out
+}
+
+/// Lists longer than this are shown by their first entries and the last.
+const LISTED_IN_FULL: usize = 8;
+
+/// The entries joined by commas; a long list (a discretised problem's grid values) as its
+/// first three entries, `...`, the last one and the count.
+fn abbreviated(entries: &[String]) -> String {
+    if entries.len() <= LISTED_IN_FULL {
+        return entries.join(", ");
+    }
+    format!(
+        "{}, ..., {} ({} entries)",
+        entries[..3].join(", "),
+        entries[entries.len() - 1],
+        entries.len()
+    )
 }

@@ -1,0 +1,51 @@
+//! Criterion benchmarks of continuation steps on the 1-D Bratu problem: the sparse path at
+//! n = 100, 1000, 10000 and the dense path (with eigenvalues) at n = 100, 200. Each size
+//! runs 1 and 21 steps of fixed length from lambda = 0; the time of one step is the
+//! difference of the medians over 20 (the start's Newton and the symbolic analysis cancel).
+//!
+//! Run: `cargo bench --bench sparse`
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+
+use continuation::{continue_branch, LinearAlgebra, Problem, Settings};
+use samples::Bratu1d;
+
+fn bench_size(c: &mut Criterion, linear_algebra: LinearAlgebra, n: usize) {
+    let problem = Bratu1d::new(n);
+    let start = Problem::info(&problem).start.clone();
+    let mut group = c.benchmark_group(format!("bratu-1d {linear_algebra:?}"));
+    group.sample_size(10);
+    for steps in [1, 21] {
+        let settings = Settings {
+            ds: 0.05,
+            ds_max: 0.05,
+            max_steps: steps,
+            linear_algebra,
+            ..Settings::default()
+        };
+        let branch = continue_branch(&problem, &[0.0], 0, &start, &settings).unwrap();
+        assert_eq!(
+            branch.points.len(),
+            steps + 1,
+            "n = {n}: {:?}",
+            branch.termination
+        );
+        group.bench_function(format!("n={n} steps={steps}"), |b| {
+            b.iter(|| continue_branch(&problem, black_box(&[0.0]), 0, &start, &settings).unwrap())
+        });
+    }
+    group.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    for n in [100, 1000, 10_000] {
+        bench_size(c, LinearAlgebra::Sparse, n);
+    }
+    for n in [100, 200] {
+        bench_size(c, LinearAlgebra::Dense, n);
+    }
+}
+
+criterion_group!(sparse, benches);
+criterion_main!(sparse);
