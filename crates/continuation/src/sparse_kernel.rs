@@ -7,7 +7,8 @@
 //! The bordered matrix is factored as a whole rather than by block elimination on `f_x`:
 //! `f_x` is singular at a fold, exactly where the corrector must still solve, while `A`
 //! stays regular along the branch through folds. Its dense last row and column are the
-//! only non-sparse part, and the fill-reducing column ordering puts them last.
+//! only non-sparse part; the fill they cause under faer's column ordering and row pivoting
+//! has not been measured yet at large `n`.
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
