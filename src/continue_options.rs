@@ -54,6 +54,13 @@ pub struct Args {
     /// Store the full orbit profile at every k-th cycle (always at special points).
     #[arg(long = "profile-every", value_name = "K")]
     pub profile_every: Option<usize>,
+    /// Weight of a cycle's period in the arclength (default 0: left out, so that a
+    /// family nearing a homoclinic orbit reaches long periods).
+    #[arg(long = "period-weight", value_name = "W")]
+    pub period_weight: Option<f64>,
+    /// Weight of the continuation parameter in a cycle family's arclength (default 1).
+    #[arg(long = "parameter-weight", value_name = "W")]
+    pub parameter_weight: Option<f64>,
     /// The continuation parameter.
     #[arg(long)]
     pub param: String,

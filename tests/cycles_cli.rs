@@ -1,12 +1,14 @@
 //! End to end: `bifurcar continue BRANCH.json --from H1 --cycles` and
-//! `bifurcar plot --orbit` on the Brusselator, with the real binary.
+//! `bifurcar plot --orbit` on the Brusselator, and where cycle families end (Sel'kov:
+//! at the other Hopf point; Lorenz: near a homoclinic orbit), with the real binary.
 
 mod common;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use common::{bifurcar, stderr, temp_path};
-use continuation::Branch;
+use continuation::termination::Stop;
+use continuation::{Branch, SpecialKind};
 
 /// The Brusselator's equilibria in B at A = 1 (Hopf point H1 at B = 2, omega = 1).
 fn equilibria(name: &str) -> PathBuf {
@@ -302,4 +304,104 @@ fn period_doubling_from_the_command_line_and_the_doubled_branch() {
         "{}",
         stderr(&out)
     );
+}
+
+/// The equilibria of the model `model` in `param` up to `max`, written to `name`.
+fn model_equilibria(model: &str, param: &str, max: &str, name: &str) -> PathBuf {
+    let path = temp_path(name);
+    let out = bifurcar(&[
+        "continue",
+        model,
+        "--param",
+        param,
+        "--max",
+        max,
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    path
+}
+
+/// The cycles from the Hopf point `from` of `source` in `param`, with extra options.
+fn cycles_from(source: &Path, from: &str, param: &str, extra: &[&str], name: &str) -> Branch {
+    let path = temp_path(name);
+    let mut args = vec![
+        "continue",
+        source.to_str().unwrap(),
+        "--from",
+        from,
+        "--cycles",
+        "--param",
+        param,
+        "--out",
+        path.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = bifurcar(&args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    Branch::read(&path).unwrap()
+}
+
+#[test]
+fn the_selkov_family_ends_at_the_other_hopf_point_without_folds() {
+    // Sel'kov at a = 0.08: Hopf points where b^4 + (2a - 1) b^2 + a + a^2 = 0, b^2 = 0.12
+    // and 0.72 (closed form), omega^2 = a + b^2; one family of cycles joins them.
+    let source = model_equilibria("problems/models/selkov.toml", "b", "1.2", "selkov.json");
+    let hopf = [0.12f64.sqrt(), 0.72f64.sqrt()];
+    for (from, other) in [("H1", hopf[1]), ("H2", hopf[0])] {
+        let branch = cycles_from(&source, from, "b", &[], &format!("selkov-{from}.json"));
+        let kinds: Vec<_> = branch.special_points.iter().map(|s| s.kind).collect();
+        assert_eq!(kinds, [SpecialKind::H], "{from}: {kinds:?}");
+        let end = &branch.special_points[0];
+        assert!((end.parameter - other).abs() < 1e-9, "{}", end.parameter);
+        assert!((end.x[0] - other).abs() < 1e-9, "x = b at the equilibrium");
+        let omega = (0.08 + other * other).sqrt();
+        assert!((end.frequency.unwrap() - omega).abs() < 1e-9);
+        let last = branch.points.last().unwrap();
+        assert!((last.parameter - other).abs() < 1e-9);
+        assert!((last.period.unwrap() - 2.0 * std::f64::consts::PI / omega).abs() < 1e-8);
+        assert!(branch.points.len() < 200, "{}", branch.points.len());
+        match &branch.termination.ends[0].stop {
+            Stop::HopfPoint { parameter, .. } => assert!((parameter - other).abs() < 1e-9),
+            stop => panic!("{from}: stopped by {stop:?}"),
+        }
+    }
+}
+
+#[test]
+fn the_lorenz_family_reaches_long_periods_and_names_the_saddle_of_its_homoclinic_orbit() {
+    // Lorenz at sigma = 10, beta = 8/3: the cycles born at the Hopf point of C+ end at the
+    // homoclinic orbit to the origin at rho = 13.926557 (AUTO-07p's longest cycle of its
+    // `lor` demo, period 6.9e4, lies at 13.9265574). NTST 40: at NTST 20 the orbit is
+    // under-resolved (the last cycles' rho scatters by 3e-4).
+    let source = model_equilibria("problems/models/lorenz.toml", "rho", "30", "lorenz.json");
+    let branch = cycles_from(
+        &source,
+        "H1",
+        "rho",
+        &["--ntst", "40"],
+        "lorenz-cycles.json",
+    );
+    let last = branch.points.last().unwrap();
+    assert!(last.period.unwrap() >= 1e4, "{:?}", last.period);
+    assert!(
+        (last.parameter - 13.926557).abs() < 1e-5,
+        "{}",
+        last.parameter
+    );
+    match &branch.termination.ends[0].stop {
+        Stop::HomoclinicApproach { saddle, .. } => {
+            assert!(saddle.iter().all(|s| s.abs() < 1e-9), "{saddle:?}")
+        }
+        stop => panic!("stopped by {stop:?}"),
+    }
+    assert!(branch
+        .termination
+        .reason
+        .contains("homoclinic orbit to the saddle (0.000000, 0.000000, 0.000000)"));
+    assert!(branch
+        .special_points
+        .iter()
+        .all(|s| s.kind != SpecialKind::LPC));
 }

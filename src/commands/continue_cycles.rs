@@ -16,6 +16,8 @@ fn cycle_settings(args: &Args) -> CycleSettings {
         ncol: args.ncol.unwrap_or(defaults.ncol),
         max_period: args.max_period.unwrap_or(defaults.max_period),
         profile_every: args.profile_every.unwrap_or(defaults.profile_every),
+        period_weight: args.period_weight.unwrap_or(defaults.period_weight),
+        parameter_weight: args.parameter_weight.unwrap_or(defaults.parameter_weight),
         ..defaults
     }
 }

@@ -65,6 +65,42 @@ pub enum Stop {
     /// The run was interrupted ([`crate::interrupt::request`], e.g. by Ctrl-C); the points
     /// computed until then are kept.
     Interrupted,
+    /// A family of cycles shrank onto an equilibrium: it ends at the Hopf point there,
+    /// which is the last point (and a special point `H`).
+    HopfPoint {
+        /// The continuation parameter at the Hopf point.
+        parameter: f64,
+        /// The equilibrium.
+        x: Vec<f64>,
+        /// Angular frequency of the critical pair `+- i omega`.
+        frequency: f64,
+    },
+    /// A family of cycles approaches a homoclinic orbit: its period grew while the orbit
+    /// came to spend almost all of it near a saddle, and the run then stopped for
+    /// `stopped_by`. The last cycle is the nearest to the homoclinic orbit.
+    HomoclinicApproach {
+        /// The saddle equilibrium.
+        saddle: Vec<f64>,
+        /// The continuation parameter at the last cycle.
+        parameter: f64,
+        /// The period of the last cycle.
+        period: f64,
+        /// What ended the run.
+        stopped_by: Box<Stop>,
+    },
+}
+
+/// A state vector as `(x1, x2, ...)`, entries at rounding level of zero shown as 0.
+fn coordinates(x: &[f64]) -> String {
+    let scale = x.iter().fold(1.0, |a: f64, v| a.max(v.abs()));
+    let entries: Vec<String> = x
+        .iter()
+        .map(|&v| {
+            let v = if v.abs() <= 1e-12 * scale { 0.0 } else { v };
+            format!("{v:.6}")
+        })
+        .collect();
+    format!("({})", entries.join(", "))
 }
 
 /// What failed at the minimum step size.
@@ -117,6 +153,25 @@ impl fmt::Display for Stop {
             Stop::MeshAdaptation { cause } => write!(f, "mesh adaptation failed: {cause}"),
             Stop::SpecialPoint { at } => write!(f, "reached {at}, the special point to stop at"),
             Stop::Interrupted => f.write_str("interrupted"),
+            Stop::HopfPoint {
+                parameter,
+                x,
+                frequency,
+            } => write!(
+                f,
+                "the cycles shrank onto the equilibrium {} at the Hopf point, parameter {parameter:.10} (omega {frequency:.6})",
+                coordinates(x)
+            ),
+            Stop::HomoclinicApproach {
+                saddle,
+                parameter,
+                period,
+                stopped_by,
+            } => write!(
+                f,
+                "the cycles approach a homoclinic orbit to the saddle {} (parameter {parameter:.10}, period {period:.6e}); then {stopped_by}",
+                coordinates(saddle)
+            ),
         }
     }
 }

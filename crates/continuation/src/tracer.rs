@@ -69,6 +69,8 @@ pub struct Crossing<P> {
     pub point: P,
     /// Whether Brent's method converged onto the zero.
     pub located: bool,
+    /// The two ends of the step, the earlier first.
+    pub ends: [P; 2],
 }
 
 /// The names and fixed values a branch file records about its run.
@@ -191,6 +193,18 @@ pub trait CurveSystem {
     /// borders or the mesh to it. An error ends the run with the point kept.
     fn accept(&mut self, _point: &mut Self::Point, _steps: usize) -> Result<(), Stop> {
         Ok(())
+    }
+    /// The stop reason and the point the run ends on when `special` ends the curve (a
+    /// family of cycles ends at the Hopf point it shrinks onto); `None` (the default) for
+    /// a special point the run goes on past.
+    fn ends_curve(&self, _special: &Self::Special) -> Option<(Stop, Self::Point)> {
+        None
+    }
+    /// Why the run stopped, as the curve kind explains it at the run's last point `last`:
+    /// `stop` itself by default (a family of cycles adds that it approaches a homoclinic
+    /// orbit).
+    fn explain_stop(&mut self, _last: &Self::Point, stop: Stop) -> Stop {
+        stop
     }
     /// Resets what the backward run changed before the forward run leaves `start`.
     fn restart(&mut self, _start: &Self::Point) {}
@@ -488,6 +502,7 @@ pub fn trace_side<S: CurveSystem>(
                 after,
                 point,
                 located,
+                ends: [prev.clone(), next.clone()],
             };
             if let Some(special) = sys.special(crossing) {
                 found.push(Found {
@@ -535,10 +550,14 @@ pub fn trace_side<S: CurveSystem>(
             });
         }
         found.sort_by(|a, b| a.s.total_cmp(&b.s));
-        // The special point asked for ends the run: it becomes the last point, and what
-        // lies beyond it on this step is dropped.
+        // A special point that ends the curve, or the one asked for, ends the run: it
+        // becomes the last point, and what lies beyond it on this step is dropped.
         let mut asked = None;
         for (k, f) in found.iter_mut().enumerate() {
+            if let Some((stop, point)) = sys.ends_curve(&f.special) {
+                asked = Some((k, stop, f.s, point));
+                break;
+            }
             let kind = sys.special_kind(&f.special);
             let count = met.entry(kind).or_insert(0);
             *count += 1;
@@ -547,13 +566,16 @@ pub fn trace_side<S: CurveSystem>(
                 count: *count,
             };
             if settings.stop_at.contains(&at) {
-                asked = f.point.take().map(|point| (k, at, f.s, point));
+                asked = f
+                    .point
+                    .take()
+                    .map(|point| (k, Stop::SpecialPoint { at }, f.s, point));
                 break;
             }
         }
-        if let Some((k, at, s, point)) = asked {
+        if let Some((k, stop, s, point)) = asked {
             found.truncate(k + 1);
-            ends_here = Some(Stop::SpecialPoint { at });
+            ends_here = Some(stop);
             next = point;
             ds_taken = s;
         }
@@ -592,6 +614,7 @@ pub fn trace_side<S: CurveSystem>(
         }
         step.adapt(iterations, angle);
     };
+    let stop = sys.explain_stop(points.last().expect("a run has its start point"), stop);
     Run {
         points,
         specials,

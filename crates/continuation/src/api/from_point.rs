@@ -153,6 +153,20 @@ impl<'a, P: DynProblem + ?Sized> FromPoint<'a, P> {
         self
     }
 
+    /// Weight of the period in a cycle family's arclength
+    /// ([`CycleSettings::period_weight`]).
+    pub fn period_weight(mut self, weight: f64) -> Self {
+        self.cycle.period_weight = weight;
+        self
+    }
+
+    /// Weight of the continuation parameter in a cycle family's arclength
+    /// ([`CycleSettings::parameter_weight`]).
+    pub fn parameter_weight(mut self, weight: f64) -> Self {
+        self.cycle.parameter_weight = weight;
+        self
+    }
+
     run_setters!();
     step_setters!();
     user_point_setters!();

@@ -100,8 +100,10 @@ impl Discretisation {
         w
     }
 
-    /// The inner product of the continuation: `integral <u, v> dt + T_a T_b + l_a l_b`.
-    pub fn dot(&self, weights: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    /// The inner product of the continuation, `integral <u, v> dt + w_T T_a T_b + w_l l_a
+    /// l_b`, with the node weights `weights` and `[w_T, w_l] = tail` (the arclength
+    /// weights of the period and the parameter).
+    pub fn dot(&self, weights: &[f64], tail: [f64; 2], a: &[f64], b: &[f64]) -> f64 {
         let n = self.n;
         let mut sum = 0.0;
         for (k, w) in weights.iter().enumerate() {
@@ -109,7 +111,7 @@ impl Discretisation {
             sum += w * ak.iter().zip(bk).map(|(x, y)| x * y).sum::<f64>();
         }
         let p = self.period_index();
-        sum + a[p] * b[p] + a[p + 1] * b[p + 1]
+        sum + tail[0] * a[p] * b[p] + tail[1] * a[p + 1] * b[p + 1]
     }
 
     /// Coefficients of the phase condition `integral_0^1 <u(t), v'(t)> dt = 0` for the

@@ -83,7 +83,8 @@ pub fn period_doubled_start<P: DynProblem + ?Sized>(
     y2[doubled.period_index()] = 2.0 * y[disc.period_index()];
     y2[doubled.param_index()] = y[disc.param_index()];
     let weights = doubled.node_weights();
-    let norm = doubled.dot(&weights, &t2, &t2).sqrt();
+    // No period or parameter component: their arclength weights do not matter.
+    let norm = doubled.dot(&weights, [1.0, 1.0], &t2, &t2).sqrt();
     if !(norm.is_finite() && norm > 0.0) {
         return Err(failed(
             "normalisation of the eigenfunction of the multiplier -1 (it vanishes)",

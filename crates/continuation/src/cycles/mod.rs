@@ -11,6 +11,8 @@
 //! - `mesh`: mesh adaptation equidistributing the collocation error estimate;
 //! - `start`: the start at a Hopf point from the critical eigenvector;
 //! - `doubling`: the start of the doubled-period branch at a period-doubling point;
+//! - `ends`: where a family ends: the Hopf point it shrinks onto, the homoclinic orbit
+//!   its period grows towards;
 //! - `trace`: the pseudo-arclength loop, event location and the output branch.
 
 mod basis;
@@ -18,6 +20,7 @@ mod basis;
 pub mod collocation;
 mod condense;
 mod doubling;
+mod ends;
 mod floquet;
 mod mesh;
 #[doc(hidden)]
@@ -47,6 +50,13 @@ pub struct CycleSettings {
     /// The mesh is adapted every this many accepted steps, 0 for never (default 3, AUTO's
     /// IAD).
     pub adapt_every: usize,
+    /// Weight of the period in the arclength, `integral <u, v> dt + w_T T_a T_b + w_l l_a
+    /// l_b` (default 0: the period is left out, as AUTO-07p's demos do with `THL = {11:
+    /// 0}`, so that a family whose period grows without bound near a homoclinic orbit
+    /// takes steps in the orbit's shape and reaches long periods).
+    pub period_weight: f64,
+    /// Weight of the continuation parameter in the arclength (default 1, AUTO's `THL`).
+    pub parameter_weight: f64,
 }
 
 impl Default for CycleSettings {
@@ -57,6 +67,8 @@ impl Default for CycleSettings {
             max_period: f64::INFINITY,
             profile_every: 10,
             adapt_every: 3,
+            period_weight: 0.0,
+            parameter_weight: 1.0,
         }
     }
 }
@@ -83,6 +95,14 @@ impl CycleSettings {
         if self.profile_every == 0 {
             return invalid("profile_every", 0.0, "at least 1");
         }
+        for (name, weight) in [
+            ("period_weight", self.period_weight),
+            ("parameter_weight", self.parameter_weight),
+        ] {
+            if !(weight.is_finite() && weight >= 0.0) {
+                return invalid(name, weight, "finite and not negative");
+            }
+        }
         Ok(())
     }
 
@@ -98,6 +118,8 @@ impl CycleSettings {
             },
             "profile_every": self.profile_every,
             "adapt_every": self.adapt_every,
+            "period_weight": self.period_weight,
+            "parameter_weight": self.parameter_weight,
         })
     }
 }

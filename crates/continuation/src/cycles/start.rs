@@ -68,7 +68,8 @@ pub fn hopf_start<P: DynProblem + ?Sized>(
     y[disc.period_index()] = 2.0 * std::f64::consts::PI / omega;
     y[disc.param_index()] = lambda;
     let weights = disc.node_weights();
-    let norm = disc.dot(&weights, &tangent, &tangent).sqrt();
+    // No period or parameter component: their arclength weights do not matter.
+    let norm = disc.dot(&weights, [1.0, 1.0], &tangent, &tangent).sqrt();
     for t in &mut tangent {
         *t /= norm;
     }

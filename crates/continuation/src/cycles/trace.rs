@@ -4,13 +4,17 @@
 //! Each step predicts along the unit tangent `(u', T', lambda')` and corrects with Newton
 //! on the collocation equations, the phase condition `integral <u, v'> dt = 0` against
 //! the predicted orbit `v`, and the arclength condition `<y - y_prev, tangent> = ds` in
-//! the inner product `integral <u, v> dt + T_a T_b + lambda_a lambda_b` (AUTO's). The
-//! new tangent solves the same Jacobian with the arclength row as right-hand side; the
-//! monodromy matrix comes from that solve. Test functions: the tangent's `lambda'` (LPC),
-//! `prod (mu + 1)` (PD), `prod (mu_i mu_j - 1)` over the non-trivial multipliers (NS); a
-//! sign change between two points is located by the tracer (Brent's method in the
-//! arclength from the earlier point, each trial being a corrected cycle). The mesh is
-//! adapted to the accepted cycles every `adapt_every` steps.
+//! the inner product `integral <u, v> dt + w_T T_a T_b + w_l lambda_a lambda_b` (AUTO's,
+//! with the weights of [`CycleSettings`]). The new tangent solves the same Jacobian with
+//! the arclength row as right-hand side; the monodromy matrix comes from that solve. Test
+//! functions: the tangent's `lambda'` (LPC), `prod (mu + 1)` (PD), `prod (mu_i mu_j - 1)`
+//! over the non-trivial multipliers (NS), and the rate of change of the amplitude (its
+//! zero at no amplitude is the Hopf point that ends the family, see `ends`); a sign change
+//! between two points is located by the tracer (Brent's method in the arclength from the
+//! earlier point, each trial being a corrected cycle). No fold, period doubling or torus
+//! bifurcation is read at a cycle without amplitude. A run that stops while the period
+//! grows near a saddle says that it approaches a homoclinic orbit. The mesh is adapted to
+//! the accepted cycles every `adapt_every` steps.
 
 use crate::branch::{Branch, NamedValues, Point, Profile, SpecialKind, SpecialPoint};
 use crate::corrector::max_norm;
@@ -24,6 +28,10 @@ use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limi
 
 use super::collocation::{Border, Discretisation};
 use super::doubling::period_doubled_start;
+use super::ends::{
+    has_no_amplitude, homoclinic_saddle, hopf_end, passes_through_zero_amplitude, shrink_test,
+    HopfEnd,
+};
 use super::floquet::Multipliers;
 use super::mesh::{adapted_mesh, interpolate};
 use super::start::hopf_start;
@@ -133,11 +141,12 @@ pub(crate) struct Cycle {
 }
 
 /// A located special point: its kind, the cycle there and the test function's absolute
-/// value at it.
+/// value at it, and at the end of the family the Hopf point it shrank onto.
 pub(crate) struct Special {
     kind: SpecialKind,
     cycle: Cycle,
     residual: f64,
+    hopf: Option<HopfEnd>,
 }
 
 /// Cycles of `x' = f(x, lambda)` by orthogonal collocation as a curve kind of the tracer.
@@ -145,15 +154,23 @@ pub(crate) struct Tracer<'a, P: ?Sized> {
     eval: Evaluator<'a, P>,
     disc: Discretisation,
     weights: Vec<f64>,
+    /// Arclength weights of the period and the parameter.
+    tail: [f64; 2],
     settings: &'a Settings,
     cycle: &'a CycleSettings,
 }
 
 /// The test functions of cycles, in the order of [`Tracer::test_value`], with the kind
 /// of their zeros: fold (the tangent's parameter component), period doubling
-/// (`prod (mu + 1)`) and Neimark-Sacker (`prod (mu_i mu_j - 1)` over the non-trivial
-/// multipliers).
-const TESTS: [SpecialKind; 3] = [SpecialKind::LPC, SpecialKind::PD, SpecialKind::NS];
+/// (`prod (mu + 1)`), Neimark-Sacker (`prod (mu_i mu_j - 1)` over the non-trivial
+/// multipliers) and the Hopf point that ends the family (the rate of change of the
+/// amplitude, whose zeros at a finite amplitude are no special point).
+const TESTS: [SpecialKind; 4] = [
+    SpecialKind::LPC,
+    SpecialKind::PD,
+    SpecialKind::NS,
+    SpecialKind::H,
+];
 
 impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
     /// Checks the input and sets up the evaluator at `parameter`.
@@ -188,6 +205,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
             eval: Evaluator::new(problem, &p, free),
             disc,
             weights,
+            tail: [cycle.period_weight, cycle.parameter_weight],
             settings,
             cycle,
         })
@@ -201,6 +219,8 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
                 *c *= w;
             }
         }
+        coefficients[self.disc.period_index()] *= self.tail[0];
+        coefficients[self.disc.param_index()] *= self.tail[1];
         let value: f64 = coefficients
             .iter()
             .zip(y.iter().zip(prev))
@@ -239,7 +259,13 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
                 let borders = dot(&phase.coefficients, &y)
                     .abs()
                     .max(self.arclength_border(prev, tangent, ds, &y).rhs.abs());
-                if max_norm(&residual).max(borders) <= self.settings.residual_tolerance {
+                // The collocation residual is that of `u' = T f(u)`: divided by the period
+                // (at least 1) it is the residual of `x' = f(x)` in the time of the flow,
+                // which the tolerance bounds, however long the period.
+                let (collocation, periodicity) = residual.split_at(residual.len() - self.disc.n);
+                let period = y[self.disc.period_index()].abs().max(1.0);
+                let size = (max_norm(collocation) / period).max(max_norm(periodicity));
+                if size.max(borders) <= self.settings.residual_tolerance {
                     return Some((y, iteration));
                 }
             }
@@ -260,7 +286,10 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
             .assemble(&mut self.eval, y, [&phase, &arclength], false);
         let solution = system.solve()?;
         let mut tangent = solution.x;
-        let norm = self.disc.dot(&self.weights, &tangent, &tangent).sqrt();
+        let norm = self
+            .disc
+            .dot(&self.weights, self.tail, &tangent, &tangent)
+            .sqrt();
         if !(norm.is_finite() && norm > 0.0) {
             return None;
         }
@@ -310,6 +339,21 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         }
     }
 
+    /// The stationary "cycle" at the Hopf point `end` (every node the equilibrium, period
+    /// `2 pi / omega`), with the tangent `tangent`: where a family that shrinks ends.
+    fn stationary(&mut self, end: &HopfEnd, tangent: &[f64]) -> Cycle {
+        let n = self.disc.n;
+        let mut y = vec![0.0; self.disc.unknowns()];
+        for k in 0..self.disc.nodes() {
+            y[k * n..(k + 1) * n].copy_from_slice(&end.x);
+        }
+        y[self.disc.period_index()] = 2.0 * std::f64::consts::PI / end.frequency;
+        y[self.disc.param_index()] = end.parameter;
+        let mut cycle = self.start(y, tangent.to_vec());
+        cycle.tangent = tangent.to_vec();
+        cycle
+    }
+
     /// Adapts the mesh to the cycle `c` and carries `c` and its tangent over.
     fn adapt(&mut self, c: &mut Cycle) -> Result<(), String> {
         let mesh = adapted_mesh(&self.disc, &c.y)?;
@@ -317,7 +361,10 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         let mut tangent = interpolate(&self.disc, &c.tangent, &mesh);
         self.disc.mesh = mesh;
         self.weights = self.disc.node_weights();
-        let norm = self.disc.dot(&self.weights, &tangent, &tangent).sqrt();
+        let norm = self
+            .disc
+            .dot(&self.weights, self.tail, &tangent, &tangent)
+            .sqrt();
         for t in &mut tangent {
             *t /= norm;
         }
@@ -390,12 +437,13 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
     }
 
     fn tangent_cosine(&self, a: &Cycle, b: &Cycle) -> f64 {
-        self.disc.dot(&self.weights, &a.tangent, &b.tangent)
+        self.disc
+            .dot(&self.weights, self.tail, &a.tangent, &b.tangent)
     }
 
     fn distance(&self, a: &Cycle, b: &Cycle) -> f64 {
         let d: Vec<f64> = a.y.iter().zip(&b.y).map(|(x, y)| y - x).collect();
-        self.disc.dot(&self.weights, &d, &d).sqrt()
+        self.disc.dot(&self.weights, self.tail, &d, &d).sqrt()
     }
 
     fn reversed(&self, point: &Cycle) -> Cycle {
@@ -433,7 +481,8 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
         match TESTS[test] {
             SpecialKind::LPC => Some(c.tangent[self.disc.param_index()]),
             SpecialKind::PD => c.multipliers.as_ref().map(|m| m.period_doubling_test()),
-            _ => c.multipliers.as_ref().and_then(|m| m.neimark_sacker_test()),
+            SpecialKind::NS => c.multipliers.as_ref().and_then(|m| m.neimark_sacker_test()),
+            _ => Some(shrink_test(&self.disc, &self.weights, &c.y, &c.tangent)),
         }
     }
 
@@ -442,15 +491,38 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
             // A family along which the parameter does not move (a linear centre) has a
             // parameter component that is rounding noise: no fold is read from it.
             SpecialKind::LPC => c.tangent[self.disc.param_index()].abs() > FOLD_TEST_NOISE,
+            // The start at a Hopf point has no amplitude: the test's sign is noise there.
+            SpecialKind::H => !has_no_amplitude(&self.disc, &self.weights, &c.y),
             _ => trusted(c),
         }
     }
 
     fn special(&mut self, crossing: Crossing<Cycle>) -> Option<Special> {
-        if !crossing.located {
+        let kind = TESTS[crossing.test];
+        let [a, b] = &crossing.ends;
+        if kind == SpecialKind::H {
+            // A zero at a finite amplitude is an extremum of the amplitude, no end.
+            let end = hopf_end(
+                &mut self.eval,
+                &self.disc,
+                &self.weights,
+                [&a.y, &b.y],
+                self.settings,
+            )?;
+            let cycle = self.stationary(&end, &crossing.point.tangent);
+            return Some(Special {
+                kind,
+                cycle,
+                residual: end.residual,
+                hopf: Some(end),
+            });
+        }
+        // Through the Hopf point the tangent's parameter component and the multipliers
+        // change sign by the family's symmetry, not at a bifurcation of cycles.
+        if !crossing.located || passes_through_zero_amplitude(&self.disc, &self.weights, &a.y, &b.y)
+        {
             return None;
         }
-        let kind = TESTS[crossing.test];
         let residual = self.test_value(crossing.test, &crossing.point)?.abs();
         let genuine = crossing
             .point
@@ -467,6 +539,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
             kind,
             cycle: crossing.point,
             residual,
+            hopf: None,
         })
     }
 
@@ -479,6 +552,42 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
             kind: SpecialKind::UZ,
             cycle,
             residual,
+            hopf: None,
+        }
+    }
+
+    fn ends_curve(&self, special: &Special) -> Option<(Stop, Cycle)> {
+        let end = special.hopf.as_ref()?;
+        let stop = Stop::HopfPoint {
+            parameter: end.parameter,
+            x: end.x.clone(),
+            frequency: end.frequency,
+        };
+        Some((stop, special.cycle.clone()))
+    }
+
+    fn explain_stop(&mut self, last: &Cycle, stop: Stop) -> Stop {
+        let ran_out = matches!(
+            stop,
+            Stop::StepUnderflow { .. }
+                | Stop::MeshAdaptation { .. }
+                | Stop::StepLimit { .. }
+                | Stop::PeriodBound { .. }
+        );
+        let period = self.disc.period_index();
+        // The tangent points the way the run went: its period component says whether the
+        // period grew.
+        if !(ran_out && last.tangent[period] > 0.0) || last.mesh != self.disc.mesh {
+            return stop;
+        }
+        match homoclinic_saddle(&mut self.eval, &self.disc, &last.y, self.settings) {
+            Some(saddle) => Stop::HomoclinicApproach {
+                saddle,
+                parameter: last.y[self.disc.param_index()],
+                period: last.y[period],
+                stopped_by: Box::new(stop),
+            },
+            None => stop,
         }
     }
 
@@ -535,8 +644,16 @@ impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {
     fn record_special(&mut self, s: &Special, index: usize, label: String) -> SpecialPoint {
         let c = &s.cycle;
         let (disc, derived) = self.describe(c);
-        let at = (c.y[disc.param_index()], c.y[..disc.n].to_vec());
+        let mut at = (c.y[disc.param_index()], c.y[..disc.n].to_vec());
+        let (mut frequency, mut eigenvalues) = (None, Vec::new());
+        if let Some(end) = &s.hopf {
+            at = (end.parameter, end.x.clone());
+            frequency = Some(end.frequency);
+            eigenvalues = end.eigenvalues.iter().map(|e| [e.re, e.im]).collect();
+        }
         SpecialPoint {
+            frequency,
+            eigenvalues,
             derived,
             period: Some(c.y[disc.period_index()]),
             multipliers: c.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
