@@ -112,8 +112,10 @@ impl Discretisation {
         w
     }
 
-    /// The inner product of the continuation: `integral <u, v> dt + T_a T_b + l_a l_b`.
-    pub fn dot(&self, weights: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    /// The inner product of the continuation, `integral <u, v> dt + w_T T_a T_b + w_l l_a
+    /// l_b`, with the node weights `weights` and `[w_T, w_l] = tail` (the arclength
+    /// weights of the period and the parameter).
+    pub fn dot(&self, weights: &[f64], tail: [f64; 2], a: &[f64], b: &[f64]) -> f64 {
         let n = self.n;
         let mut sum = 0.0;
         for (k, w) in weights.iter().enumerate() {
@@ -121,15 +123,15 @@ impl Discretisation {
             sum += w * ak.iter().zip(bk).map(|(x, y)| x * y).sum::<f64>();
         }
         let p = self.period_index();
-        sum + a[p] * b[p] + a[p + 1] * b[p + 1]
+        sum + tail[0] * a[p] * b[p] + tail[1] * a[p + 1] * b[p + 1]
     }
 
     /// The pseudo-arclength row `<y - prev, tangent> = ds` in the inner product of
-    /// [`dot`](Self::dot) with the node weights `weights`, at the iterate `y` (the
-    /// right-hand side is minus its residual).
+    /// [`dot`](Self::dot) with the node weights `weights` and the period and parameter
+    /// weights `tail`, at the iterate `y` (the right-hand side is minus its residual).
     pub fn arclength_border(
         &self,
-        weights: &[f64],
+        (weights, tail): (&[f64], [f64; 2]),
         (prev, tangent, ds): (&[f64], &[f64], f64),
         y: &[f64],
     ) -> Border {
@@ -140,6 +142,8 @@ impl Discretisation {
                 *c *= w;
             }
         }
+        coefficients[self.period_index()] *= tail[0];
+        coefficients[self.param_index()] *= tail[1];
         let value: f64 = coefficients
             .iter()
             .zip(y.iter().zip(prev))

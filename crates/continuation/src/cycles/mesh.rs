@@ -105,6 +105,7 @@ pub fn interpolate(disc: &Discretisation, v: &[f64], mesh: &[f64]) -> Vec<f64> {
 /// weights.
 pub fn adapt_orbit(
     disc: &mut Discretisation,
+    tail: [f64; 2],
     y: &mut Vec<f64>,
     tangent: &mut Vec<f64>,
 ) -> Result<Vec<f64>, String> {
@@ -113,7 +114,7 @@ pub fn adapt_orbit(
     *tangent = interpolate(disc, tangent, &mesh);
     disc.mesh = mesh;
     let weights = disc.node_weights();
-    let norm = disc.dot(&weights, tangent, tangent).sqrt();
+    let norm = disc.dot(&weights, tail, tangent, tangent).sqrt();
     for t in tangent.iter_mut() {
         *t /= norm;
     }

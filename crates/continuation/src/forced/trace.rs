@@ -34,6 +34,11 @@ use super::ForcedSettings;
 /// one).
 const START_NEWTON_ITERATIONS: usize = 20;
 
+/// Arclength weights of the period and the parameter of a forced response: both count
+/// fully (the period is the forcing's, a function of the parameter, so it cannot grow
+/// without the parameter moving as cycle periods do near a homoclinic orbit).
+const ARCLENGTH_TAIL: [f64; 2] = [1.0, 1.0];
+
 /// Continues the periodic response of the forced problem `problem` in the parameter
 /// `free` (the others fixed at `params`), starting from the attracting response reached
 /// by integrating `forced.transient_periods` forcing periods from `x0` at `t = 0`. Fails
@@ -186,7 +191,10 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
             .assemble(&mut self.eval, Time::Forced, y, [&period, second], false)
             .solve()?;
         let mut tangent = solution.x;
-        let norm = self.disc.dot(&self.weights, &tangent, &tangent).sqrt();
+        let norm = self
+            .disc
+            .dot(&self.weights, ARCLENGTH_TAIL, &tangent, &tangent)
+            .sqrt();
         if !(norm.is_finite() && norm > 0.0) {
             return None;
         }
@@ -245,12 +253,12 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
             .collect();
         let weights = self.weights.clone();
         let arclength = |disc: &Discretisation, y: &[f64]| {
-            disc.arclength_border(&weights, (&from.y, &from.tangent, ds), y)
+            disc.arclength_border((&weights, ARCLENGTH_TAIL), (&from.y, &from.tangent, ds), y)
         };
         let (y, iterations) =
             self.newton(guess, &arclength, self.settings.max_newton_iterations)?;
         let mut along = self.disc.arclength_border(
-            &self.weights,
+            (&self.weights, ARCLENGTH_TAIL),
             (&from.tangent, &from.tangent, 0.0),
             &from.tangent,
         );
@@ -307,12 +315,13 @@ impl<P: DynProblem + ?Sized> CurveSystem for Response<'_, P> {
     }
 
     fn tangent_cosine(&self, a: &Orbit, b: &Orbit) -> f64 {
-        self.disc.dot(&self.weights, &a.tangent, &b.tangent)
+        self.disc
+            .dot(&self.weights, ARCLENGTH_TAIL, &a.tangent, &b.tangent)
     }
 
     fn distance(&self, a: &Orbit, b: &Orbit) -> f64 {
         let d: Vec<f64> = a.y.iter().zip(&b.y).map(|(x, y)| y - x).collect();
-        self.disc.dot(&self.weights, &d, &d).sqrt()
+        self.disc.dot(&self.weights, ARCLENGTH_TAIL, &d, &d).sqrt()
     }
 
     fn reversed(&self, point: &Orbit) -> Orbit {
@@ -404,8 +413,13 @@ impl<P: DynProblem + ?Sized> CurveSystem for Response<'_, P> {
     fn accept(&mut self, point: &mut Orbit, steps: usize) -> Result<(), Stop> {
         let every = self.forced.collocation.adapt_every;
         if every > 0 && steps % every == 0 {
-            self.weights = adapt_orbit(&mut self.disc, &mut point.y, &mut point.tangent)
-                .map_err(|cause| Stop::MeshAdaptation { cause })?;
+            self.weights = adapt_orbit(
+                &mut self.disc,
+                ARCLENGTH_TAIL,
+                &mut point.y,
+                &mut point.tangent,
+            )
+            .map_err(|cause| Stop::MeshAdaptation { cause })?;
             point.mesh = self.disc.mesh.clone();
         }
         Ok(())
