@@ -94,10 +94,13 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
         (hopf_period - std::f64::consts::TAU / 5.0222).abs() < 1e-3,
         "{hopf_period}"
     );
+    // The run ends on the period bound, and says why the period grew: the orbit spends
+    // most of it near the saddle of the same equilibrium curve.
+    let reason = &cycles.termination.reason;
     assert!(
-        cycles.termination.reason.starts_with("period bound"),
-        "{}",
-        cycles.termination.reason
+        reason.starts_with("the cycles approach a homoclinic orbit to the saddle")
+            && reason.ends_with("then period bound 30 reached"),
+        "{reason}"
     );
     // The cycle the time integration converges to is stable, so the cycles up to its
     // period keep their trivial multiplier 1; a cycle whose trivial multiplier is lost is
