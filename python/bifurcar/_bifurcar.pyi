@@ -195,6 +195,8 @@ def continuation(
     ncol: int | None = None,
     max_period: float | None = None,
     profile_every: int | None = None,
+    period_weight: float | None = None,
+    parameter_weight: float | None = None,
 ) -> Branch:
     """A branch of equilibria, or from a special point (`at=`) of a branch: fold or Hopf
     curve (`param2=`), branch switching (BP), cycles (`cycles=True`). `outputs=` records

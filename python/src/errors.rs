@@ -97,7 +97,10 @@ pub fn engine(what: &str, error: continuation::ContinuationError) -> PyErr {
         | E::EmptyRange { .. }
         | E::NoStateVariables { .. }
         | E::DuplicateName { .. }
-        | E::OutputNotContinued { .. } => InputError::new_err(message),
+        | E::OutputNotContinued { .. }
+        | E::NoSparsityPattern { .. }
+        | E::NotForced { .. }
+        | E::InvalidForcingPeriod { .. } => InputError::new_err(message),
         E::StartNotConverged { .. }
         | E::StartSingularJacobian { .. }
         | E::SingularStart
@@ -105,7 +108,9 @@ pub fn engine(what: &str, error: continuation::ContinuationError) -> PyErr {
         | E::BranchPointDegenerate { .. }
         | E::TangentOffBranch { .. }
         | E::NoDirection { .. }
-        | E::DecompositionFailed { .. } => StartError::new_err(message),
+        | E::DecompositionFailed { .. }
+        | E::StartIntegration { .. }
+        | E::ForcedStartNotConverged { .. } => StartError::new_err(message),
         _ => BifurcarError::new_err(message),
     }
 }

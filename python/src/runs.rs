@@ -210,7 +210,7 @@ fn interrupted<'py>(py: Python<'py>, signal: PyErr, partial: Option<Bound<'py, P
 /// the periodic orbits born at a Hopf point (or the doubled ones at a period doubling).
 /// The keyword arguments are the options of `bifurcar continue`.
 #[pyfunction]
-#[pyo3(signature = (source, param, *, min=None, max=None, direction="forward", set=None, start=None, ds=None, ds_max=None, ds_min=None, max_steps=None, tolerance=None, residual_tolerance=None, outputs=None, stop_at=None, at=None, model=None, param2=None, min2=None, max2=None, cycles=false, ntst=None, ncol=None, max_period=None, profile_every=None))]
+#[pyo3(signature = (source, param, *, min=None, max=None, direction="forward", set=None, start=None, ds=None, ds_max=None, ds_min=None, max_steps=None, tolerance=None, residual_tolerance=None, outputs=None, stop_at=None, at=None, model=None, param2=None, min2=None, max2=None, cycles=false, ntst=None, ncol=None, max_period=None, profile_every=None, period_weight=None, parameter_weight=None))]
 #[pyo3(name = "continuation")]
 #[allow(clippy::too_many_arguments)]
 pub fn continue_run(
@@ -240,6 +240,8 @@ pub fn continue_run(
     ncol: Option<usize>,
     max_period: Option<f64>,
     profile_every: Option<usize>,
+    period_weight: Option<f64>,
+    parameter_weight: Option<f64>,
 ) -> PyResult<Branch> {
     let steps = Steps {
         min,
@@ -278,6 +280,8 @@ pub fn continue_run(
             ncol,
             max_period,
             profile_every,
+            period_weight,
+            parameter_weight,
         };
         return from.run(py, cycles, param2, (min2, max2), cycle);
     }
@@ -340,6 +344,8 @@ struct CycleOptions {
     ncol: Option<usize>,
     max_period: Option<f64>,
     profile_every: Option<usize>,
+    period_weight: Option<f64>,
+    parameter_weight: Option<f64>,
 }
 
 /// A run from the special point `label` of a branch, as `bifurcar continue BRANCH.json
@@ -492,6 +498,12 @@ impl Start<'_> {
         }
         if let Some(k) = options.profile_every {
             run = run.profile_every(k);
+        }
+        if let Some(weight) = options.period_weight {
+            run = run.period_weight(weight);
+        }
+        if let Some(weight) = options.parameter_weight {
+            run = run.parameter_weight(weight);
         }
         run_branch(py, model, &what, move || run.cycles())
     }

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
+
 import bifurcar
 from conftest import MODELS, assert_same_branch, close
 
@@ -67,6 +69,20 @@ def test_model_file_hopf_point_and_its_cycles_equal_the_cli(cli, tmp_path):
     cycles = bifurcar.continuation(br, "B", at="H1", cycles=True, max=3)
     assert "period" in cycles.names and len(cycles) > 10
     assert_same_branch(cycles, tmp_path / "cycles.json", tmp_path)
+    # The period back in the arclength (AUTO's THL default): another family of steps.
+    cli(
+        "continue", "b.json", "--from", "H1", "--cycles", "--param", "B", "--max", "3",
+        "--period-weight", "1", "--parameter-weight", "0.5", "--model", model_file,
+        "--out", "weighted.json",
+    )
+    weighted = bifurcar.continuation(
+        br, "B", at="H1", cycles=True, max=3, period_weight=1, parameter_weight=0.5
+    )
+    # Same family, other steps (the period hardly changes here, so they differ little):
+    # the points differ, the start and the bound do not.
+    assert np.abs(weighted["period"][1:5] - cycles["period"][1:5]).max() > 1e-9
+    assert close(weighted["B"][-1], cycles["B"][-1])
+    assert_same_branch(weighted, tmp_path / "weighted.json", tmp_path)
 
 
 def test_hopf_curve_from_a_loaded_branch_file_equals_the_cli(cli, tmp_path):

@@ -162,6 +162,8 @@ def test_cycle_options_are_checked_by_the_engine(tmp_path):
         bifurcar.continuation(br, "B", at="H1", cycles=True, ntst=1)
     with pytest.raises(bifurcar.InputError, match="ncol = 9 must be between 1 and 7"):
         bifurcar.continuation(br, "B", at="H1", cycles=True, ncol=9)
+    with pytest.raises(bifurcar.InputError, match="period_weight = -1 must be finite and not negative"):
+        bifurcar.continuation(br, "B", at="H1", cycles=True, period_weight=-1)
     with pytest.raises(bifurcar.InputError, match="leave direction at its default"):
         bifurcar.continuation(br, "B", at="H1", cycles=True, direction="both")
     with pytest.raises(bifurcar.InputError, match=r"continued in that parameter \(param=B\), not A"):
