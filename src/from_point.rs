@@ -32,7 +32,7 @@ impl LoadedPoint {
     }
 
     /// The engine's run from this point in `param`, with `settings`.
-    pub fn run(&self, param: &str, settings: Settings) -> FromPoint<'_, dyn DynProblem> {
+    pub fn run(&self, param: &str, settings: Settings) -> FromPoint<'_> {
         FromPoint::new(self.problem.as_ref(), &self.source, &self.point.label)
             .parameter(param)
             .settings(settings)

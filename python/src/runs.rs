@@ -315,7 +315,7 @@ fn equilibria<'m>(
     steps: Steps,
     sets: &[(String, f64)],
     starts: &[(String, f64)],
-) -> Equilibria<'m, dyn continuation::DynProblem> {
+) -> Equilibria<'m> {
     let mut run = with_steps!(Equilibria::new(model.problem.as_ref(), param), steps);
     for (name, value) in sets {
         run = run.set(name, *value);
@@ -414,7 +414,7 @@ impl Start<'_> {
     }
 
     /// The builder of a run of `model` from the point, with the step options.
-    fn builder<'m>(&'m self, model: &'m Model) -> FromPoint<'m, dyn continuation::DynProblem> {
+    fn builder<'m>(&'m self, model: &'m Model) -> FromPoint<'m> {
         let from = FromPoint::new(model.problem.as_ref(), &self.branch.branch, self.label)
             .parameter(self.param);
         with_steps!(from, self.steps)

@@ -87,10 +87,7 @@ fn write(args: &Args, branch: &continuation::Branch) -> Result<()> {
 
 /// The run these options ask for: `--param`, the `--set` and `--start` values and the
 /// checked settings, by name.
-fn setup<'a>(
-    args: &Args,
-    problem: &'a dyn DynProblem,
-) -> Result<Equilibria<'a, dyn DynProblem + 'a>> {
+fn setup<'a>(args: &Args, problem: &'a dyn DynProblem) -> Result<Equilibria<'a>> {
     let mut setup = Equilibria::new(problem, &args.param).settings(args.settings()?);
     for (name, value) in &args.sets {
         setup = setup.set(name, *value);

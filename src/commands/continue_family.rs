@@ -17,7 +17,7 @@ use crate::output::Destination;
 pub fn run(
     args: &Args,
     problem: &dyn DynProblem,
-    setup: &Equilibria<'_, dyn DynProblem + '_>,
+    setup: &Equilibria<'_>,
     model: Option<&ModelSource>,
 ) -> Result<()> {
     let family = args.family.as_ref().expect("run is called with --family");

@@ -113,7 +113,7 @@ fn parse_box(text: &str) -> Result<(String, f64, f64), String> {
 
 impl Args {
     /// The exploration these arguments ask for, after checking the values the flags name.
-    fn setup<'a>(&self, problem: &'a dyn DynProblem) -> Result<Explore<'a, dyn DynProblem + 'a>> {
+    fn setup<'a>(&self, problem: &'a dyn DynProblem) -> Result<Explore<'a>> {
         for (flag, v) in [("--min", self.min), ("--max", self.max)] {
             if !v.is_finite() {
                 bail!("{flag} {v} is not a finite number");

@@ -34,8 +34,8 @@ const START_ITERATIONS: usize = 50;
 /// Errors only when the run cannot start (bad input, Newton fails from the guess). Once
 /// started, the branch computed so far is always returned, with the stop reason in
 /// `termination`.
-pub fn continue_branch<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn continue_branch(
+    problem: &dyn DynProblem,
     params: &[f64],
     free: usize,
     start: &[f64],
@@ -134,8 +134,8 @@ fn point_and_tangent<P: DynProblem + ?Sized>(
 /// hyperplane through `y0` orthogonal to `tangent` (the pseudo-arclength corrector with
 /// step zero). This starts a run where the tangent of the parameter alone cannot tell the
 /// way, e.g. on the second branch at a branch point. Errors as [`continue_branch`].
-pub fn continue_branch_from<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn continue_branch_from(
+    problem: &dyn DynProblem,
     params: &[f64],
     free: usize,
     y0: &[f64],
@@ -160,8 +160,8 @@ pub fn continue_branch_from<P: DynProblem + ?Sized>(
 /// (the half against `tangent` first). `center` is a point of the branch and is recorded
 /// as a special point of kind `kind` with residual `residual` (the caller located it).
 #[allow(clippy::too_many_arguments)]
-pub fn continue_branch_through<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn continue_branch_through(
+    problem: &dyn DynProblem,
     params: &[f64],
     free: usize,
     center: &[f64],

@@ -302,8 +302,8 @@ fn check(info: &ProblemInfo, options: &ExploreOptions) -> Result<(), Continuatio
 /// `[options.settings.param_min, options.settings.param_max]`, the other parameters at
 /// `params`. Errors only for unusable input; a root whose continuation cannot start is
 /// counted in the statistics.
-pub fn explore<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn explore(
+    problem: &dyn DynProblem,
     params: &[f64],
     free: usize,
     options: &ExploreOptions,
@@ -441,8 +441,8 @@ fn sample_roots<P: DynProblem + ?Sized>(
     }
 }
 
-fn explore_in_pool<P: DynProblem + ?Sized>(
-    problem: &P,
+fn explore_in_pool(
+    problem: &dyn DynProblem,
     params: &[f64],
     free: usize,
     options: &ExploreOptions,

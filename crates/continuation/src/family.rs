@@ -16,8 +16,8 @@ use crate::settings::Settings;
 /// member's error kept with it.
 ///
 /// Errors only when `member` is not a usable second parameter.
-pub fn continue_family<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn continue_family(
+    problem: &dyn DynProblem,
     params: &[f64],
     free: usize,
     member: usize,

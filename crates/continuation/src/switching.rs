@@ -384,8 +384,8 @@ pub fn switch_data<P: DynProblem + ?Sized>(
 /// or both joined through the branch point (`Both`), which the branch contains as a point
 /// and as its special point `BP`. Forward is the way the parameter increases along the
 /// new branch (see `Switch::direction`).
-pub fn switch_branch<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn switch_branch(
+    problem: &dyn DynProblem,
     params: &[f64],
     free: usize,
     y_bp: &[f64],

@@ -53,30 +53,19 @@ use super::options::RunOptions;
 /// assert!(matches!(err, continuation::ContinuationError::UnknownParameter { name, .. } if name == "nu"));
 /// # Ok::<(), continuation::ContinuationError>(())
 /// ```
-pub struct Equilibria<'a, P: ?Sized> {
-    problem: &'a P,
+#[derive(Clone)]
+pub struct Equilibria<'a> {
+    problem: &'a dyn DynProblem,
     parameter: String,
     sets: Vec<(String, f64)>,
     starts: Vec<(String, f64)>,
     options: RunOptions,
 }
 
-impl<P: ?Sized> Clone for Equilibria<'_, P> {
-    fn clone(&self) -> Self {
-        Equilibria {
-            problem: self.problem,
-            parameter: self.parameter.clone(),
-            sets: self.sets.clone(),
-            starts: self.starts.clone(),
-            options: self.options.clone(),
-        }
-    }
-}
-
-impl<'a, P: DynProblem + ?Sized> Equilibria<'a, P> {
+impl<'a> Equilibria<'a> {
     /// The continuation of `problem`'s equilibria in the parameter called `parameter`,
     /// from the problem's default parameters and start state, with default settings.
-    pub fn new(problem: &'a P, parameter: &str) -> Self {
+    pub fn new(problem: &'a dyn DynProblem, parameter: &str) -> Self {
         Equilibria {
             problem,
             parameter: parameter.to_owned(),
@@ -245,7 +234,7 @@ mod tests {
     #[test]
     fn bad_names_and_bounds_are_typed_errors() {
         let problem = cusp();
-        let run = |e: Equilibria<_>| e.run().unwrap_err();
+        let run = |e: Equilibria| e.run().unwrap_err();
         assert!(matches!(
             run(Equilibria::new(&problem, "nu")),
             ContinuationError::UnknownParameter { name, known, .. }

@@ -35,8 +35,9 @@ use super::names::{parameter_index, parameters, start_state, variable_index};
 /// assert_eq!(found.curves[0].kind, CurveKind::Closed);
 /// # Ok::<(), continuation::ContinuationError>(())
 /// ```
-pub struct Explore<'a, P: ?Sized> {
-    problem: &'a P,
+#[derive(Clone)]
+pub struct Explore<'a> {
+    problem: &'a dyn DynProblem,
     parameter: String,
     sets: Vec<(String, f64)>,
     starts: Vec<(String, f64)>,
@@ -45,24 +46,10 @@ pub struct Explore<'a, P: ?Sized> {
     options: ExploreOptions,
 }
 
-impl<P: ?Sized> Clone for Explore<'_, P> {
-    fn clone(&self) -> Self {
-        Explore {
-            problem: self.problem,
-            parameter: self.parameter.clone(),
-            sets: self.sets.clone(),
-            starts: self.starts.clone(),
-            boxes: self.boxes.clone(),
-            scale: self.scale,
-            options: self.options.clone(),
-        }
-    }
-}
-
-impl<'a, P: DynProblem + ?Sized> Explore<'a, P> {
+impl<'a> Explore<'a> {
     /// The exploration of `problem` in the parameter `parameter` over `[min, max]` (both
     /// finite), with the default options of [`ExploreOptions`].
-    pub fn new(problem: &'a P, parameter: &str, min: f64, max: f64) -> Self {
+    pub fn new(problem: &'a dyn DynProblem, parameter: &str, min: f64, max: f64) -> Self {
         Explore {
             problem,
             parameter: parameter.to_owned(),

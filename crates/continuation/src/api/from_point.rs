@@ -45,8 +45,9 @@ use super::options::{finite_bound, RunOptions};
 /// assert!(curve.special_value(cusp_point, "lambda").unwrap().abs() < 1e-8);
 /// # Ok::<(), continuation::ContinuationError>(())
 /// ```
-pub struct FromPoint<'a, P: ?Sized> {
-    problem: &'a P,
+#[derive(Clone)]
+pub struct FromPoint<'a> {
+    problem: &'a dyn DynProblem,
     branch: &'a Branch,
     label: String,
     parameter: Option<String>,
@@ -64,25 +65,10 @@ struct Start<'b> {
     free_name: &'b str,
 }
 
-impl<P: ?Sized> Clone for FromPoint<'_, P> {
-    fn clone(&self) -> Self {
-        FromPoint {
-            problem: self.problem,
-            branch: self.branch,
-            label: self.label.clone(),
-            parameter: self.parameter.clone(),
-            min2: self.min2,
-            max2: self.max2,
-            cycle: self.cycle.clone(),
-            options: self.options.clone(),
-        }
-    }
-}
-
-impl<'a, P: DynProblem + ?Sized> FromPoint<'a, P> {
+impl<'a> FromPoint<'a> {
     /// A run from the special point `label` (`LP1`, `H2`, `BP1`, `PD1`, ...) of `branch`,
     /// a branch of `problem`, with default settings.
-    pub fn new(problem: &'a P, branch: &'a Branch, label: &str) -> Self {
+    pub fn new(problem: &'a dyn DynProblem, branch: &'a Branch, label: &str) -> Self {
         FromPoint {
             problem,
             branch,

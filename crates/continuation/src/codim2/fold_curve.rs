@@ -272,8 +272,8 @@ impl<P: DynProblem + ?Sized> DefiningSystem for FoldSystem<'_, P> {
 /// onto the curve first. Forward means that `free1` increases at the start. Detects and
 /// locates cusp (CP, coefficient `c`), Bogdanov-Takens (BT, `a` and `b`) and zero-Hopf
 /// (ZH) points; the returned branch has both parameters in every point's `parameters`.
-pub fn continue_fold_curve<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn continue_fold_curve(
+    problem: &dyn DynProblem,
     params: &[f64],
     free1: usize,
     free2: usize,

@@ -357,8 +357,8 @@ impl<P: DynProblem + ?Sized> DefiningSystem for HopfSystem<'_, P> {
 /// and locates BT (coefficients `a`, `b`), zero-Hopf (ZH), generalised Hopf (GH, `l1 = 0`)
 /// (second Lyapunov coefficient `l2`) and double Hopf (HH) points.
 #[allow(clippy::too_many_arguments)]
-pub fn continue_hopf_curve<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn continue_hopf_curve(
+    problem: &dyn DynProblem,
     params: &[f64],
     free1: usize,
     free2: usize,

@@ -40,8 +40,8 @@ use super::{CycleSettings, HopfPoint, PeriodDoublingPoint};
 /// Continues the cycles born at `hopf` in the parameter `free` (the other parameters
 /// fixed at `params`). Fails only when the run cannot start; a run that starts returns
 /// the branch computed so far with the reason it stopped.
-pub fn continue_cycles<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn continue_cycles(
+    problem: &dyn DynProblem,
     params: &[f64],
     free: usize,
     hopf: &HopfPoint,
@@ -74,8 +74,8 @@ pub fn continue_cycles<P: DynProblem + ?Sized>(
 /// of a branch file with its profile) in the parameter `free`. The new branch has
 /// `2 NTST` mesh intervals, the profile's mesh on each half period; `cycle.ntst` and
 /// `cycle.ncol` are taken from the profile.
-pub fn continue_period_doubled<P: DynProblem + ?Sized>(
-    problem: &P,
+pub fn continue_period_doubled(
+    problem: &dyn DynProblem,
     params: &[f64],
     free: usize,
     pd: &PeriodDoublingPoint,
