@@ -100,6 +100,7 @@ pub fn engine(what: &str, error: continuation::ContinuationError) -> PyErr {
         | E::OutputNotContinued { .. }
         | E::NoSparsityPattern { .. }
         | E::NotForced { .. }
+        | E::Forced { .. }
         | E::InvalidForcingPeriod { .. } => InputError::new_err(message),
         E::StartNotConverged { .. }
         | E::StartSingularJacobian { .. }

@@ -217,6 +217,7 @@ fn check_inputs<P: DynProblem + ?Sized>(
         free: &[free],
         state: Some(("the start vector", start)),
         settings,
+        forced: false,
     };
     input::check(problem, &inputs)?;
     let lambda = params[free];

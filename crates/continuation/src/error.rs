@@ -337,6 +337,15 @@ pub enum ContinuationError {
         /// The problem's state dimension.
         dim: usize,
     },
+    /// A run of equilibria or free cycles of a forced problem `x' = f(x, t, p)`.
+    #[error(
+        "problem '{problem}' is forced (it declares a forcing period): it has no equilibria \
+         or free cycles; continue its periodic response (--forced)"
+    )]
+    Forced {
+        /// The problem.
+        problem: String,
+    },
     /// A forced-response run of a problem that declares no forcing period.
     #[error(
         "problem '{problem}' is autonomous (it declares no forcing period): it has no forced \

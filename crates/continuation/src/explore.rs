@@ -331,6 +331,7 @@ pub fn explore(
             problem: info.name.clone(),
             message,
         })?;
+    crate::input::require_autonomous(problem, params)?;
     match options.threads {
         None => Ok(explore_in_pool(problem, params, free, options)),
         Some(threads) => rayon::ThreadPoolBuilder::new()

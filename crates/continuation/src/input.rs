@@ -15,6 +15,9 @@ pub(crate) struct RunInputs<'a> {
     pub state: Option<(&'a str, &'a [f64])>,
     /// The run's settings.
     pub settings: &'a Settings,
+    /// Whether the run continues a forced response; every other curve kind needs an
+    /// autonomous problem (a forced one has no equilibria and no free cycles).
+    pub forced: bool,
 }
 
 /// Checks `inputs` against `problem`; the error names the first offending item.
@@ -108,7 +111,25 @@ pub(crate) fn check<P: DynProblem + ?Sized>(
         .map_err(|message| ContinuationError::ParametersRejected {
             problem: info.name.clone(),
             message,
-        })
+        })?;
+    if inputs.forced {
+        Ok(())
+    } else {
+        require_autonomous(problem, inputs.params)
+    }
+}
+
+/// `Err(Forced)` when `problem` declares a forcing period at `params`.
+pub(crate) fn require_autonomous<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+) -> Result<(), ContinuationError> {
+    if problem.forcing_period_f64(params).is_some() {
+        return Err(ContinuationError::Forced {
+            problem: problem.info().name.clone(),
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -149,6 +170,7 @@ mod tests {
             free,
             state: Some(("the start vector", x)),
             settings: &settings,
+            forced: false,
         };
         check(&two(), &inputs)
     }
@@ -167,9 +189,55 @@ mod tests {
             free: &[0],
             state: Some(("the start vector", &[0.0])),
             settings: &settings,
+            forced: false,
         };
         let err = check(&two(), &inputs).unwrap_err().to_string();
         assert!(err.contains("'b'") && err.contains("a"), "{err}");
+    }
+
+    /// `x' = -x + cos(w t)`, period `2 pi / w`.
+    struct Driven(ProblemInfo);
+    impl Problem for Driven {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            self.rhs_at(x, S::zero(), p, f)
+        }
+        fn rhs_at<S: Scalar>(&self, x: &[S], t: S, p: &[S], f: &mut [S]) {
+            f[0] = -x[0] + (p[0] * t).cos();
+        }
+        fn forcing_period<S: Scalar>(&self, p: &[S]) -> Option<S> {
+            Some(S::from(std::f64::consts::TAU) / p[0])
+        }
+    }
+
+    #[test]
+    fn equilibria_and_explore_refuse_a_forced_problem() {
+        let problem = Driven(
+            ProblemInfo::builder("driven")
+                .variable("x", 0.0)
+                .parameter("w", 1.0, "")
+                .build()
+                .unwrap(),
+        );
+        let settings = Settings::default();
+        let forced = |r: Result<(), ContinuationError>| matches!(r, Err(ContinuationError::Forced { problem }) if problem == "driven");
+        assert!(forced(
+            crate::continue_branch(&problem, &[1.0], 0, &[0.0], &settings).map(|_| ())
+        ));
+        let options = crate::explore::ExploreOptions::new(vec![(-1.0, 1.0)], 0.5, 2.0);
+        assert!(forced(
+            crate::explore::explore(&problem, &[1.0], 0, &options).map(|_| ())
+        ));
+        let inputs = RunInputs {
+            params: &[1.0],
+            free: &[0],
+            state: Some(("the start vector", &[0.0])),
+            settings: &settings,
+            forced: true,
+        };
+        assert_eq!(check(&problem, &inputs), Ok(()));
     }
 
     #[test]

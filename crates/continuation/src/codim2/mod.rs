@@ -79,6 +79,7 @@ fn check_inputs<P: DynProblem + ?Sized>(
         free: &[free1, free2],
         state: Some(("start state", start_x)),
         settings,
+        forced: false,
     };
     input::check(problem, &inputs)?;
     let (lo, hi) = bounds2;

@@ -192,6 +192,7 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
             free: &[free],
             state: None,
             settings,
+            forced: false,
         };
         input::check(problem, &inputs)?;
         cycle.check()?;

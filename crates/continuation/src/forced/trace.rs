@@ -58,6 +58,7 @@ pub fn continue_forced<P: DynProblem + ?Sized>(
         free: &[free],
         state: Some(("the start state", x0)),
         settings,
+        forced: true,
     };
     input::check(problem, &inputs)?;
     forced.check()?;
