@@ -110,7 +110,8 @@ pub fn engine(what: &str, error: continuation::ContinuationError) -> PyErr {
         | E::NoDirection { .. }
         | E::DecompositionFailed { .. }
         | E::StartIntegration { .. }
-        | E::ForcedStartNotConverged { .. } => StartError::new_err(message),
+        | E::ForcedStartNotConverged { .. }
+        | E::ForcedOrbitNotConverged { .. } => StartError::new_err(message),
         _ => BifurcarError::new_err(message),
     }
 }

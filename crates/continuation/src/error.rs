@@ -376,6 +376,16 @@ pub enum ContinuationError {
         /// The collocation residual max-norm reached.
         residual: f64,
     },
+    /// Newton's method did not turn a given approximate orbit into a periodic response.
+    #[error(
+        "the given orbit did not converge to a periodic response (residual {residual:.3e}): \
+         it is too far from one of the forcing period (for a slow-flow start, try a smaller \
+         eps)"
+    )]
+    ForcedOrbitNotConverged {
+        /// The collocation residual max-norm of the given orbit.
+        residual: f64,
+    },
     /// A problem without state variables.
     #[error("problem '{problem}' has no state variables")]
     NoStateVariables {

@@ -84,6 +84,19 @@ impl ProblemInfo {
     }
 }
 
+/// A harmonic of a forced response that a problem asks for as a derived quantity of its
+/// forced runs: the amplitude `sqrt(p^2 + q^2)` of `x_variable(t) ~ p cos(k w t) + q sin(k w t)`,
+/// the part of the variable at `k = multiple` times the forcing frequency `w = 2 pi / T`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ResponseHarmonic {
+    /// Name of the derived quantity in the branch file (e.g. `a1`).
+    pub name: String,
+    /// Index of the state variable.
+    pub variable: usize,
+    /// The multiple `k >= 1` of the forcing frequency.
+    pub multiple: usize,
+}
+
 /// A system `x' = f(x, p)` written once, generic over the scalar type.
 ///
 /// Implement this for your own systems; the engine uses it through [`DynProblem`], which
@@ -111,6 +124,12 @@ pub trait Problem: Send + Sync {
 
     /// Writes the derived quantities named in `info().derived` into `out`.
     fn derived(&self, _x: &[f64], _p: &[f64], _out: &mut [f64]) {}
+
+    /// The harmonics of a forced response recorded as derived quantities of its forced
+    /// runs, beside the first harmonic of every variable (none by default).
+    fn response_harmonics(&self) -> &[ResponseHarmonic] {
+        &[]
+    }
 
     /// Names of the events: functions of the state and parameters whose zeros along a
     /// branch of equilibria or a codim-2 curve are located as `UZ` points (none by
@@ -166,6 +185,8 @@ pub trait DynProblem: Send + Sync {
     fn forcing_period_dual(&self, p: &[Dual64]) -> Option<Dual64>;
     /// Derived output quantities.
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// The harmonics of a forced response recorded as derived quantities.
+    fn response_harmonics(&self) -> &[ResponseHarmonic];
     /// Names of the events.
     fn events(&self) -> &[String];
     /// Values of the events.
@@ -218,6 +239,9 @@ impl<P: Problem> DynProblem for P {
     }
     fn derived(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
         Problem::derived(self, x, p, out)
+    }
+    fn response_harmonics(&self) -> &[ResponseHarmonic] {
+        Problem::response_harmonics(self)
     }
     fn events(&self) -> &[String] {
         Problem::events(self)

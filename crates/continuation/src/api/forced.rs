@@ -2,7 +2,7 @@
 
 use crate::branch::Branch;
 use crate::error::ContinuationError;
-use crate::forced::{continue_forced, ForcedSettings};
+use crate::forced::{continue_forced, continue_forced_from, ForcedSettings};
 use crate::problem::DynProblem;
 
 use super::names::{parameter_index, parameters, start_state};
@@ -20,6 +20,7 @@ pub struct ForcedResponse<'a, P: ?Sized> {
     starts: Vec<(String, f64)>,
     options: RunOptions,
     forced: ForcedSettings,
+    orbit: Option<&'a dyn Fn(f64, &mut [f64])>,
 }
 
 impl<'a, P: DynProblem + ?Sized> ForcedResponse<'a, P> {
@@ -32,6 +33,7 @@ impl<'a, P: DynProblem + ?Sized> ForcedResponse<'a, P> {
             starts: Vec::new(),
             options: RunOptions::default(),
             forced: ForcedSettings::default(),
+            orbit: None,
         }
     }
 
@@ -47,6 +49,14 @@ impl<'a, P: DynProblem + ?Sized> ForcedResponse<'a, P> {
         self
     }
 
+    /// Starts from the approximate response `orbit(t, x)` (the state at `t` in `[0, T]`)
+    /// corrected by Newton instead of a time integration; see [`continue_forced_from`].
+    /// The [`start`](Self::start) values are then not used.
+    pub fn orbit(mut self, orbit: &'a dyn Fn(f64, &mut [f64])) -> Self {
+        self.orbit = Some(orbit);
+        self
+    }
+
     /// The collocation mesh and transient length.
     pub fn forced_settings(mut self, forced: ForcedSettings) -> Self {
         self.forced = forced;
@@ -57,20 +67,24 @@ impl<'a, P: DynProblem + ?Sized> ForcedResponse<'a, P> {
     step_setters!();
     user_point_setters!();
 
-    /// Integrates to the attracting response and continues it; see
-    /// [`continue_forced`].
+    /// Integrates to the attracting response (or corrects the given [`orbit`](Self::orbit))
+    /// and continues it; see [`continue_forced`] and [`continue_forced_from`].
     pub fn run(&self) -> Result<Branch, ContinuationError> {
         let info = self.problem.info();
         let free = parameter_index(info, &self.parameter)?;
         let params = parameters(info, &self.sets)?;
+        let settings = self.options.settings()?;
+        if let Some(orbit) = self.orbit {
+            return continue_forced_from(
+                self.problem,
+                &params,
+                free,
+                orbit,
+                &settings,
+                &self.forced,
+            );
+        }
         let start = start_state(info, &self.starts)?;
-        continue_forced(
-            self.problem,
-            &params,
-            free,
-            &start,
-            &self.options.settings()?,
-            &self.forced,
-        )
+        continue_forced(self.problem, &params, free, &start, &settings, &self.forced)
     }
 }

@@ -4,7 +4,7 @@
 //! ([`crate::cycles`]) with the period fixed by the forcing:
 //!
 //! - `start`: the attracting response from a time integration over a number of forcing
-//!   periods, its last period corrected by Newton at the start parameter;
+//!   periods, or a given approximate orbit, corrected by Newton at the start parameter;
 //! - `trace`: the curve kind of the [tracer](crate::tracer): the collocation equations
 //!   `u' = T f(u, T t, lambda)` on `[0, 1]` bordered by `T - T(lambda) = 0` in place of a
 //!   phase condition (the forcing fixes the phase), stability from the Floquet
@@ -17,7 +17,7 @@ mod harmonics;
 mod start;
 mod trace;
 
-pub use trace::continue_forced;
+pub use trace::{continue_forced, continue_forced_from};
 
 use serde::{Deserialize, Serialize};
 

@@ -1,7 +1,7 @@
 //! The first response of a forced continuation: the attracting periodic response reached
 //! by integrating `x' = f(x, t, lambda)` over a number of forcing periods, whose last
-//! period, sampled at the nodes of a uniform collocation mesh, is the initial orbit (the
-//! caller corrects it by Newton).
+//! period, sampled at the nodes of a uniform collocation mesh, is the initial orbit, or a
+//! given orbit sampled at the nodes (the caller corrects either by Newton).
 
 use ode::flow::integrate_flow;
 use ode::OdeOptions;
@@ -52,4 +52,21 @@ pub(super) fn integrated_response<P: DynProblem + ?Sized>(
     y[disc.period_index()] = period;
     y[disc.param_index()] = lambda;
     Ok(y)
+}
+
+/// The unknowns `(nodes, T, lambda)` of `disc` with the node at rescaled time `s` holding
+/// `orbit(s T)`.
+pub(super) fn sampled_response(
+    disc: &Discretisation,
+    orbit: &dyn Fn(f64, &mut [f64]),
+    (lambda, period): (f64, f64),
+) -> Vec<f64> {
+    let n = disc.n;
+    let mut y = vec![0.0; disc.unknowns()];
+    for k in 0..disc.nodes() {
+        orbit(disc.node_time(k) * period, &mut y[k * n..(k + 1) * n]);
+    }
+    y[disc.period_index()] = period;
+    y[disc.param_index()] = lambda;
+    y
 }

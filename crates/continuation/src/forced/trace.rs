@@ -26,7 +26,7 @@ use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
 
 use super::harmonics;
-use super::start::integrated_response;
+use super::start::{integrated_response, sampled_response};
 use super::ForcedSettings;
 
 /// Newton iterations allowed to turn the last integrated period into a discrete
@@ -53,10 +53,64 @@ pub fn continue_forced<P: DynProblem + ?Sized>(
     settings: &Settings,
     forced: &ForcedSettings,
 ) -> Result<Branch, ContinuationError> {
+    run(
+        problem,
+        params,
+        free,
+        Initial::Integrate(x0),
+        settings,
+        forced,
+    )
+}
+
+/// [`continue_forced`] from a given approximate response instead of a time integration:
+/// `orbit(t, x)` writes the state at time `t` in `[0, T]` (for example the leading-order
+/// response of a slow-flow equilibrium), sampled at the mesh nodes and corrected by Newton
+/// at the start parameter. Reaches unstable responses, which no integration settles on.
+pub fn continue_forced_from<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    orbit: &dyn Fn(f64, &mut [f64]),
+    settings: &Settings,
+    forced: &ForcedSettings,
+) -> Result<Branch, ContinuationError> {
+    run(
+        problem,
+        params,
+        free,
+        Initial::Orbit(orbit),
+        settings,
+        forced,
+    )
+}
+
+/// Where the first response comes from.
+#[derive(Clone, Copy)]
+enum Initial<'a> {
+    /// A time integration from this state at `t = 0`.
+    Integrate(&'a [f64]),
+    /// A given orbit `x(t)` on `[0, T]`.
+    Orbit(&'a dyn Fn(f64, &mut [f64])),
+}
+
+/// The run of [`continue_forced`] and [`continue_forced_from`].
+fn run<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    free: usize,
+    initial: Initial,
+    settings: &Settings,
+    forced: &ForcedSettings,
+) -> Result<Branch, ContinuationError> {
+    let state = match initial {
+        Initial::Integrate(x0) => Some(("the start state", x0)),
+        Initial::Orbit(_) => None,
+    };
     let inputs = RunInputs {
         params,
         free: &[free],
-        state: Some(("the start state", x0)),
+        state,
         settings,
     };
     input::check(problem, &inputs)?;
@@ -81,7 +135,12 @@ pub fn continue_forced<P: DynProblem + ?Sized>(
     };
     let disc =
         Discretisation::uniform(info.dim(), forced.collocation.ntst, forced.collocation.ncol);
-    let y = integrated_response(&eval, &disc, x0, (lambda, period), forced.transient_periods)?;
+    let y = match initial {
+        Initial::Integrate(x0) => {
+            integrated_response(&eval, &disc, x0, (lambda, period), forced.transient_periods)?
+        }
+        Initial::Orbit(orbit) => sampled_response(&disc, orbit, (lambda, period)),
+    };
     let weights = disc.node_weights();
     let mut response = Response {
         eval,
@@ -90,7 +149,7 @@ pub fn continue_forced<P: DynProblem + ?Sized>(
         settings,
         forced,
     };
-    let start = response.start(y)?;
+    let start = response.start(y, matches!(initial, Initial::Orbit(_)))?;
     let run = trace(&mut response, start, settings);
     Ok(assemble(&mut response, run))
 }
@@ -207,9 +266,10 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
         Some((tangent, multipliers))
     }
 
-    /// The first response: the integrated orbit `y0` corrected at its parameter, with
-    /// its unit tangent oriented so that the parameter increases.
-    fn start(&mut self, y0: Vec<f64>) -> Result<Orbit, ContinuationError> {
+    /// The first response: the integrated (or, with `given`, the given) orbit `y0`
+    /// corrected at its parameter, with its unit tangent oriented so that the parameter
+    /// increases.
+    fn start(&mut self, y0: Vec<f64>, given: bool) -> Result<Orbit, ContinuationError> {
         let li = self.disc.param_index();
         let lambda = y0[li];
         let unknowns = self.disc.unknowns();
@@ -225,9 +285,14 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
             let mut residual = vec![0.0; unknowns - 2];
             self.disc
                 .residual(&mut self.eval, Time::Forced, &y0, &mut residual);
-            return Err(ContinuationError::ForcedStartNotConverged {
-                periods: self.forced.transient_periods,
-                residual: max_norm(&residual),
+            let residual = max_norm(&residual);
+            return Err(if given {
+                ContinuationError::ForcedOrbitNotConverged { residual }
+            } else {
+                ContinuationError::ForcedStartNotConverged {
+                    periods: self.forced.transient_periods,
+                    residual,
+                }
             });
         };
         let mut along = fixed(&self.disc, &y);
@@ -287,8 +352,10 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
     /// The derived quantities of an orbit with its discretisation.
     fn describe(&self, o: &Orbit) -> (Discretisation, NamedValues) {
         let disc = self.disc_of(o);
-        let values = harmonics::describe(&disc, &o.y);
-        let names = harmonics::names(&self.eval.problem().info().variables);
+        let problem = self.eval.problem();
+        let declared = problem.response_harmonics();
+        let values = harmonics::describe(&disc, &o.y, declared);
+        let names = harmonics::names(&problem.info().variables, declared);
         (disc, NamedValues::from_names(&names, &values))
     }
 }
@@ -448,7 +515,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for Response<'_, P> {
                 info,
                 self.eval.parameters(),
                 &[self.eval.free()],
-                harmonics::names(&info.variables),
+                harmonics::names(&info.variables, self.eval.problem().response_harmonics()),
                 settings,
             )
         }
