@@ -59,6 +59,33 @@ pub fn builtin() -> Vec<Box<dyn DynProblem>> {
     v
 }
 
+/// The equations of motion whose slow flow a built-in problem is, with the map from a
+/// slow-flow point to the leading-order periodic response that starts their forced
+/// continuation (`continue SLOWFLOW.json --from LABEL --forced`). The equations of
+/// motion have the slow flow's parameters, by the same names.
+pub struct EquationsOfMotion {
+    /// The forced problem `y' = f(y, t, p)`.
+    pub problem: Box<dyn DynProblem>,
+    /// Writes into `y` the leading-order response at time `t` of the slow-flow state `x`
+    /// at the parameters `p` (in the equations of motion's order).
+    pub leading_order: Box<dyn Fn(&[f64], &[f64], f64, &mut [f64])>,
+}
+
+/// The equations of motion of the built-in slow flow called `slow_flow` (the half-car
+/// slow flows `halfcar-1to1`, `halfcar-1to3-primary`, `halfcar-1to3-superharmonic`, whose
+/// equations of motion are `halfcar-eom-*` and whose leading-order response is
+/// [`halfcar::initial_state`]); `None` for every other problem.
+pub fn equations_of_motion(slow_flow: &str) -> Option<EquationsOfMotion> {
+    let case = halfcar::Case::from_name(slow_flow)?;
+    Some(EquationsOfMotion {
+        problem: Box::new(halfcar::HalfCarEom::new(case)),
+        leading_order: Box::new(move |p, x, t, y| {
+            let x = [x[0], x[1], x[2], x[3]];
+            y.copy_from_slice(&halfcar::initial_state(case, p, &x, t));
+        }),
+    })
+}
+
 /// Largest grid size of a sized family (the state vector and its names must fit in memory).
 pub const MAX_SIZE: usize = 10_000_000;
 

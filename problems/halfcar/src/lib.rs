@@ -58,9 +58,11 @@
 
 #![warn(missing_docs)]
 
+mod eom;
 pub mod reproduce;
 mod simulate;
 
+pub use eom::{EomCoefficients, HalfCarEom};
 pub use simulate::{
     amplitudes, fourier, initial_state, simulate, sweep, sweep_with_progress, Amplitudes,
     EquationsOfMotion, SimulateError, Simulation, SimulationOptions, SweepOptions, SweepStep,
@@ -127,12 +129,21 @@ impl Case {
         self.eps_index() + 1
     }
 
+    /// The equations-of-motion problem of this case ([`HalfCarEom`]).
+    pub fn eom_name(self) -> &'static str {
+        match self {
+            Case::OneToOne => "halfcar-eom-1to1",
+            Case::OneToThreePrimary => "halfcar-eom-1to3-primary",
+            Case::OneToThreeSuperharmonic => "halfcar-eom-1to3-superharmonic",
+        }
+    }
+
     /// Forcing frequency `W` (in units of omega1) for the parameters `p`.
-    pub fn forcing_frequency(self, p: &[f64]) -> f64 {
+    pub fn forcing_frequency<S: Scalar>(self, p: &[S]) -> S {
         let eps = p[self.eps_index()];
         match self {
-            Case::OneToOne | Case::OneToThreePrimary => 1.0 + eps * p[0],
-            Case::OneToThreeSuperharmonic => (1.0 + eps * p[0]) / 3.0,
+            Case::OneToOne | Case::OneToThreePrimary => eps * p[0] + 1.0,
+            Case::OneToThreeSuperharmonic => (eps * p[0] + 1.0) / 3.0,
         }
     }
 
@@ -234,6 +245,47 @@ pub fn b222<S: Scalar>(force: S) -> S {
     force / (2.0 * (9.0 - 1.0 / 9.0))
 }
 
+/// The parameters of the slow flow of `case` with the thesis defaults, in
+/// [`parameter_names`] order (shared by the equations of motion, [`HalfCarEom`]).
+fn parameters(case: Case) -> Vec<Parameter> {
+    let mut parameters = match case {
+        Case::OneToOne => vec![Parameter::new(
+            "sigma",
+            -70.0,
+            "detuning of the forcing frequency, W = 1 + eps sigma",
+        )],
+        Case::OneToThreePrimary => vec![
+            Parameter::new("sigma1", -40.0, "external detuning, W = 1 + eps sigma1"),
+            Parameter::new(
+                "sigma2",
+                0.0,
+                "internal detuning, omega2/omega1 = 3 + eps sigma2",
+            ),
+        ],
+        Case::OneToThreeSuperharmonic => vec![
+            Parameter::new("sigma1", -50.0, "external detuning, 3 W = 1 + eps sigma1"),
+            Parameter::new(
+                "sigma2",
+                0.0,
+                "internal detuning, omega2/omega1 = 3 - eps sigma2",
+            ),
+        ],
+    };
+    for ((name, value), doc) in PHYSICAL
+        .iter()
+        .zip(physical_defaults(case))
+        .zip(PHYSICAL_DOC)
+    {
+        parameters.push(Parameter::new(name, value, doc));
+    }
+    parameters.push(Parameter::new(
+        "eps",
+        1.0,
+        "bookkeeping parameter: slow time T1 = eps tau (slow-flow rates are in tau units)",
+    ));
+    parameters
+}
+
 /// One of the half-car slow flows as a [`continuation::Problem`].
 pub struct HalfCar {
     case: Case,
@@ -274,41 +326,7 @@ const PHYSICAL_DOC: [&str; 14] = [
 impl HalfCar {
     /// The slow flow of `case` with the thesis defaults.
     pub fn new(case: Case) -> Self {
-        let mut parameters = match case {
-            Case::OneToOne => vec![Parameter::new(
-                "sigma",
-                -70.0,
-                "detuning of the forcing frequency, W = 1 + eps sigma",
-            )],
-            Case::OneToThreePrimary => vec![
-                Parameter::new("sigma1", -40.0, "external detuning, W = 1 + eps sigma1"),
-                Parameter::new(
-                    "sigma2",
-                    0.0,
-                    "internal detuning, omega2/omega1 = 3 + eps sigma2",
-                ),
-            ],
-            Case::OneToThreeSuperharmonic => vec![
-                Parameter::new("sigma1", -50.0, "external detuning, 3 W = 1 + eps sigma1"),
-                Parameter::new(
-                    "sigma2",
-                    0.0,
-                    "internal detuning, omega2/omega1 = 3 - eps sigma2",
-                ),
-            ],
-        };
-        for ((name, value), doc) in PHYSICAL
-            .iter()
-            .zip(physical_defaults(case))
-            .zip(PHYSICAL_DOC)
-        {
-            parameters.push(Parameter::new(name, value, doc));
-        }
-        parameters.push(Parameter::new(
-            "eps",
-            1.0,
-            "bookkeeping parameter: slow time T1 = eps tau (slow-flow rates are in tau units)",
-        ));
+        let parameters = parameters(case);
         let description = match case {
             Case::OneToOne => {
                 "Half car (thesis ch. 4.1): first-order multiple-scales slow flow, primary \
@@ -532,12 +550,16 @@ impl Problem for HalfCar {
     }
 }
 
-/// The three half-car slow flows, for the command line's problem registry.
+/// The three half-car slow flows, then their three equations of motion, for the command
+/// line's problem registry.
 pub fn all() -> Vec<Box<dyn DynProblem>> {
-    Case::ALL
+    let slow = Case::ALL
         .into_iter()
-        .map(|case| Box::new(HalfCar::new(case)) as Box<dyn DynProblem>)
-        .collect()
+        .map(|case| Box::new(HalfCar::new(case)) as Box<dyn DynProblem>);
+    let eom = Case::ALL
+        .into_iter()
+        .map(|case| Box::new(HalfCarEom::new(case)) as Box<dyn DynProblem>);
+    slow.chain(eom).collect()
 }
 
 #[cfg(test)]

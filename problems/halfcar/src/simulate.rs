@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 use std::fmt;
 
-use crate::{validate_parameters, Case, Coefficients, PHYSICAL};
+use crate::{validate_parameters, Case, EomCoefficients};
 use ode::{DormandPrince, OdeError, OdeOptions, OdeStats};
 
 /// The non-dimensional equations of motion in the ordering of the multiple-scales analysis,
@@ -25,11 +25,7 @@ use ode::{DormandPrince, OdeError, OdeOptions, OdeStats};
 #[derive(Clone, Debug)]
 pub struct EquationsOfMotion {
     case: Case,
-    b: [f64; 15],
-    w2sq: f64,
-    omega: f64,
-    force: f64,
-    phi: f64,
+    coefficients: EomCoefficients<f64>,
 }
 
 impl EquationsOfMotion {
@@ -37,32 +33,13 @@ impl EquationsOfMotion {
     /// [`validate_parameters`]).
     pub fn new(case: Case, p: &[f64]) -> Result<Self, SimulateError> {
         validate_parameters(case, p).map_err(SimulateError::Parameters)?;
-        let o = case.detunings();
-        let c = Coefficients::<f64>::from_physical(&p[o..o + PHYSICAL.len()]);
-        let eps = p[case.eps_index()];
-        let mut b = c.b;
-        for bk in b.iter_mut() {
-            *bk *= eps;
-        }
-        let (w2sq, force) = match case {
-            Case::OneToOne => (1.0 + eps * (c.ratio_squared() - 1.0), eps * c.force),
-            Case::OneToThreePrimary => ((3.0 + eps * p[1]).powi(2), eps * c.force),
-            Case::OneToThreeSuperharmonic => ((3.0 - eps * p[1]).powi(2), c.force),
-        };
-        let omega = case.forcing_frequency(p);
-        if omega == 0.0 {
+        let coefficients = EomCoefficients::new(case, p);
+        if coefficients.omega == 0.0 {
             return Err(SimulateError::Options(
                 "the forcing frequency W is zero for these parameters".into(),
             ));
         }
-        Ok(EquationsOfMotion {
-            case,
-            b,
-            w2sq,
-            omega,
-            force,
-            phi: c.phi,
-        })
+        Ok(EquationsOfMotion { case, coefficients })
     }
 
     /// The resonance case.
@@ -72,39 +49,24 @@ impl EquationsOfMotion {
 
     /// Forcing frequency `W` (may be negative for large negative detunings at `eps = 1`).
     pub fn forcing_frequency(&self) -> f64 {
-        self.omega
+        self.coefficients.omega
     }
 
     /// Forcing period `2 pi / |W|`.
     pub fn period(&self) -> f64 {
-        TAU / self.omega.abs()
+        TAU / self.coefficients.omega.abs()
     }
 
     /// `w2^2`, the rear linear coefficient used.
     pub fn rear_frequency_squared(&self) -> f64 {
-        self.w2sq
+        self.coefficients.w2sq
     }
 
-    /// Writes `y'` for the state `y = [z1, z1', z2, z2']` at time `tau`.
+    /// Writes `y'` for the state `y = [z1, z1', z2, z2']` at time `tau` (the equations of
+    /// [`EomCoefficients::rhs`], in `f64`).
     #[inline]
     pub fn rhs(&self, tau: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
-        let b = &self.b;
-        let (z1, v1, z2, v2) = (y[0], y[1], y[2], y[3]);
-        let (z1c, v1c, z2c, v2c) = (z1 * z1 * z1, v1 * v1 * v1, z2 * z2 * z2, v2 * v2 * v2);
-        let phase = self.omega * tau;
-        let n1 =
-            b[1] * z1c + b[2] * v1 + b[3] * v1c + b[4] * z2 + b[5] * z2c + b[6] * v2 + b[7] * v2c;
-        let n2 = b[8] * z1
-            + b[9] * z1c
-            + b[10] * v1
-            + b[11] * v1c
-            + b[12] * z2c
-            + b[13] * v2
-            + b[14] * v2c;
-        dy[0] = v1;
-        dy[1] = -z1 - n1 + self.force * phase.sin();
-        dy[2] = v2;
-        dy[3] = -self.w2sq * z2 - n2 + self.force * (phase - self.phi).sin();
+        self.coefficients.rhs(tau, y, dy);
     }
 }
 
@@ -211,11 +173,11 @@ pub fn initial_state(case: Case, p: &[f64], x: &[f64; 4], tau: f64) -> [f64; 4] 
     ];
     if case == Case::OneToThreeSuperharmonic {
         if let Ok(eom) = EquationsOfMotion::new(case, p) {
-            let w = eom.omega;
-            let force = eom.force;
+            let w = eom.coefficients.omega;
+            let force = eom.coefficients.force;
             let phi = p[case.detunings() + 13];
             let l1 = force / (1.0 - w * w);
-            let l2 = force / (eom.w2sq - w * w);
+            let l2 = force / (eom.coefficients.w2sq - w * w);
             y[0] += l1 * (w * tau).sin();
             y[1] += l1 * w * (w * tau).cos();
             y[2] += l2 * (w * tau - phi).sin();
@@ -366,7 +328,7 @@ pub fn simulate(
     let (rt, ry) = (ts.split_off(total - keep), ys.split_off(total - keep));
     let (w1, w2) = case.response_frequencies(p);
     Ok(Simulation {
-        forcing_frequency: eom.omega,
+        forcing_frequency: eom.coefficients.omega,
         response_frequencies: [w1, w2],
         period,
         t: rt,
@@ -495,7 +457,7 @@ pub fn sweep_with_progress(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::HalfCar;
+    use crate::{Coefficients, HalfCar};
     use continuation::Problem;
 
     fn defaults(case: Case) -> Vec<f64> {

@@ -49,9 +49,19 @@ fn registry_names_and_layout() {
         [
             "halfcar-1to1",
             "halfcar-1to3-primary",
-            "halfcar-1to3-superharmonic"
+            "halfcar-1to3-superharmonic",
+            "halfcar-eom-1to1",
+            "halfcar-eom-1to3-primary",
+            "halfcar-eom-1to3-superharmonic"
         ]
     );
+    for (eom, case) in all[3..].iter().zip(Case::ALL) {
+        assert_eq!(eom.info().name, case.eom_name());
+        assert_eq!(eom.info().variables, ["z1", "v1", "z2", "v2"]);
+        assert!(eom
+            .forcing_period_f64(&eom.info().default_parameters())
+            .is_some());
+    }
     for (problem, case) in all.iter().zip(Case::ALL) {
         let info = problem.info();
         assert_eq!(info.parameters.len(), case.n_parameters());
