@@ -21,14 +21,18 @@ use crate::numbers::shown;
     bifurcar continue output/brusselator-B.json --from H1 --cycles --param B\n\n\
     The periodic response of a forced problem (a model file with [forcing]), from a time \
     integration of the attracting response:\n  \
-    bifurcar continue problems/models/duffing-forced.toml --forced --param Omega --min 0.8 --max 1.3 --direction both")]
+    bifurcar continue problems/models/duffing-forced.toml --forced --param Omega --min 0.8 --max 1.3 --direction both\n\n\
+    The half car's equations of motion from a point of its slow-flow branch (unstable ones and isolas too):\n  \
+    bifurcar continue halfcar-1to1-sigma.json --from LP1 --forced --param sigma --set eps=0.002")]
 pub struct Args {
     /// Built-in problem name (see `bifurcar problems`) or model file (.toml); with
     /// `--from`, a branch file (JSON).
     pub problem: String,
     /// Start from this special point of the branch file (`LP1`, `H2`, `BP1`, ...): a fold
-    /// or Hopf curve with `--param2`, the other branch at a `BP`, cycles with `--cycles`.
-    #[arg(long, value_name = "LABEL")]
+    /// or Hopf curve with `--param2`, the other branch at a `BP`, cycles with `--cycles`;
+    /// with `--forced`, a special point or point index of a half-car slow-flow branch
+    /// starts the response of its equations of motion (`halfcar-eom-*`).
+    #[arg(long, value_name = "LABEL|INDEX")]
     pub from: Option<String>,
     /// The model file (.toml) of a branch file whose problem is not built in.
     #[arg(long, value_name = "FILE.toml")]
@@ -46,7 +50,8 @@ pub struct Args {
     #[arg(long)]
     pub cycles: bool,
     /// Continue the periodic response of a forced problem x' = f(x, t, p), period fixed
-    /// by the forcing, from a time integration of the attracting response.
+    /// by the forcing, from a time integration of the attracting response (or, with
+    /// `--from`, from the leading-order response of a slow-flow point).
     #[arg(long)]
     pub forced: bool,
     /// Forcing periods integrated before the last one starts a --forced run.

@@ -6,8 +6,10 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use continuation::branch::ModelSource;
-use continuation::{Branch, DynProblem, FromPoint, Settings, SpecialKind, SpecialPoint};
+use continuation::branch::{ModelSource, NamedValues};
+use continuation::{
+    Branch, DynProblem, FromPoint, ProblemInfo, Settings, SpecialKind, SpecialPoint,
+};
 use nalgebra::DMatrix;
 use num_dual::Dual64;
 
@@ -90,35 +92,13 @@ pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Re
             info.variables.join(", ")
         );
     }
-    let mut params = info.default_parameters();
-    for (name, value) in source
-        .parameters
-        .0
-        .iter()
-        .chain(point.parameters.iter().flat_map(|p| p.0.iter()))
-    {
-        match info.parameter_index(name) {
-            Some(i) => params[i] = *value,
-            None => bail!(
-                "{}: parameter '{name}' is not a parameter of problem '{}'",
-                path.display(),
-                info.name
-            ),
-        }
-    }
-    if point.parameters.is_none() {
-        let i = info
-            .parameter_index(&source.continuation_parameter)
-            .with_context(|| {
-                format!(
-                    "{}: continuation parameter '{}' is not a parameter of problem '{}'",
-                    path.display(),
-                    source.continuation_parameter,
-                    info.name
-                )
-            })?;
-        params[i] = point.parameter;
-    }
+    let params = point_parameters(
+        path,
+        info,
+        &source,
+        point.parameters.as_ref(),
+        point.parameter,
+    )?;
     let from = LoadedPoint {
         problem,
         source,
@@ -129,6 +109,49 @@ pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Re
     from.parameter_index(param)?;
     verify(&from, path)?;
     Ok(from)
+}
+
+/// Every parameter of `info` at a point of the branch file `source`: the defaults, then the
+/// file's fixed values, then the point's own `parameters` (codim-2 points) or else its
+/// continuation parameter's value `parameter`. An error names a parameter the problem does
+/// not have.
+pub fn point_parameters(
+    path: &Path,
+    info: &ProblemInfo,
+    source: &Branch,
+    own: Option<&NamedValues>,
+    parameter: f64,
+) -> Result<Vec<f64>> {
+    let mut params = info.default_parameters();
+    for (name, value) in source
+        .parameters
+        .0
+        .iter()
+        .chain(own.iter().flat_map(|p| p.0.iter()))
+    {
+        match info.parameter_index(name) {
+            Some(i) => params[i] = *value,
+            None => bail!(
+                "{}: parameter '{name}' is not a parameter of problem '{}'",
+                path.display(),
+                info.name
+            ),
+        }
+    }
+    if own.is_none() {
+        let i = info
+            .parameter_index(&source.continuation_parameter)
+            .with_context(|| {
+                format!(
+                    "{}: continuation parameter '{}' is not a parameter of problem '{}'",
+                    path.display(),
+                    source.continuation_parameter,
+                    info.name
+                )
+            })?;
+        params[i] = parameter;
+    }
+    Ok(params)
 }
 
 /// The problem of the branch file: the `--model` file (checked against the model the

@@ -10,11 +10,11 @@ use crate::output::Destination;
 /// Runs the continuation, writes the branch and prints a summary to stderr.
 pub fn run(args: &Args) -> Result<()> {
     if args.from.is_some() {
-        if args.forced {
-            bail!("--forced starts from a time integration of a problem, not from a branch file's --from point");
-        }
         if args.family.is_some() || args.out_dir.is_some() {
             bail!("--family and --out-dir start from a problem, not from a branch file's --from point");
+        }
+        if args.forced {
+            return super::continue_slow_flow::run(args);
         }
         return super::continue_from::run(args);
     }

@@ -8,7 +8,7 @@ use continuation::{Branch, CycleSettings, DynProblem, ForcedResponse, ForcedSett
 use crate::continue_options::Args;
 
 /// The collocation options of `args` over the engine defaults.
-fn forced_settings(args: &Args) -> ForcedSettings {
+pub fn forced_settings(args: &Args) -> ForcedSettings {
     let defaults = ForcedSettings::default();
     let mesh = CycleSettings::default();
     ForcedSettings {
