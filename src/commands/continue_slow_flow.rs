@@ -76,7 +76,7 @@ pub fn run(args: &Args) -> Result<()> {
         params[crate::assign::parameter_index(info, name)?] = *value;
     }
     crate::assign::parameter_index(info, &args.param)?;
-    let orbit = |t: f64, y: &mut [f64]| (eom.leading_order)(&params, &point.x, t, y);
+    let orbit = |t: f64, y: &mut [f64]| eom.leading_order(&params, &point.x, t, y);
     let mut setup = ForcedResponse::new(eom.problem.as_ref(), &args.param)
         .settings(args.settings()?)
         .forced_settings(super::continue_forced::forced_settings(args))
@@ -160,8 +160,15 @@ fn check_equilibrium(
     let mut f = vec![0.0; x.len()];
     slow.rhs_f64(x, p, &mut f);
     let scale = x.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-    let residual = f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    if !(residual <= START_RESIDUAL * scale) {
+    // The max-norm, NaN when any component is NaN (f64::max would drop it).
+    let residual = f.iter().fold(0.0_f64, |m, v| {
+        if m.is_nan() || v.is_nan() {
+            f64::NAN
+        } else {
+            m.max(v.abs())
+        }
+    });
+    if residual.is_nan() || residual > START_RESIDUAL * scale {
         bail!(
             "{}: point {spec} is not an equilibrium of the slow flow '{}': |f(x, p)| = \
              {residual:.3e} (at most {:.0e} expected); the file was changed or belongs to \

@@ -66,23 +66,28 @@ pub fn builtin() -> Vec<Box<dyn DynProblem>> {
 pub struct EquationsOfMotion {
     /// The forced problem `y' = f(y, t, p)`.
     pub problem: Box<dyn DynProblem>,
+    /// The half-car case whose slow flow and equations these are.
+    case: halfcar::Case,
+}
+
+impl EquationsOfMotion {
     /// Writes into `y` the leading-order response at time `t` of the slow-flow state `x`
-    /// at the parameters `p` (in the equations of motion's order).
-    pub leading_order: Box<dyn Fn(&[f64], &[f64], f64, &mut [f64])>,
+    /// (the slow flow's dimension) at the parameters `p` (in the equations of motion's
+    /// order): [`halfcar::initial_state`].
+    pub fn leading_order(&self, p: &[f64], x: &[f64], t: f64, y: &mut [f64]) {
+        let x = [x[0], x[1], x[2], x[3]];
+        y.copy_from_slice(&halfcar::initial_state(self.case, p, &x, t));
+    }
 }
 
 /// The equations of motion of the built-in slow flow called `slow_flow` (the half-car
 /// slow flows `halfcar-1to1`, `halfcar-1to3-primary`, `halfcar-1to3-superharmonic`, whose
-/// equations of motion are `halfcar-eom-*` and whose leading-order response is
-/// [`halfcar::initial_state`]); `None` for every other problem.
+/// equations of motion are `halfcar-eom-*`); `None` for every other problem.
 pub fn equations_of_motion(slow_flow: &str) -> Option<EquationsOfMotion> {
     let case = halfcar::Case::from_name(slow_flow)?;
     Some(EquationsOfMotion {
         problem: Box::new(halfcar::HalfCarEom::new(case)),
-        leading_order: Box::new(move |p, x, t, y| {
-            let x = [x[0], x[1], x[2], x[3]];
-            y.copy_from_slice(&halfcar::initial_state(case, p, &x, t));
-        }),
+        case,
     })
 }
 

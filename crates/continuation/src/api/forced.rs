@@ -2,7 +2,7 @@
 
 use crate::branch::Branch;
 use crate::error::ContinuationError;
-use crate::forced::{continue_forced, continue_forced_from, ForcedSettings};
+use crate::forced::{continue_forced, continue_forced_from, ForcedSettings, GivenOrbit};
 use crate::problem::DynProblem;
 
 use super::names::{parameter_index, parameters, start_state};
@@ -20,7 +20,7 @@ pub struct ForcedResponse<'a, P: ?Sized> {
     starts: Vec<(String, f64)>,
     options: RunOptions,
     forced: ForcedSettings,
-    orbit: Option<&'a dyn Fn(f64, &mut [f64])>,
+    orbit: Option<GivenOrbit<'a>>,
 }
 
 impl<'a, P: DynProblem + ?Sized> ForcedResponse<'a, P> {
@@ -52,7 +52,7 @@ impl<'a, P: DynProblem + ?Sized> ForcedResponse<'a, P> {
     /// Starts from the approximate response `orbit(t, x)` (the state at `t` in `[0, T]`)
     /// corrected by Newton instead of a time integration; see [`continue_forced_from`].
     /// The [`start`](Self::start) values are then not used.
-    pub fn orbit(mut self, orbit: &'a dyn Fn(f64, &mut [f64])) -> Self {
+    pub fn orbit(mut self, orbit: GivenOrbit<'a>) -> Self {
         self.orbit = Some(orbit);
         self
     }

@@ -19,6 +19,10 @@ mod trace;
 
 pub use trace::{continue_forced, continue_forced_from};
 
+/// An approximate forced response to start from: `orbit(t, x)` writes the state at time
+/// `t` in `[0, T]` into `x` ([`continue_forced_from`]).
+pub type GivenOrbit<'a> = &'a dyn Fn(f64, &mut [f64]);
+
 use serde::{Deserialize, Serialize};
 
 use crate::cycles::CycleSettings;

@@ -11,6 +11,8 @@ use crate::error::ContinuationError;
 use crate::eval::Evaluator;
 use crate::problem::DynProblem;
 
+use super::GivenOrbit;
+
 /// Tolerances of the transient integration: tight enough that Newton starts from an
 /// orbit close to the discrete one.
 const OPTIONS: OdeOptions = OdeOptions {
@@ -58,7 +60,7 @@ pub(super) fn integrated_response<P: DynProblem + ?Sized>(
 /// `orbit(s T)`.
 pub(super) fn sampled_response(
     disc: &Discretisation,
-    orbit: &dyn Fn(f64, &mut [f64]),
+    orbit: GivenOrbit,
     (lambda, period): (f64, f64),
 ) -> Vec<f64> {
     let n = disc.n;

@@ -27,7 +27,7 @@ use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limi
 
 use super::harmonics;
 use super::start::{integrated_response, sampled_response};
-use super::ForcedSettings;
+use super::{ForcedSettings, GivenOrbit};
 
 /// Newton iterations allowed to turn the last integrated period into a discrete
 /// periodic response (more than a step's: the integrated orbit is not yet the discrete
@@ -71,7 +71,7 @@ pub fn continue_forced_from<P: DynProblem + ?Sized>(
     problem: &P,
     params: &[f64],
     free: usize,
-    orbit: &dyn Fn(f64, &mut [f64]),
+    orbit: GivenOrbit,
     settings: &Settings,
     forced: &ForcedSettings,
 ) -> Result<Branch, ContinuationError> {
@@ -91,7 +91,7 @@ enum Initial<'a> {
     /// A time integration from this state at `t = 0`.
     Integrate(&'a [f64]),
     /// A given orbit `x(t)` on `[0, T]`.
-    Orbit(&'a dyn Fn(f64, &mut [f64])),
+    Orbit(GivenOrbit<'a>),
 }
 
 /// The run of [`continue_forced`] and [`continue_forced_from`].
