@@ -1,7 +1,7 @@
 //! End-to-end: the half car's equations of motion (`halfcar-eom-*`) started from points of
 //! its slow-flow branches (`continue SLOWFLOW.json --from INDEX --forced --set eps=E`)
 //! converge to the slow-flow equilibria as eps -> 0 with a measured order 1, stable and
-//! unstable points alike; a stable response is the one a
+//! unstable points and a point of the 1:1 isola alike; a stable response is the one a
 //! direct time integration (`simulate`) settles on; the forced Duffing oscillator's folds
 //! converge to the closed-form slow-flow folds with order 1; bad input fails with one line.
 
@@ -178,6 +178,57 @@ fn every_case_converges_to_its_slow_flow_with_order_one() {
         unstable_points >= 1,
         "no unstable slow-flow point was tested"
     );
+}
+
+#[test]
+fn a_point_of_the_one_to_one_isola_converges_with_order_one() {
+    // The isola of fig. 4.3 near sigma = -58.55, a1 = 0.53 (all of it unstable): seeds on
+    // that circle until the continuation starts on it. Its slow-flow balance is between
+    // the tiny forcing F/2 = 0.004 and the net damping, which nearly vanishes there, while
+    // the second-order terms grow with eps B1^2 (B1 ~ -555): the first-order regime is
+    // eps below about 1e-5 (at 1e-5 .. 1e-3 Newton from the leading order does not
+    // converge; measured errors 3.9e-6, 7.8e-6, 1.6e-5, 3.2e-5, 7.0e-5 at eps = 5e-7 ..
+    // 8e-6).
+    let dir = temp_dir("isola");
+    let slow = dir.join("isola.json");
+    let start = (0..36).find_map(|k| {
+        let g = k as f64 * std::f64::consts::TAU / 36.0;
+        let (p1, q1) = (
+            format!("p1={}", 0.53 * g.cos()),
+            format!("q1={}", 0.53 * g.sin()),
+        );
+        let out = bifurcar(&[
+            "continue",
+            "halfcar-1to1",
+            "--param",
+            "sigma",
+            "--set",
+            "sigma=-58.55",
+            "--start",
+            &p1,
+            "--start",
+            &q1,
+            "--min",
+            "-58.7",
+            "--max",
+            "-58.4",
+            "--max-steps",
+            "40",
+            "--out",
+            slow.to_str().unwrap(),
+        ]);
+        let on_isola = out.status.success() && {
+            let branch = read_branch(&slow);
+            branch.points[0].derived.get("a1").unwrap() > 0.3
+        };
+        on_isola.then_some(k)
+    });
+    assert!(start.is_some(), "no seed reached the isola");
+    let branch = read_branch(&slow);
+    let index = branch.points.len() / 2;
+    assert!(!branch.points[index].stable, "the isola is unstable");
+    let orders = convergence((&slow, &branch), index, ("sigma", 5e-7), &dir);
+    assert_order_one(orders, "isola");
 }
 
 #[test]
