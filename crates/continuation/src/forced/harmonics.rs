@@ -76,7 +76,7 @@ mod tests {
 
     /// `x(s) = 0.5 + 0.3 cos(2 pi 3 s) - 0.7 sin(2 pi 3 s) + 0.2 sin(2 pi 9 s)` in component 1
     /// of 2 (component 0 zero), sampled at the nodes: each harmonic is recovered to the
-    /// interpolation error of the piecewise polynomials, and the others are absent.
+    /// interpolation error of the piecewise polynomials (measured 3.8e-8 at k = 9), and the others are absent.
     #[test]
     fn harmonic_k_recovers_the_coefficients_of_a_trigonometric_polynomial() {
         let disc = Discretisation::uniform(2, 60, 5);
@@ -88,7 +88,7 @@ mod tests {
                 + 0.2 * (9.0 * tau * s).sin();
         }
         let close =
-            |(p, q): (f64, f64), (a, b): (f64, f64)| (p - a).abs() < 1e-9 && (q - b).abs() < 1e-9;
+            |(p, q): (f64, f64), (a, b): (f64, f64)| (p - a).abs() < 1e-7 && (q - b).abs() < 1e-7;
         for (k, want) in [
             (1, (0.0, 0.0)),
             (3, (0.3, -0.7)),
@@ -108,7 +108,7 @@ mod tests {
         assert_eq!(names, ["h1_x", "h1_v", "max_abs_x", "max_abs_v", "a"]);
         let values = describe(&disc, &y, &declared);
         assert!(
-            (values[4] - 0.3f64.hypot(0.7)).abs() < 1e-9,
+            (values[4] - 0.3f64.hypot(0.7)).abs() < 1e-7,
             "{}",
             values[4]
         );

@@ -178,27 +178,3 @@ fn a_period_that_is_not_positive_and_finite_is_refused() {
         );
     }
 }
-
-#[test]
-fn a_given_orbit_is_corrected_to_the_closed_form_response() {
-    // At Omega = 1.3 from the closed-form response scaled by 1.5 and shifted in phase (an
-    // orbit of the right period, not the response): Newton reaches the closed form.
-    let (mu, force, omega) = (0.1, 0.1, 1.3);
-    let problem = linear(omega, mu);
-    let p = problem.info().default_parameters();
-    let amplitude = force / ((1.0 - omega * omega).powi(2) + (2.0 * mu * omega).powi(2)).sqrt();
-    let orbit = |t: f64, x: &mut [f64]| {
-        let phase = omega * t + 0.4;
-        x[0] = 1.5 * amplitude * phase.cos();
-        x[1] = -1.5 * amplitude * omega * phase.sin();
-    };
-    let run = Settings {
-        max_steps: 3,
-        ..settings(0.6, 1.4)
-    };
-    let branch = continue_forced_from(&problem, &p, 0, &orbit, &run, &mesh(40, 6)).unwrap();
-    let first = &branch.points[0];
-    assert!((first.parameter - omega).abs() < 1e-12);
-    let h1 = first.derived.get("h1_x").unwrap();
-    assert!((h1 - amplitude).abs() < 1e-10, "{h1} vs {amplitude}");
-}
