@@ -4,7 +4,7 @@
 //! ([`crate::cycles`]) with the period fixed by the forcing:
 //!
 //! - `start`: the attracting response from a time integration over a number of forcing
-//!   periods, its last period corrected by Newton at the start parameter;
+//!   periods, or a given approximate orbit, corrected by Newton at the start parameter;
 //! - `trace`: the curve kind of the [tracer](crate::tracer): the collocation equations
 //!   `u' = T f(u, T t, lambda)` on `[0, 1]` bordered by `T - T(lambda) = 0` in place of a
 //!   phase condition (the forcing fixes the phase), stability from the Floquet
@@ -17,7 +17,11 @@ mod harmonics;
 mod start;
 mod trace;
 
-pub use trace::continue_forced;
+pub use trace::{continue_forced, continue_forced_from};
+
+/// An approximate forced response to start from: `orbit(t, x)` writes the state at time
+/// `t` in `[0, T]` into `x` ([`continue_forced_from`]).
+pub type GivenOrbit<'a> = &'a dyn Fn(f64, &mut [f64]);
 
 use serde::{Deserialize, Serialize};
 
