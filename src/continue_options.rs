@@ -21,7 +21,8 @@ use crate::numbers::shown;
     bifurcar continue output/brusselator-B.json --from H1 --cycles --param B\n\n\
     The periodic response of a forced problem (a model file with [forcing]), from a time \
     integration of the attracting response:\n  \
-    bifurcar continue problems/models/duffing-forced.toml --forced --param Omega --min 0.8 --max 1.3 --direction both")]
+    bifurcar continue problems/models/duffing-forced.toml --forced --param Omega --min 0.8 --max 1.3 --direction both\n  \
+    bifurcar continue problems/models/duffing-forced.toml --forced --method harmonic-balance --harmonics 12 --param Omega --min 0.8 --max 1.3")]
 pub struct Args {
     /// Built-in problem name (see `bifurcar problems`) or model file (.toml); with
     /// `--from`, a branch file (JSON).
@@ -49,6 +50,16 @@ pub struct Args {
     /// by the forcing, from a time integration of the attracting response.
     #[arg(long)]
     pub forced: bool,
+    /// Discretisation of a --forced response.
+    #[arg(long, value_enum, value_name = "METHOD")]
+    pub method: Option<MethodArg>,
+    /// Harmonics retained by --method harmonic-balance (default 10).
+    #[arg(long, value_name = "H")]
+    pub harmonics: Option<usize>,
+    /// Continue responses of period K forcing periods (--method harmonic-balance;
+    /// default 1).
+    #[arg(long, value_name = "K")]
+    pub subharmonic: Option<usize>,
     /// Forcing periods integrated before the last one starts a --forced run.
     #[arg(long = "transient-periods", value_name = "N")]
     pub transient_periods: Option<usize>,
@@ -118,6 +129,16 @@ pub struct Args {
     /// sparse (folds only: no eigenvalues, so no stability, BP or Hopf points).
     #[arg(long = "linear-algebra", value_enum, default_value = "auto")]
     pub linear_algebra: LinearAlgebraArg,
+}
+
+/// `--method` values.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Orthogonal collocation on a mesh (--ntst, --ncol).
+    Collocation,
+    /// Truncated Fourier series (--harmonics, --subharmonic), nonlinear terms by
+    /// alternating frequency-time evaluation.
+    HarmonicBalance,
 }
 
 /// `--linear-algebra` values.

@@ -163,3 +163,116 @@ fn bad_input_fails_with_one_line() {
     }
     fails_with(&["continue", duffing, "--param", "Omega"], "--forced");
 }
+
+/// The typed kinds of the ends of the run in the branch file `path`.
+fn end_kinds(path: &std::path::Path) -> Vec<String> {
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    json["termination"]["ends"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["kind"].as_str().unwrap().to_owned())
+        .collect()
+}
+
+#[test]
+fn harmonic_balance_traces_the_duffing_response_and_plot_draws_it() {
+    let dir = temp_dir("duffing-hb");
+    let out = dir.join("forced.json");
+    let duffing = model("duffing-forced.toml");
+    ok(&[
+        "continue",
+        duffing.to_str().unwrap(),
+        "--forced",
+        "--method",
+        "harmonic-balance",
+        "--harmonics",
+        "8",
+        "--param",
+        "Omega",
+        "--min",
+        "0.85",
+        "--max",
+        "1.25",
+        "--direction",
+        "both",
+        "--ds-max",
+        "0.05",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let branch = Branch::read(&out).unwrap();
+    assert_eq!(branch.kind, Some(BranchKind::Forced));
+    let forced = &branch.settings["forced"];
+    assert_eq!(forced["method"], "harmonic-balance", "{forced}");
+    assert_eq!(forced["harmonic_balance"]["harmonics"], 8, "{forced}");
+    assert_eq!(end_kinds(&out), ["parameter_bound", "parameter_bound"]);
+    let folds: Vec<_> = branch.special_points_of(SpecialKind::LPC).collect();
+    assert_eq!(folds.len(), 2, "{:?}", branch.special_points);
+    assert!(branch.points.iter().any(|p| !p.stable && p.unstable == 1));
+    // The profiles are the collocation's: NTST 20, NCOL 4 nodes over one period.
+    let profile = folds[0].profile.as_ref().unwrap();
+    assert_eq!((profile.ncol, profile.t.len()), (4, 81));
+    let figure = dir.join("forced.svg");
+    ok(&[
+        "plot",
+        out.to_str().unwrap(),
+        "--x",
+        "Omega",
+        "--y",
+        "h1_x",
+        "--out",
+        figure.to_str().unwrap(),
+    ]);
+    assert!(std::fs::metadata(&figure).unwrap().len() > 1000);
+}
+
+/// Three harmonics cannot hold the Duffing response near its resonance peak: the run
+/// stops there with the reason, keeping the points before.
+#[test]
+fn too_few_harmonics_stop_the_run_with_the_reason() {
+    let dir = temp_dir("duffing-hb-unresolved");
+    let out = dir.join("forced.json");
+    let duffing = model("duffing-forced.toml");
+    ok(&[
+        "continue",
+        duffing.to_str().unwrap(),
+        "--forced",
+        "--method",
+        "harmonic-balance",
+        "--harmonics",
+        "3",
+        "--param",
+        "Omega",
+        "--min",
+        "0.85",
+        "--max",
+        "1.25",
+        "--ds-max",
+        "0.05",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(end_kinds(&out), ["unresolved_harmonics"]);
+    let branch = Branch::read(&out).unwrap();
+    assert!(branch.points.len() > 5, "{}", branch.points.len());
+    let reason = &branch.termination.reason;
+    assert!(reason.contains("3 harmonics cannot resolve the response"), "{reason}");
+    assert!(reason.contains("--harmonics"), "{reason}");
+}
+
+#[test]
+fn bad_harmonic_balance_options_fail_with_one_line() {
+    let duffing = model("duffing-forced.toml");
+    let duffing = duffing.to_str().unwrap();
+    let hb = [
+        "continue", duffing, "--forced", "--param", "Omega", "--method", "harmonic-balance",
+    ];
+    let with = |extra: &[&'static str]| -> Vec<&str> { hb.iter().chain(extra).copied().collect() };
+    fails_with(&with(&["--harmonics", "0"]), "harmonics = 0 must be at least 1");
+    fails_with(&with(&["--subharmonic", "0"]), "subharmonic = 0 must be at least 1");
+    fails_with(
+        &["continue", duffing, "--forced", "--param", "Omega", "--harmonics", "5"],
+        "--harmonics needs --method harmonic-balance",
+    );
+}

@@ -1,17 +1,37 @@
 //! `bifurcar continue PROBLEM --forced --param NAME`: the periodic response of a forced
-//! problem by orthogonal collocation, period fixed by the forcing, from a time
-//! integration of the attracting response.
+//! problem, period fixed by the forcing, from a time integration of the attracting
+//! response, by orthogonal collocation (default) or harmonic balance (`--method`).
 
-use anyhow::{Context, Result};
-use continuation::{Branch, CycleSettings, DynProblem, ForcedResponse, ForcedSettings};
+use anyhow::{bail, Context, Result};
+use continuation::{
+    Branch, CycleSettings, DynProblem, ForcedMethod, ForcedResponse, ForcedSettings,
+    HarmonicBalanceSettings,
+};
 
-use crate::continue_options::Args;
+use crate::continue_options::{Args, MethodArg};
 
-/// The collocation options of `args` over the engine defaults.
-fn forced_settings(args: &Args) -> ForcedSettings {
+/// The method and discretisation options of `args` over the engine defaults; the
+/// harmonic-balance options are refused with collocation.
+fn forced_settings(args: &Args) -> Result<ForcedSettings> {
     let defaults = ForcedSettings::default();
     let mesh = CycleSettings::default();
-    ForcedSettings {
+    let series = HarmonicBalanceSettings::default();
+    let method = match args.method {
+        Some(MethodArg::HarmonicBalance) => ForcedMethod::HarmonicBalance,
+        Some(MethodArg::Collocation) | None => ForcedMethod::Collocation,
+    };
+    if method == ForcedMethod::Collocation {
+        for (flag, given) in [
+            ("--harmonics", args.harmonics.is_some()),
+            ("--subharmonic", args.subharmonic.is_some()),
+        ] {
+            if given {
+                bail!("{flag} needs --method harmonic-balance");
+            }
+        }
+    }
+    Ok(ForcedSettings {
+        method,
         collocation: CycleSettings {
             ntst: args.ntst.unwrap_or(mesh.ntst),
             ncol: args.ncol.unwrap_or(mesh.ncol),
@@ -19,8 +39,13 @@ fn forced_settings(args: &Args) -> ForcedSettings {
             profile_every: args.profile_every.unwrap_or(mesh.profile_every),
             ..mesh
         },
+        harmonic_balance: HarmonicBalanceSettings {
+            harmonics: args.harmonics.unwrap_or(series.harmonics),
+            subharmonic: args.subharmonic.unwrap_or(series.subharmonic),
+            ..series
+        },
         transient_periods: args.transient_periods.unwrap_or(defaults.transient_periods),
-    }
+    })
 }
 
 /// Continues the forced response of `problem` in `--param`, with the `--set` values and
@@ -29,7 +54,7 @@ pub fn run(args: &Args, problem: &dyn DynProblem) -> Result<Branch> {
     let info = problem.info();
     let mut setup = ForcedResponse::new(problem, &args.param)
         .settings(args.settings()?)
-        .forced_settings(forced_settings(args));
+        .forced_settings(forced_settings(args)?);
     for (name, value) in &args.sets {
         setup = setup.set(name, *value);
     }

@@ -3,9 +3,10 @@
 //! on the same mesh (2-D, 200 steps, its start's 50-period integration included), and the condensed collocation solve against a dense LU of the
 //! whole collocation system (the baseline it replaces), NTST 20, NCOL 4; and the Floquet
 //! multipliers of 60 transfer matrices of size 4 by the periodic QR algorithm against the
-//! eigenvalues of their explicit product (fast but inaccurate).
+//! eigenvalues of their explicit product (fast but inaccurate); and the time per point of
+//! a forced 4-state response by harmonic balance (H = 5) and by collocation.
 //!
-//! Run: `cargo bench -p continuation --bench cycles`
+//! Run: `cargo bench -p continuation --bench cycles` (`-- harmonic` for the last group)
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
@@ -14,8 +15,8 @@ use continuation::cycles::periodic_schur::product_eigenvalues;
 use continuation::eval::Evaluator;
 use continuation::linalg::eigenvalues;
 use continuation::{
-    continue_cycles, continue_forced, CycleSettings, ForcedSettings, HopfPoint, Parameter, Problem,
-    ProblemInfo, Scalar, Settings,
+    continue_cycles, continue_forced, CycleSettings, ForcedMethod, ForcedSettings,
+    HarmonicBalanceSettings, HopfPoint, Parameter, Problem, ProblemInfo, Scalar, Settings,
 };
 use nalgebra::DMatrix;
 
@@ -64,6 +65,31 @@ impl Problem for Duffing {
         let (omega, mu, alpha, force) = (p[0], p[1], p[2], p[3]);
         f[0] = x[1];
         f[1] = -x[1] * mu * 2.0 - x[0] - x[0] * x[0] * x[0] * alpha + force * (omega * t).cos();
+    }
+    fn forcing_period<S: Scalar>(&self, p: &[S]) -> Option<S> {
+        Some(p[0].recip() * (2.0 * std::f64::consts::PI))
+    }
+}
+
+/// Two forced cubic oscillators coupled by a spring (4 states), the first forced:
+/// `x1'' + 2 zeta x1' + x1 + k (x1 - x2) + alpha x1^3 = F cos(Omega t)`,
+/// `x2'' + 2 zeta x2' + x2 + k (x2 - x1) + alpha x2^3 = 0`.
+struct TwoMass(ProblemInfo);
+impl Problem for TwoMass {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        self.rhs_at(x, S::from(0.0), p, f)
+    }
+    fn rhs_at<S: Scalar>(&self, x: &[S], t: S, p: &[S], f: &mut [S]) {
+        let (omega, zeta, k, alpha, force) = (p[0], p[1], p[2], p[3], p[4]);
+        let spring = (x[0] - x[2]) * k;
+        f[0] = x[1];
+        f[1] = -x[1] * zeta * 2.0 - x[0] - spring - x[0].powi(3) * alpha
+            + force * (omega * t).cos();
+        f[2] = x[3];
+        f[3] = -x[3] * zeta * 2.0 - x[2] + spring - x[2].powi(3) * alpha;
     }
     fn forcing_period<S: Scalar>(&self, p: &[S]) -> Option<S> {
         Some(p[0].recip() * (2.0 * std::f64::consts::PI))
@@ -124,6 +150,7 @@ fn runs(c: &mut Criterion) {
     let forced = ForcedSettings {
         collocation: cycle.clone(),
         transient_periods: 50,
+        ..ForcedSettings::default()
     };
     let params = [0.9, 0.01, 0.1, 0.03];
     group.bench_function("forced duffing 2-D", |b| {
@@ -215,5 +242,62 @@ fn multipliers(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, runs, solves, multipliers);
+/// Accepted steps of a forced run whose time, less that of a one-step run (the start and
+/// its transient integration), gives the time per point.
+const FORCED_STEPS: usize = 100;
+
+/// The forced response of the 4-state two-mass oscillator over the same curve (Omega
+/// from 0.8 up, 1 and `1 + FORCED_STEPS` steps) by harmonic balance at H = 5 (32 AFT
+/// samples, 45 unknowns, Hill matrix 44 x 44) and by collocation at NTST 20, NCOL 4:
+/// per point `(median(101 steps) - median(1 step)) / 100`, stability included.
+fn forced_per_point(c: &mut Criterion) {
+    let mut group = c.benchmark_group("harmonic balance vs collocation, forced 4-D");
+    group.sample_size(10);
+    let problem = TwoMass(info(
+        &["x1", "v1", "x2", "v2"],
+        &[
+            ("Omega", 0.8),
+            ("zeta", 0.02),
+            ("k", 0.3),
+            ("alpha", 0.1),
+            ("F", 0.05),
+        ],
+    ));
+    let params = [0.8, 0.02, 0.3, 0.1, 0.05];
+    let balance = ForcedSettings {
+        method: ForcedMethod::HarmonicBalance,
+        harmonic_balance: HarmonicBalanceSettings {
+            harmonics: 5,
+            ..HarmonicBalanceSettings::default()
+        },
+        transient_periods: 50,
+        ..ForcedSettings::default()
+    };
+    let collocation = ForcedSettings {
+        transient_periods: 50,
+        ..ForcedSettings::default()
+    };
+    for (name, forced) in [("harmonic balance H5", &balance), ("collocation", &collocation)] {
+        for steps in [1, 1 + FORCED_STEPS] {
+            let settings = Settings {
+                max_steps: steps,
+                ds_max: 0.02,
+                param_max: 5.0,
+                ..Settings::default()
+            };
+            group.bench_with_input(BenchmarkId::new(name, steps), &steps, |b, _| {
+                b.iter(|| {
+                    let branch =
+                        continue_forced(&problem, &params, 0, &[0.0; 4], &settings, forced)
+                            .unwrap();
+                    assert_eq!(branch.points.len(), steps + 1, "{:?}", branch.ends);
+                    branch
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, runs, solves, multipliers, forced_per_point);
 criterion_main!(benches);

@@ -90,7 +90,7 @@ pub use cycles::{
 pub use equilibria::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;
 pub use family::continue_family;
-pub use forced::{continue_forced, ForcedSettings};
+pub use forced::{continue_forced, ForcedMethod, ForcedSettings, HarmonicBalanceSettings};
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 pub use settings::{Detect, Direction, LinearAlgebra, ParameterValue, Settings};
 pub use special_kind::StopAt;

@@ -56,6 +56,16 @@ pub enum Stop {
         /// What went wrong.
         cause: String,
     },
+    /// The retained harmonics of a harmonic-balance response no longer resolve it: the top
+    /// ones hold more than the tolerated fraction of its oscillation at the last point.
+    UnresolvedHarmonics {
+        /// The retained harmonics.
+        harmonics: usize,
+        /// The fraction the top harmonics hold at the last point.
+        fraction: f64,
+        /// The tolerated fraction.
+        tolerance: f64,
+    },
     /// The special point the run was asked to stop at was reached; the last point is the
     /// located special point.
     SpecialPoint {
@@ -151,6 +161,16 @@ impl fmt::Display for Stop {
             Stop::StateBound { bound } => write!(f, "state bound exceeded (|x| > {bound})"),
             Stop::SingularBorders => f.write_str("the bordered system became singular"),
             Stop::MeshAdaptation { cause } => write!(f, "mesh adaptation failed: {cause}"),
+            Stop::UnresolvedHarmonics {
+                harmonics,
+                fraction,
+                tolerance,
+            } => write!(
+                f,
+                "{harmonics} harmonics cannot resolve the response: its top harmonics hold \
+                 {fraction:.2e} of its oscillation (more than {tolerance:e}); run again with \
+                 a larger --harmonics"
+            ),
             Stop::SpecialPoint { at } => write!(f, "reached {at}, the special point to stop at"),
             Stop::Interrupted => f.write_str("interrupted"),
             Stop::HopfPoint {

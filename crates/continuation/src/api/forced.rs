@@ -2,7 +2,7 @@
 
 use crate::branch::Branch;
 use crate::error::ContinuationError;
-use crate::forced::{continue_forced, ForcedSettings};
+use crate::forced::{continue_forced, ForcedMethod, ForcedSettings};
 use crate::problem::DynProblem;
 
 use super::names::{parameter_index, parameters, start_state};
@@ -11,7 +11,9 @@ use super::options::RunOptions;
 /// The continuation of the periodic response of a forced problem `x' = f(x, t, p)` in
 /// one parameter, set up by name: parameter values with [`set`](Self::set), the state
 /// the transient integration starts from at `t = 0` with [`start`](Self::start), the
-/// collocation mesh with [`forced_settings`](Self::forced_settings), bounds, direction
+/// method with [`method`](Self::method) ([`harmonics`](Self::harmonics) and
+/// [`subharmonic`](Self::subharmonic) for harmonic balance), every option at once with
+/// [`forced_settings`](Self::forced_settings), bounds, direction
 /// and step control. Names are checked when the run starts.
 pub struct ForcedResponse<'a, P: ?Sized> {
     problem: &'a P,
@@ -47,9 +49,29 @@ impl<'a, P: DynProblem + ?Sized> ForcedResponse<'a, P> {
         self
     }
 
-    /// The collocation mesh and transient length.
+    /// Every forced-response option at once: method, collocation mesh, harmonic-balance
+    /// truncation, transient length (replaces what [`method`](Self::method),
+    /// [`harmonics`](Self::harmonics) and [`subharmonic`](Self::subharmonic) set before).
     pub fn forced_settings(mut self, forced: ForcedSettings) -> Self {
         self.forced = forced;
+        self
+    }
+
+    /// The discretisation: collocation (the default) or harmonic balance.
+    pub fn method(mut self, method: ForcedMethod) -> Self {
+        self.forced.method = method;
+        self
+    }
+
+    /// The harmonics a harmonic-balance run retains.
+    pub fn harmonics(mut self, harmonics: usize) -> Self {
+        self.forced.harmonic_balance.harmonics = harmonics;
+        self
+    }
+
+    /// Continue responses of period `k` forcing periods (harmonic balance).
+    pub fn subharmonic(mut self, k: usize) -> Self {
+        self.forced.harmonic_balance.subharmonic = k;
         self
     }
 

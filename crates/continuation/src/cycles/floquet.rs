@@ -65,10 +65,17 @@ impl Multipliers {
     /// The multipliers of a forced response (none of them trivial), computed and sorted
     /// as by [`from_monodromy`](Self::from_monodromy).
     pub fn without_trivial(monodromy: &Monodromy) -> Option<Self> {
-        let mut values = match product_eigenvalues(&monodromy.factors) {
+        let values = match product_eigenvalues(&monodromy.factors) {
             Some(values) => values,
             None => eigenvalues(monodromy.matrix().as_slice(), monodromy.dim()).ok()?,
         };
+        Self::of_response(values)
+    }
+
+    /// The multipliers `values` of a forced response computed another way (harmonic
+    /// balance), sorted as by [`from_monodromy`](Self::from_monodromy); `None` if any is
+    /// not finite.
+    pub fn of_response(mut values: Vec<Complex<f64>>) -> Option<Self> {
         if values
             .iter()
             .any(|z| !(z.re.is_finite() && z.im.is_finite()))

@@ -5,8 +5,9 @@ use std::f64::consts::PI;
 
 use nalgebra::Complex;
 
-use super::*;
+use super::{continue_forced, ForcedMethod, ForcedSettings, HarmonicBalanceSettings};
 use crate::branch::{BranchKind, SpecialKind};
+use crate::error::ContinuationError;
 use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
 use crate::settings::{Direction, Settings};
 
@@ -80,23 +81,44 @@ fn mesh(ntst: usize, ncol: usize) -> ForcedSettings {
             ..Default::default()
         },
         transient_periods: 150,
+        ..ForcedSettings::default()
+    }
+}
+
+/// Harmonic balance with `harmonics` harmonics.
+fn balance(harmonics: usize) -> ForcedSettings {
+    ForcedSettings {
+        method: ForcedMethod::HarmonicBalance,
+        harmonic_balance: HarmonicBalanceSettings {
+            harmonics,
+            ..HarmonicBalanceSettings::default()
+        },
+        transient_periods: 150,
+        ..ForcedSettings::default()
     }
 }
 
 #[test]
 fn linear_oscillator_amplitude_and_multipliers_match_the_closed_forms() {
+    linear_oscillator_matches_the_closed_forms(&mesh(40, 6));
+}
+
+/// Harmonic balance is exact on a linear response (all harmonics above the first
+/// vanish) and so is Hill's method (a constant Jacobian): both to rounding.
+#[test]
+fn linear_oscillator_by_harmonic_balance_matches_the_closed_forms() {
+    linear_oscillator_matches_the_closed_forms(&balance(3));
+}
+
+/// `x'' + 0.2 x' + x = 0.1 cos(Omega t)`, Omega from 0.6 to 1.4 both ways by `method`:
+/// every point's first-harmonic amplitudes, period and multipliers against the closed
+/// forms to 1e-10, and no special point but the ends.
+fn linear_oscillator_matches_the_closed_forms(method: &ForcedSettings) {
     let (mu, force) = (0.1, 0.1);
     let problem = linear(1.0, mu);
     let p = problem.info().default_parameters();
-    let branch = continue_forced(
-        &problem,
-        &p,
-        0,
-        &[0.0, 0.0],
-        &settings(0.6, 1.4),
-        &mesh(40, 6),
-    )
-    .unwrap();
+    let branch =
+        continue_forced(&problem, &p, 0, &[0.0, 0.0], &settings(0.6, 1.4), method).unwrap();
     assert_eq!(branch.kind, Some(BranchKind::Forced));
     assert!(branch.points.len() > 20, "{} points", branch.points.len());
     let (first, last) = (&branch.points[0], branch.points.last().unwrap());
@@ -177,4 +199,97 @@ fn a_period_that_is_not_positive_and_finite_is_refused() {
             "{e}"
         );
     }
+}
+
+/// `x'' + 2 mu x' + x + alpha x^3 = F cos(Omega t)` with the parameters and defaults of
+/// `problems/models/duffing-forced.toml` (Omega 0.9, mu 0.01, alpha 0.1, F 0.03).
+struct Duffing(ProblemInfo);
+
+impl Problem for Duffing {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        self.rhs_at(x, S::from(0.0), p, f)
+    }
+    fn rhs_at<S: Scalar>(&self, x: &[S], t: S, p: &[S], f: &mut [S]) {
+        let (omega, mu, alpha, force) = (p[0], p[1], p[2], p[3]);
+        f[0] = x[1];
+        f[1] = -x[1] * mu * 2.0 - x[0] - alpha * x[0].powi(3) + force * (omega * t).cos();
+    }
+    fn forcing_period<S: Scalar>(&self, p: &[S]) -> Option<S> {
+        Some(p[0].recip() * (2.0 * PI))
+    }
+}
+
+fn duffing() -> Duffing {
+    Duffing(ProblemInfo {
+        name: "duffing-forced".into(),
+        description: String::new(),
+        variables: vec!["x".into(), "v".into()],
+        parameters: vec![
+            Parameter::new("Omega", 0.9, ""),
+            Parameter::new("mu", 0.01, ""),
+            Parameter::new("alpha", 0.1, ""),
+            Parameter::new("F", 0.03, ""),
+        ],
+        derived: vec![],
+        start: vec![0.0, 0.0],
+    })
+}
+
+/// The forced Duffing response over Omega 0.85..1.25 (both folds of the resonance) by
+/// collocation (NTST 40, NCOL 6) and by harmonic balance (H 9): the folds' Omega and
+/// h1_x, and h1_x at the UZ points of common Omega values (five frequencies, three of
+/// them met on all three sheets), agree to 1e-8, and so do the stability verdicts.
+#[test]
+fn duffing_by_harmonic_balance_agrees_with_collocation() {
+    let problem = duffing();
+    let p = problem.info().default_parameters();
+    let mut run = settings(0.85, 1.25);
+    run.at = [0.88, 1.0, 1.04, 1.05, 1.06, 1.2]
+        .iter()
+        .map(|&value| crate::settings::ParameterValue {
+            parameter: "Omega".into(),
+            value,
+        })
+        .collect();
+    let by = |method: &ForcedSettings| {
+        continue_forced(&problem, &p, 0, &[0.0, 0.0], &run, method).unwrap()
+    };
+    let collocation = by(&mesh(40, 6));
+    let hb = by(&balance(9));
+    type Located = (f64, f64, Vec<Complex<f64>>);
+    let of = |b: &crate::branch::Branch, kind: SpecialKind| -> Vec<Located> {
+        b.special_points
+            .iter()
+            .filter(|s| s.kind == kind)
+            .map(|s| {
+                let multipliers = s.multipliers.iter().map(|m| Complex::new(m[0], m[1]));
+                (
+                    s.parameter,
+                    s.derived.get("h1_x").unwrap(),
+                    multipliers.collect(),
+                )
+            })
+            .collect()
+    };
+    let (mut worst, mut worst_multiplier) = (0.0f64, 0.0f64);
+    for kind in [SpecialKind::LPC, SpecialKind::UZ] {
+        let (a, b) = (of(&collocation, kind), of(&hb, kind));
+        assert_eq!(a.len(), b.len(), "{kind:?}: {a:?} vs {b:?}");
+        for (x, y) in a.iter().zip(&b) {
+            worst = worst.max((x.0 - y.0).abs()).max((x.1 - y.1).abs());
+            assert_eq!(x.2.len(), 2);
+            assert_eq!(y.2.len(), 2);
+            for (u, v) in x.2.iter().zip(&y.2) {
+                worst_multiplier = worst_multiplier.max((u - v).norm());
+            }
+        }
+    }
+    assert_eq!(of(&hb, SpecialKind::LPC).len(), 2);
+    assert_eq!(of(&hb, SpecialKind::UZ).len(), 12);
+    eprintln!("worst difference between the methods: {worst:e}, multipliers {worst_multiplier:e}");
+    assert!(worst < 1e-8, "{worst:e}");
+    assert!(worst_multiplier < 1e-8, "{worst_multiplier:e}");
 }

@@ -16,69 +16,36 @@ use crate::corrector::max_norm;
 use crate::cycles::collocation::{Border, Discretisation, Time};
 use crate::cycles::floquet::Multipliers;
 use crate::cycles::mesh::adapt_orbit;
-use crate::cycles::trace::{profile, EVENT_MULTIPLIER_TOLERANCE, FOLD_TEST_NOISE};
+use crate::cycles::trace::profile;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
-use crate::input::{self, RunInputs};
 use crate::problem::DynProblem;
 use crate::settings::Settings;
 use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
 
-use super::harmonics;
 use super::start::integrated_response;
-use super::ForcedSettings;
-
-/// Newton iterations allowed to turn the last integrated period into a discrete
-/// periodic response (more than a step's: the integrated orbit is not yet the discrete
-/// one).
-const START_NEWTON_ITERATIONS: usize = 20;
+use super::{detection, harmonics};
+use super::{ForcedSettings, START_NEWTON_ITERATIONS};
 
 /// Arclength weights of the period and the parameter of a forced response: both count
 /// fully (the period is the forcing's, a function of the parameter, so it cannot grow
 /// without the parameter moving as cycle periods do near a homoclinic orbit).
 const ARCLENGTH_TAIL: [f64; 2] = [1.0, 1.0];
 
-/// Continues the periodic response of the forced problem `problem` in the parameter
-/// `free` (the others fixed at `params`), starting from the attracting response reached
-/// by integrating `forced.transient_periods` forcing periods from `x0` at `t = 0`. Fails
-/// only when the run cannot start (an autonomous problem, a forcing period that is not
-/// positive and finite, a failed integration or correction); a run that starts returns
-/// the branch computed so far with the reason it stopped.
-pub fn continue_forced<P: DynProblem + ?Sized>(
-    problem: &P,
-    params: &[f64],
-    free: usize,
+/// Continues by collocation the response of the forced problem of `eval` (checked by
+/// [`super::continue_forced`]) whose forcing period at the start is `period`, from the
+/// attracting response reached by integrating `forced.transient_periods` forcing periods
+/// from `x0` at `t = 0`.
+pub(super) fn continue_collocation<P: DynProblem + ?Sized>(
+    eval: Evaluator<'_, P>,
+    period: f64,
     x0: &[f64],
     settings: &Settings,
     forced: &ForcedSettings,
 ) -> Result<Branch, ContinuationError> {
-    let inputs = RunInputs {
-        params,
-        free: &[free],
-        state: Some(("the start state", x0)),
-        settings,
-    };
-    input::check(problem, &inputs)?;
-    forced.check()?;
-    let info = problem.info();
-    let lambda = params[free];
-    let mut eval = Evaluator::new(problem, params, free);
-    let period = match eval.forcing_period(lambda) {
-        None => {
-            return Err(ContinuationError::NotForced {
-                problem: info.name.clone(),
-            })
-        }
-        Some((t, _)) if t.is_finite() && t > 0.0 => t,
-        Some((t, _)) => {
-            return Err(ContinuationError::InvalidForcingPeriod {
-                value: t,
-                parameter: info.parameters[free].name.clone(),
-                at: lambda,
-            })
-        }
-    };
+    let info = eval.problem().info();
+    let lambda = eval.parameters()[eval.free()];
     let disc =
         Discretisation::uniform(info.dim(), forced.collocation.ntst, forced.collocation.ncol);
     let y = integrated_response(&eval, &disc, x0, (lambda, period), forced.transient_periods)?;
@@ -120,10 +87,6 @@ pub(crate) struct Response<'a, P: ?Sized> {
     settings: &'a Settings,
     forced: &'a ForcedSettings,
 }
-
-/// The test functions, in the order of [`Response::test_value`], with the kind of their
-/// zeros.
-const TESTS: [SpecialKind; 3] = [SpecialKind::LPC, SpecialKind::PD, SpecialKind::NS];
 
 impl<P: DynProblem + ?Sized> Response<'_, P> {
     /// The row `T - T(lambda) = 0` at `y`: with `newton`, its right-hand side is minus
@@ -352,43 +315,27 @@ impl<P: DynProblem + ?Sized> CurveSystem for Response<'_, P> {
     }
 
     fn test_count(&self) -> usize {
-        TESTS.len()
+        detection::TESTS.len()
     }
 
     fn test_value(&self, test: usize, o: &Orbit) -> Option<f64> {
-        match TESTS[test] {
-            SpecialKind::LPC => Some(o.tangent[self.disc.param_index()]),
-            SpecialKind::PD => o.multipliers.as_ref().map(|m| m.period_doubling_test()),
-            _ => o.multipliers.as_ref().and_then(|m| m.neimark_sacker_test()),
-        }
+        let slope = o.tangent[self.disc.param_index()];
+        detection::value(test, slope, o.multipliers.as_ref())
     }
 
     fn test_trusted(&self, test: usize, o: &Orbit) -> bool {
-        match TESTS[test] {
-            SpecialKind::LPC => o.tangent[self.disc.param_index()].abs() > FOLD_TEST_NOISE,
-            _ => o.multipliers.is_some(),
-        }
+        let slope = o.tangent[self.disc.param_index()];
+        detection::trusted(test, slope, o.multipliers.as_ref())
     }
 
     fn special(&mut self, crossing: Crossing<Orbit>) -> Option<Special> {
         if !crossing.located {
             return None;
         }
-        let kind = TESTS[crossing.test];
         let residual = self.test_value(crossing.test, &crossing.point)?.abs();
-        let genuine = crossing
-            .point
-            .multipliers
-            .as_ref()
-            .is_some_and(|m| match kind {
-                // Not a neutral saddle (real mu_i mu_j = 1).
-                SpecialKind::NS => m.has_unit_complex_pair(EVENT_MULTIPLIER_TOLERANCE),
-                // Not a sign change through a pole (a huge real multiplier changing sign).
-                SpecialKind::PD => m.has_multiplier_near(-1.0, EVENT_MULTIPLIER_TOLERANCE),
-                _ => true,
-            });
+        let genuine = detection::genuine(crossing.test, crossing.point.multipliers.as_ref());
         genuine.then_some(Special {
-            kind,
+            kind: detection::TESTS[crossing.test],
             orbit: crossing.point,
             residual,
         })

@@ -1,0 +1,529 @@
+//! The forced response by harmonic balance as a curve kind of the [tracer](crate::tracer).
+//!
+//! The unknowns are the Fourier coefficients of a response of period `K T(lambda)` and
+//! `lambda` ([`super::galerkin`]); the forcing fixes the phase, so no phase condition is
+//! needed and the harmonic-balance equations with the arclength row form a square
+//! system, solved by dense LU. Each step predicts along the unit tangent and corrects by
+//! Newton; the Jacobian at the converged point, bordered by the previous tangent, gives
+//! the new tangent, and its coefficient block is the Hill matrix of the multipliers
+//! ([`super::hill`]). The inner product is `integral_0^1 <x, y> dtau + lambda_x
+//! lambda_y`, so the steps measure the response as the collocation path does (which also
+//! weighs the period). After every accepted point the share of the top retained
+//! harmonics in the response's oscillation is measured: beyond the tolerance the run
+//! stops ([`Stop::UnresolvedHarmonics`]) with the branch so far.
+
+use std::f64::consts::PI;
+
+use nalgebra::{DMatrix, DVector, Dyn};
+
+use crate::branch::{Branch, BranchKind, NamedValues, Point, Profile, SpecialKind, SpecialPoint};
+use crate::corrector::max_norm;
+use crate::cycles::collocation::Discretisation;
+use crate::cycles::floquet::Multipliers;
+use crate::error::ContinuationError;
+use crate::eval::Evaluator;
+use crate::linalg::AugDim;
+use crate::problem::DynProblem;
+use crate::settings::Settings;
+use crate::termination::Stop;
+use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
+
+use super::fourier::{amplitude, cosine_block, sine_block, value_at};
+use super::galerkin::{Galerkin, Linearised};
+use super::start::integrated_response;
+use super::{detection, harmonics, hill, ForcedSettings, START_NEWTON_ITERATIONS};
+
+/// Phases per retained harmonic sampled for a component's largest absolute value, before
+/// Newton refines the extremes on the series' derivative.
+const PEAK_SAMPLES_PER_HARMONIC: usize = 16;
+
+/// Newton iterations refining an extreme of the series.
+const PEAK_REFINEMENTS: usize = 6;
+
+/// Continues by harmonic balance the response of the forced problem of `eval` (checked
+/// by [`super::continue_forced`]) whose forcing period at the start is `period`, from the
+/// attracting response reached by integrating about `forced.transient_periods` forcing
+/// periods from `x0` at `t = 0`: its last `K` periods, sampled on the AFT's times and
+/// transformed, are the first coefficients, corrected by Newton at the start parameter.
+pub(super) fn continue_harmonic_balance<P: DynProblem + ?Sized>(
+    eval: Evaluator<'_, P>,
+    period: f64,
+    x0: &[f64],
+    settings: &Settings,
+    forced: &ForcedSettings,
+) -> Result<Branch, ContinuationError> {
+    let options = &forced.harmonic_balance;
+    let n = eval.dim();
+    let lambda = eval.parameters()[eval.free()];
+    let mut galerkin = Galerkin::new(n, options.harmonics, options.subharmonic);
+    let subharmonic = options.subharmonic;
+    // A uniform mesh of one-point intervals has its nodes at the AFT's sample times.
+    let samples = Discretisation::uniform(n, galerkin.aft.samples, 1);
+    let periods = forced.transient_periods.div_ceil(subharmonic);
+    let y = integrated_response(
+        &eval,
+        &samples,
+        x0,
+        (lambda, subharmonic as f64 * period),
+        periods,
+    )?;
+    let mut z = vec![0.0; galerkin.unknowns()];
+    for i in 0..n {
+        galerkin.aft.transform(|j| y[j * n + i]);
+        galerkin.aft.project(i, &mut z);
+    }
+    z[galerkin.unknowns() - 1] = lambda;
+    let weights = arclength_weights(n, options.harmonics);
+    let mut balance = Balance {
+        eval,
+        galerkin,
+        weights,
+        settings,
+        forced,
+    };
+    let start = balance.start(z)?;
+    let run = trace(&mut balance, start, settings);
+    Ok(assemble(&mut balance, run))
+}
+
+/// The weights of the unknowns in the inner product: `integral_0^1 x^2 dtau` is
+/// `c0^2 + (1/2) sum (a_k^2 + b_k^2)`, and the parameter counts fully.
+fn arclength_weights(n: usize, harmonics: usize) -> Vec<f64> {
+    let mut weights = vec![0.5; n * (2 * harmonics + 1) + 1];
+    weights[..n].fill(1.0);
+    weights[n * (2 * harmonics + 1)] = 1.0;
+    weights
+}
+
+/// A computed response: the coefficients and the parameter, the unit tangent, the
+/// response period and the multipliers.
+#[derive(Clone, Debug)]
+pub(super) struct Series {
+    z: Vec<f64>,
+    tangent: Vec<f64>,
+    period: f64,
+    multipliers: Option<Multipliers>,
+}
+
+/// A located special point: its kind, the response there and the test function's
+/// absolute value at it.
+pub(super) struct Special {
+    kind: SpecialKind,
+    series: Series,
+    residual: f64,
+}
+
+/// Forced responses by harmonic balance as a curve kind of the tracer.
+struct Balance<'a, P: ?Sized> {
+    eval: Evaluator<'a, P>,
+    galerkin: Galerkin,
+    weights: Vec<f64>,
+    settings: &'a Settings,
+    forced: &'a ForcedSettings,
+}
+
+/// A row bordering the harmonic-balance equations: its coefficients and right-hand side.
+type Row = (Vec<f64>, f64);
+
+impl<P: DynProblem + ?Sized> Balance<'_, P> {
+    /// Index of `lambda` in the unknowns (the number of coefficients).
+    fn lambda_index(&self) -> usize {
+        self.galerkin.aft.coefficients()
+    }
+
+    /// The inner product of the continuation.
+    fn dot(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.weights
+            .iter()
+            .zip(a.iter().zip(b))
+            .map(|(w, (x, y))| w * x * y)
+            .sum()
+    }
+
+    /// Solves the Jacobian `matrix` of a linearisation bordered by `row` for the
+    /// right-hand side `rhs`; `None` where it is singular.
+    fn solve(mut matrix: DMatrix<f64>, row: &[f64], mut rhs: DVector<f64>) -> Option<Vec<f64>> {
+        let last = matrix.nrows() - 1;
+        for (c, v) in row.iter().enumerate() {
+            matrix[(last, c)] = *v;
+        }
+        Dyn::solve_in_place(matrix, &mut rhs)?;
+        let x: Vec<f64> = rhs.iter().copied().collect();
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+
+    /// Newton from `z` on the harmonic-balance equations and the row `second` gives at
+    /// each iterate: the converged unknowns, the linearisation there and the iterations
+    /// taken.
+    fn newton(
+        &mut self,
+        mut z: Vec<f64>,
+        second: &dyn Fn(&[f64]) -> Row,
+        iterations: usize,
+    ) -> Option<(Vec<f64>, Linearised, usize)> {
+        let mut last_step: Option<f64> = None;
+        for iteration in 0..=iterations {
+            let lin = self.galerkin.linearise(&mut self.eval, &z)?;
+            let (row, row_rhs) = second(&z);
+            if let Some(size) = last_step {
+                let small = size.min(size * size) <= self.settings.tolerance * (1.0 + max_norm(&z));
+                let residual = max_norm(&lin.residual).max(row_rhs.abs());
+                if small && residual <= self.settings.residual_tolerance {
+                    return Some((z, lin, iteration));
+                }
+            }
+            if iteration == iterations {
+                break;
+            }
+            let rhs = DVector::from_iterator(
+                z.len(),
+                lin.residual
+                    .iter()
+                    .map(|r| -r)
+                    .chain(std::iter::once(row_rhs)),
+            );
+            let step = Self::solve(lin.matrix, &row, rhs)?;
+            for (a, d) in z.iter_mut().zip(&step) {
+                *a += d;
+            }
+            last_step = Some(max_norm(&step));
+        }
+        None
+    }
+
+    /// The unit tangent at a converged point with the linearisation `lin` there, the
+    /// Jacobian bordered by `along` (right-hand side 1 in that row), and the multipliers
+    /// from the Hill matrix.
+    fn analyse(&self, lin: Linearised, along: &[f64]) -> Option<(Vec<f64>, Option<Multipliers>)> {
+        let m = self.lambda_index();
+        let hill = -lin.matrix.view((0, 0), (m, m)).clone_owned();
+        let multipliers = hill::multipliers(&hill, self.galerkin.aft.n, lin.period);
+        let mut rhs = DVector::zeros(m + 1);
+        rhs[m] = 1.0;
+        let mut tangent = Self::solve(lin.matrix, along, rhs)?;
+        let norm = self.dot(&tangent, &tangent).sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        for t in &mut tangent {
+            *t /= norm;
+        }
+        Some((tangent, multipliers))
+    }
+
+    /// The first response: the transformed integration `z0` corrected at its parameter,
+    /// with its unit tangent oriented so that the parameter increases.
+    fn start(&mut self, z0: Vec<f64>) -> Result<Series, ContinuationError> {
+        let li = self.lambda_index();
+        let lambda = z0[li];
+        let mut unit = vec![0.0; li + 1];
+        unit[li] = 1.0;
+        let fixed = |z: &[f64]| (unit.clone(), lambda - z[li]);
+        let Some((z, lin, _)) = self.newton(z0.clone(), &fixed, START_NEWTON_ITERATIONS) else {
+            let residual = self
+                .galerkin
+                .linearise(&mut self.eval, &z0)
+                .map_or(f64::NAN, |lin| max_norm(&lin.residual));
+            return Err(ContinuationError::ForcedStartNotConverged {
+                periods: self.forced.transient_periods,
+                residual,
+            });
+        };
+        let period = lin.period;
+        let (tangent, multipliers) = self
+            .analyse(lin, &unit)
+            .ok_or(ContinuationError::SingularStart)?;
+        Ok(Series {
+            z,
+            tangent,
+            period,
+            multipliers,
+        })
+    }
+
+    /// A corrected and analysed response at arclength `ds` from `from`.
+    fn step(&mut self, from: &Series, ds: f64) -> Option<(Series, usize)> {
+        let guess: Vec<f64> = from
+            .z
+            .iter()
+            .zip(&from.tangent)
+            .map(|(a, t)| a + ds * t)
+            .collect();
+        let along: Vec<f64> = self
+            .weights
+            .iter()
+            .zip(&from.tangent)
+            .map(|(w, t)| w * t)
+            .collect();
+        let arclength = |z: &[f64]| {
+            let value: f64 = along
+                .iter()
+                .zip(z.iter().zip(&from.z))
+                .map(|(c, (a, b))| c * (a - b))
+                .sum();
+            (along.clone(), ds - value)
+        };
+        let (z, lin, iterations) =
+            self.newton(guess, &arclength, self.settings.max_newton_iterations)?;
+        let period = lin.period;
+        let (tangent, multipliers) = self.analyse(lin, &along)?;
+        Some((
+            Series {
+                z,
+                tangent,
+                period,
+                multipliers,
+            },
+            iterations,
+        ))
+    }
+
+    /// Component `i` of the response at the phase `theta`, with its derivatives.
+    fn value(&self, s: &Series, i: usize, theta: f64) -> [f64; 3] {
+        let aft = &self.galerkin.aft;
+        value_at(&s.z, aft.n, aft.harmonics, i, theta)
+    }
+
+    /// The largest absolute value of component `i` along the response: the extremes of
+    /// a fine sampling refined by Newton on the derivative of the series.
+    fn peak(&self, s: &Series, i: usize) -> f64 {
+        let count = PEAK_SAMPLES_PER_HARMONIC * self.galerkin.aft.harmonics.max(1);
+        let phases = (0..count).map(|j| 2.0 * PI * j as f64 / count as f64);
+        let (mut max, mut min) = ((0.0, f64::NEG_INFINITY), (0.0, f64::INFINITY));
+        for theta in phases {
+            let x = self.value(s, i, theta)[0];
+            if x > max.1 {
+                max = (theta, x);
+            }
+            if x < min.1 {
+                min = (theta, x);
+            }
+        }
+        let refine = |(mut theta, sampled): (f64, f64)| {
+            for _ in 0..PEAK_REFINEMENTS {
+                let [_, d1, d2] = self.value(s, i, theta);
+                if d2 == 0.0 {
+                    break;
+                }
+                theta -= d1 / d2;
+            }
+            // Newton may run off to another extreme: keep the sample then.
+            let refined = self.value(s, i, theta)[0];
+            if (refined - sampled).abs() <= 1e-3 * (1.0 + sampled.abs()) {
+                refined.abs().max(sampled.abs())
+            } else {
+                sampled.abs()
+            }
+        };
+        refine(max).max(refine(min))
+    }
+
+    /// The derived quantities of a response: `h1_<v>`, the amplitude of harmonic `K`
+    /// (the forcing frequency), and `max_abs_<v>`.
+    fn describe(&self, s: &Series) -> NamedValues {
+        let n = self.galerkin.aft.n;
+        let k = self.galerkin.subharmonic;
+        let first = (0..n).map(|i| amplitude(&s.z, n, k, i));
+        let peaks = (0..n).map(|i| self.peak(s, i));
+        let values: Vec<f64> = first.chain(peaks).collect();
+        let names = harmonics::names(&self.eval.problem().info().variables);
+        NamedValues::from_names(&names, &values)
+    }
+
+    /// The state at `t = 0` (phase 0).
+    fn initial_state(&self, s: &Series) -> Vec<f64> {
+        (0..self.galerkin.aft.n)
+            .map(|i| self.value(s, i, 0.0)[0])
+            .collect()
+    }
+
+    /// The response sampled at the nodes of the uniform collocation mesh of the settings,
+    /// as a branch file stores an orbit (rescaled time over the response period).
+    fn profile(&self, s: &Series) -> Profile {
+        let n = self.galerkin.aft.n;
+        let mesh = &self.forced.collocation;
+        let disc = Discretisation::uniform(n, mesh.ntst, mesh.ncol);
+        let t: Vec<f64> = (0..disc.nodes()).map(|k| disc.node_time(k)).collect();
+        let x = t
+            .iter()
+            .map(|tau| {
+                (0..n)
+                    .map(|i| self.value(s, i, 2.0 * PI * tau)[0])
+                    .collect()
+            })
+            .collect();
+        Profile {
+            ncol: disc.ncol(),
+            mesh: disc.mesh.clone(),
+            t,
+            x,
+        }
+    }
+
+    /// The share of the top two retained harmonics (the top one alone with one harmonic)
+    /// in the amplitude of the response's oscillation, `0` for a constant response.
+    fn top_share(&self, s: &Series) -> f64 {
+        let (n, h) = (self.galerkin.aft.n, self.galerkin.aft.harmonics);
+        let energy = |k: usize| -> f64 {
+            let a = &s.z[cosine_block(k) * n..(cosine_block(k) + 1) * n];
+            let b = &s.z[sine_block(k) * n..(sine_block(k) + 1) * n];
+            a.iter().chain(b).map(|v| v * v).sum()
+        };
+        let total: f64 = (1..=h).map(energy).sum();
+        let top: f64 = (h.saturating_sub(1).max(1)..=h).map(energy).sum();
+        if total > 0.0 {
+            (top / total).sqrt()
+        } else {
+            0.0
+        }
+    }
+}
+
+impl<P: DynProblem + ?Sized> CurveSystem for Balance<'_, P> {
+    type Point = Series;
+    type Special = Special;
+
+    fn unknowns<'p>(&self, point: &'p Series) -> &'p [f64] {
+        &point.z
+    }
+
+    fn unknowns_mut<'p>(&self, point: &'p mut Series) -> &'p mut [f64] {
+        &mut point.z
+    }
+
+    fn state<'p>(&self, point: &'p Series) -> &'p [f64] {
+        &point.z[..self.lambda_index()]
+    }
+
+    fn step(&mut self, from: &Series, ds: f64, _detail: Detail) -> Option<(Series, usize)> {
+        // The converged Jacobian gives the tangent and the Hill matrix: every step is full.
+        self.step(from, ds)
+    }
+
+    fn tangent_cosine(&self, a: &Series, b: &Series) -> f64 {
+        self.dot(&a.tangent, &b.tangent)
+    }
+
+    fn distance(&self, a: &Series, b: &Series) -> f64 {
+        let d: Vec<f64> = a.z.iter().zip(&b.z).map(|(x, y)| y - x).collect();
+        self.dot(&d, &d).sqrt()
+    }
+
+    fn reversed(&self, point: &Series) -> Series {
+        Series {
+            tangent: point.tangent.iter().map(|t| -t).collect(),
+            ..point.clone()
+        }
+    }
+
+    fn limits(&self) -> Vec<Limit> {
+        vec![Limit {
+            component: self.lambda_index(),
+            min: self.settings.param_min,
+            max: self.settings.param_max,
+            stop: |bound| Stop::ParameterBound {
+                bound,
+                first_of_two: false,
+            },
+        }]
+    }
+
+    fn test_count(&self) -> usize {
+        detection::TESTS.len()
+    }
+
+    fn test_value(&self, test: usize, s: &Series) -> Option<f64> {
+        detection::value(test, s.tangent[self.lambda_index()], s.multipliers.as_ref())
+    }
+
+    fn test_trusted(&self, test: usize, s: &Series) -> bool {
+        detection::trusted(test, s.tangent[self.lambda_index()], s.multipliers.as_ref())
+    }
+
+    fn special(&mut self, crossing: Crossing<Series>) -> Option<Special> {
+        if !crossing.located {
+            return None;
+        }
+        let residual = self.test_value(crossing.test, &crossing.point)?.abs();
+        let genuine = detection::genuine(crossing.test, crossing.point.multipliers.as_ref());
+        genuine.then_some(Special {
+            kind: detection::TESTS[crossing.test],
+            series: crossing.point,
+            residual,
+        })
+    }
+
+    fn special_kind(&self, special: &Special) -> SpecialKind {
+        special.kind
+    }
+
+    fn user_special(&mut self, series: Series, residual: f64) -> Special {
+        Special {
+            kind: SpecialKind::UZ,
+            series,
+            residual,
+        }
+    }
+
+    fn parameter_component(&self, _i: usize) -> usize {
+        self.lambda_index()
+    }
+
+    fn accept(&mut self, point: &mut Series, _steps: usize) -> Result<(), Stop> {
+        let options = &self.forced.harmonic_balance;
+        let fraction = self.top_share(point);
+        if fraction > options.resolution_tolerance {
+            return Err(Stop::UnresolvedHarmonics {
+                harmonics: options.harmonics,
+                fraction,
+                tolerance: options.resolution_tolerance,
+            });
+        }
+        Ok(())
+    }
+
+    fn header(&self) -> Header {
+        let mut settings = self.settings.to_json();
+        settings["forced"] = self.forced.to_json();
+        let info = self.eval.problem().info();
+        Header {
+            kind: Some(BranchKind::Forced),
+            ..Header::new(
+                info,
+                self.eval.parameters(),
+                &[self.eval.free()],
+                harmonics::names(&info.variables),
+                settings,
+            )
+        }
+    }
+
+    fn record(&mut self, s: &Series, index: usize, last: bool) -> Point {
+        let unstable = s.multipliers.as_ref().map_or(0, |m| m.unstable());
+        let store_profile = index % self.forced.collocation.profile_every == 0 || last;
+        Point {
+            index,
+            parameter: s.z[self.lambda_index()],
+            x: self.initial_state(s),
+            derived: self.describe(s),
+            stable: s.multipliers.is_some() && unstable == 0,
+            unstable,
+            period: Some(s.period),
+            multipliers: s.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
+            profile: store_profile.then(|| self.profile(s)),
+            ..Point::default()
+        }
+    }
+
+    fn record_special(&mut self, sp: &Special, index: usize, label: String) -> SpecialPoint {
+        let s = &sp.series;
+        let at = (s.z[self.lambda_index()], self.initial_state(s));
+        SpecialPoint {
+            derived: self.describe(s),
+            period: Some(s.period),
+            multipliers: s.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
+            profile: Some(self.profile(s)),
+            ..SpecialPoint::new(sp.kind, label, index, at, sp.residual)
+        }
+    }
+}
