@@ -166,7 +166,8 @@ fn bad_input_fails_with_one_line() {
 
 /// The typed kinds of the ends of the run in the branch file `path`.
 fn end_kinds(path: &std::path::Path) -> Vec<String> {
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     json["termination"]["ends"]
         .as_array()
         .unwrap()
@@ -257,7 +258,10 @@ fn too_few_harmonics_stop_the_run_with_the_reason() {
     let branch = Branch::read(&out).unwrap();
     assert!(branch.points.len() > 5, "{}", branch.points.len());
     let reason = &branch.termination.reason;
-    assert!(reason.contains("3 harmonics cannot resolve the response"), "{reason}");
+    assert!(
+        reason.contains("3 harmonics cannot resolve the response"),
+        "{reason}"
+    );
     assert!(reason.contains("--harmonics"), "{reason}");
 }
 
@@ -266,13 +270,33 @@ fn bad_harmonic_balance_options_fail_with_one_line() {
     let duffing = model("duffing-forced.toml");
     let duffing = duffing.to_str().unwrap();
     let hb = [
-        "continue", duffing, "--forced", "--param", "Omega", "--method", "harmonic-balance",
+        "continue",
+        duffing,
+        "--forced",
+        "--param",
+        "Omega",
+        "--method",
+        "harmonic-balance",
     ];
     let with = |extra: &[&'static str]| -> Vec<&str> { hb.iter().chain(extra).copied().collect() };
-    fails_with(&with(&["--harmonics", "0"]), "harmonics = 0 must be at least 1");
-    fails_with(&with(&["--subharmonic", "0"]), "subharmonic = 0 must be at least 1");
     fails_with(
-        &["continue", duffing, "--forced", "--param", "Omega", "--harmonics", "5"],
+        &with(&["--harmonics", "0"]),
+        "harmonics = 0 must be at least 1",
+    );
+    fails_with(
+        &with(&["--subharmonic", "0"]),
+        "subharmonic = 0 must be at least 1",
+    );
+    fails_with(
+        &[
+            "continue",
+            duffing,
+            "--forced",
+            "--param",
+            "Omega",
+            "--harmonics",
+            "5",
+        ],
         "--harmonics needs --method harmonic-balance",
     );
 }

@@ -86,8 +86,8 @@ impl Problem for TwoMass {
         let (omega, zeta, k, alpha, force) = (p[0], p[1], p[2], p[3], p[4]);
         let spring = (x[0] - x[2]) * k;
         f[0] = x[1];
-        f[1] = -x[1] * zeta * 2.0 - x[0] - spring - x[0].powi(3) * alpha
-            + force * (omega * t).cos();
+        f[1] =
+            -x[1] * zeta * 2.0 - x[0] - spring - x[0].powi(3) * alpha + force * (omega * t).cos();
         f[2] = x[3];
         f[3] = -x[3] * zeta * 2.0 - x[2] + spring - x[2].powi(3) * alpha;
     }
@@ -277,7 +277,10 @@ fn forced_per_point(c: &mut Criterion) {
         transient_periods: 50,
         ..ForcedSettings::default()
     };
-    for (name, forced) in [("harmonic balance H5", &balance), ("collocation", &collocation)] {
+    for (name, forced) in [
+        ("harmonic balance H5", &balance),
+        ("collocation", &collocation),
+    ] {
         for steps in [1, 1 + FORCED_STEPS] {
             let settings = Settings {
                 max_steps: steps,

@@ -7,7 +7,6 @@
 //! `2 pi t / P` over the response period `P`. Its coefficients are stored in blocks of
 //! `n`: block 0 is `c0`, block `2k - 1` is `a_k`, block `2k` is `b_k`.
 
-use std::f64::consts::PI;
 use std::sync::Arc;
 
 use realfft::num_complex::Complex;
@@ -150,6 +149,8 @@ pub(super) fn amplitude(c: &[f64], n: usize, k: usize, i: usize) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use std::f64::consts::PI;
+
     use super::*;
 
     /// A series with every coefficient set, two components, three harmonics.
