@@ -293,7 +293,12 @@ fn forced_per_point(c: &mut Criterion) {
                     let branch =
                         continue_forced(&problem, &params, 0, &[0.0; 4], &settings, forced)
                             .unwrap();
-                    assert_eq!(branch.points.len(), steps + 1, "{:?}", branch.ends);
+                    assert_eq!(
+                        branch.points.len(),
+                        steps + 1,
+                        "{}",
+                        branch.termination.reason
+                    );
                     branch
                 })
             });
