@@ -191,7 +191,7 @@ fn a_point_of_the_one_to_one_isola_converges_with_order_one() {
     // 8e-6).
     let dir = temp_dir("isola");
     let slow = dir.join("isola.json");
-    let start = (0..36).find_map(|k| {
+    let start = (0..36).find(|&k| {
         let g = k as f64 * std::f64::consts::TAU / 36.0;
         let (p1, q1) = (
             format!("p1={}", 0.53 * g.cos()),
@@ -217,11 +217,10 @@ fn a_point_of_the_one_to_one_isola_converges_with_order_one() {
             "--out",
             slow.to_str().unwrap(),
         ]);
-        let on_isola = out.status.success() && {
+        out.status.success() && {
             let branch = read_branch(&slow);
             branch.points[0].derived.get("a1").unwrap() > 0.3
-        };
-        on_isola.then_some(k)
+        }
     });
     assert!(start.is_some(), "no seed reached the isola");
     let branch = read_branch(&slow);

@@ -79,7 +79,7 @@ pub fn run(args: &Args) -> Result<()> {
     let orbit = |t: f64, y: &mut [f64]| eom.leading_order(&params, &point.x, t, y);
     let mut setup = ForcedResponse::new(eom.problem.as_ref(), &args.param)
         .settings(args.settings()?)
-        .forced_settings(super::continue_forced::forced_settings(args))
+        .forced_settings(super::continue_forced::forced_settings(args)?)
         .orbit(&orbit);
     for (parameter, value) in info.parameters.iter().zip(&params) {
         setup = setup.set(&parameter.name, *value);

@@ -2,7 +2,9 @@
 
 use crate::branch::Branch;
 use crate::error::ContinuationError;
-use crate::forced::{continue_forced, continue_forced_from, ForcedSettings, GivenOrbit};
+use crate::forced::{
+    continue_forced, continue_forced_from, ForcedMethod, ForcedSettings, GivenOrbit,
+};
 use crate::problem::DynProblem;
 
 use super::names::{parameter_index, parameters, start_state};
@@ -11,10 +13,12 @@ use super::options::RunOptions;
 /// The continuation of the periodic response of a forced problem `x' = f(x, t, p)` in
 /// one parameter, set up by name: parameter values with [`set`](Self::set), the state
 /// the transient integration starts from at `t = 0` with [`start`](Self::start), the
-/// collocation mesh with [`forced_settings`](Self::forced_settings), bounds, direction
+/// method with [`method`](Self::method) ([`harmonics`](Self::harmonics) and
+/// [`subharmonic`](Self::subharmonic) for harmonic balance), every option at once with
+/// [`forced_settings`](Self::forced_settings), bounds, direction
 /// and step control. Names are checked when the run starts.
-pub struct ForcedResponse<'a, P: ?Sized> {
-    problem: &'a P,
+pub struct ForcedResponse<'a> {
+    problem: &'a dyn DynProblem,
     parameter: String,
     sets: Vec<(String, f64)>,
     starts: Vec<(String, f64)>,
@@ -23,9 +27,9 @@ pub struct ForcedResponse<'a, P: ?Sized> {
     orbit: Option<GivenOrbit<'a>>,
 }
 
-impl<'a, P: DynProblem + ?Sized> ForcedResponse<'a, P> {
+impl<'a> ForcedResponse<'a> {
     /// The response of `problem` continued in the parameter named `parameter`.
-    pub fn new(problem: &'a P, parameter: &str) -> Self {
+    pub fn new(problem: &'a dyn DynProblem, parameter: &str) -> Self {
         ForcedResponse {
             problem,
             parameter: parameter.to_owned(),
@@ -57,9 +61,29 @@ impl<'a, P: DynProblem + ?Sized> ForcedResponse<'a, P> {
         self
     }
 
-    /// The collocation mesh and transient length.
+    /// Every forced-response option at once: method, collocation mesh, harmonic-balance
+    /// truncation, transient length (replaces what [`method`](Self::method),
+    /// [`harmonics`](Self::harmonics) and [`subharmonic`](Self::subharmonic) set before).
     pub fn forced_settings(mut self, forced: ForcedSettings) -> Self {
         self.forced = forced;
+        self
+    }
+
+    /// The discretisation: collocation (the default) or harmonic balance.
+    pub fn method(mut self, method: ForcedMethod) -> Self {
+        self.forced.method = method;
+        self
+    }
+
+    /// The harmonics a harmonic-balance run retains.
+    pub fn harmonics(mut self, harmonics: usize) -> Self {
+        self.forced.harmonic_balance.harmonics = harmonics;
+        self
+    }
+
+    /// Continue responses of period `k` forcing periods (harmonic balance).
+    pub fn subharmonic(mut self, k: usize) -> Self {
+        self.forced.harmonic_balance.subharmonic = k;
         self
     }
 
