@@ -224,6 +224,24 @@ fn problem(
 /// digit, so a larger one means the point was edited or belongs to another problem.
 pub const START_RESIDUAL: f64 = 1e-6;
 
+/// `(|f(x, p)|, bound)` when `(x, p)` is no equilibrium of `problem`: the max-norm of
+/// `f` (NaN when any component is NaN) exceeds the bound [`START_RESIDUAL`] times
+/// `max(1, |x|)`; `None` when it is one.
+pub fn off_equilibrium(problem: &dyn DynProblem, x: &[f64], p: &[f64]) -> Option<(f64, f64)> {
+    let mut f = vec![0.0; x.len()];
+    problem.rhs_f64(x, p, &mut f);
+    let bound = START_RESIDUAL * x.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+    // f64::max would drop a NaN component.
+    let residual = f.iter().fold(0.0_f64, |m, v| {
+        if m.is_nan() || v.is_nan() {
+            f64::NAN
+        } else {
+            m.max(v.abs())
+        }
+    });
+    (residual.is_nan() || residual > bound).then_some((residual, bound))
+}
+
 /// Largest `|Re lambda| / max(1, |lambda|)` of the critical pair at a stored Hopf point,
 /// and largest relative difference between its `Im lambda` and the stored frequency.
 pub const HOPF_TOLERANCE: f64 = 1e-6;
@@ -244,18 +262,7 @@ fn verify(from: &LoadedPoint, path: &Path) -> Result<()> {
     }
     let problem = from.problem.as_ref();
     let (x, p) = (&point.x, &from.params);
-    let mut f = vec![0.0; x.len()];
-    problem.rhs_f64(x, p, &mut f);
-    let scale = x.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-    // The max-norm, NaN when any component is NaN (f64::max would drop it).
-    let residual = f.iter().fold(0.0_f64, |m, v| {
-        if m.is_nan() || v.is_nan() {
-            f64::NAN
-        } else {
-            m.max(v.abs())
-        }
-    });
-    if residual.is_nan() || residual > START_RESIDUAL * scale {
+    if let Some((residual, bound)) = off_equilibrium(problem, x, p) {
         bail!(
             "{}: {} is not an equilibrium of problem '{}': |f(x, p)| = {residual:.3e} at its \
              stored state and parameters (at most {:.0e} expected); the file was changed or \
@@ -263,7 +270,7 @@ fn verify(from: &LoadedPoint, path: &Path) -> Result<()> {
             path.display(),
             point.label,
             problem.info().name,
-            START_RESIDUAL * scale
+            bound
         );
     }
     if point.kind != SpecialKind::H {

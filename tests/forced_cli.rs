@@ -299,4 +299,15 @@ fn bad_harmonic_balance_options_fail_with_one_line() {
         ],
         "--harmonics needs --method harmonic-balance",
     );
+    for flag in ["--method", "--harmonics", "--transient-periods"] {
+        let value = if flag == "--method" {
+            "harmonic-balance"
+        } else {
+            "5"
+        };
+        fails_with(
+            &["continue", "duffing", "--param", "k", flag, value],
+            &format!("{flag} is an option of a forced response: it needs --forced"),
+        );
+    }
 }

@@ -3,7 +3,9 @@
 //! converge to the slow-flow equilibria as eps -> 0 with a measured order 1, stable and
 //! unstable points and a point of the 1:1 isola alike; a stable response is the one a
 //! direct time integration (`simulate`) settles on; the forced Duffing oscillator's folds
-//! converge to the closed-form slow-flow folds with order 1; bad input fails with one line.
+//! converge to the closed-form slow-flow folds with order 1; harmonic balance and
+//! collocation started from the same slow-flow point find the same fold of the response;
+//! bad input fails with one line.
 
 mod common;
 
@@ -425,5 +427,78 @@ fn bad_slow_flow_starts_are_one_line_errors() {
             "0",
         ],
         "no equations of motion are built in for problem 'cusp'",
+    );
+}
+
+/// The `LPC` nearest the slow-flow fold at `near` of the response of the 1:3 primary
+/// equations of motion started from point `index` of `slow`, at `eps = 1e-3`, by
+/// `method`: `(sigma1, a1)` there.
+fn fold_by(slow: &Path, (index, near): (usize, f64), method: &[&str], dir: &Path) -> (f64, f64) {
+    let out = dir.join(format!("fold-{}.json", method.join("")));
+    let from = index.to_string();
+    let mut args = vec![
+        "continue",
+        slow.to_str().unwrap(),
+        "--from",
+        &from,
+        "--forced",
+        "--param",
+        "sigma1",
+        "--set",
+        "eps=0.001",
+        "--direction",
+        "both",
+        "--max-steps",
+        "40",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(method);
+    ok(&args);
+    let branch = read_branch(&out);
+    let lpc = branch
+        .special_points_of(SpecialKind::LPC)
+        .min_by(|a, b| {
+            (a.parameter - near)
+                .abs()
+                .total_cmp(&(b.parameter - near).abs())
+        })
+        .expect("a fold of the response");
+    (lpc.parameter, branch.special_value(lpc, "a1").unwrap())
+}
+
+#[test]
+fn harmonic_balance_and_collocation_find_the_same_fold_from_a_slow_flow_point() {
+    // Two discretisations of the same full model, each converged: the fold of the 1:3
+    // primary response near the slow flow's LP1 must agree between them far below the
+    // O(eps) distance to the slow-flow fold.
+    let dir = temp_dir("fold-two-methods");
+    let slow = slow_flow(
+        &dir,
+        "halfcar-1to3-primary",
+        "sigma1",
+        &["--min", "-60", "--max", "10"],
+    );
+    let branch = read_branch(&slow);
+    let lp = branch.special_point("LP1").unwrap();
+    // The slow flow's fold region is flat (sigma1 within 1e-3 over many points): start on
+    // its unstable sheet a unit of sigma1 away, so the full model's fold lies ahead.
+    let start = nearest(&branch, lp.parameter - 1.0, |p| !p.stable);
+    let at = (start, lp.parameter);
+    let hb = fold_by(
+        &slow,
+        at,
+        &["--method", "harmonic-balance", "--harmonics", "8"],
+        &dir,
+    );
+    let collocation = fold_by(&slow, at, &MESH, &dir);
+    assert!(
+        (hb.0 - collocation.0).abs() < 1e-8 && (hb.1 - collocation.1).abs() < 1e-8,
+        "harmonic balance {hb:?}, collocation {collocation:?}"
+    );
+    let distance = (hb.0 - lp.parameter).abs();
+    assert!(
+        distance > 1e-4 && distance < 0.1,
+        "the full model's fold is O(eps) from the slow flow's: {distance}"
     );
 }

@@ -9,6 +9,18 @@ use crate::output::Destination;
 
 /// Runs the continuation, writes the branch and prints a summary to stderr.
 pub fn run(args: &Args) -> Result<()> {
+    if !args.forced {
+        for (flag, given) in [
+            ("--method", args.method.is_some()),
+            ("--harmonics", args.harmonics.is_some()),
+            ("--subharmonic", args.subharmonic.is_some()),
+            ("--transient-periods", args.transient_periods.is_some()),
+        ] {
+            if given {
+                bail!("{flag} is an option of a forced response: it needs --forced");
+            }
+        }
+    }
     if args.from.is_some() {
         if args.family.is_some() || args.out_dir.is_some() {
             bail!("--family and --out-dir start from a problem, not from a branch file's --from point");

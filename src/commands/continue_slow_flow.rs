@@ -10,7 +10,7 @@ use anyhow::{bail, Context, Result};
 use continuation::{Branch, DynProblem, ForcedResponse, NamedValues};
 
 use crate::continue_options::Args;
-use crate::from_point::{point_parameters, START_RESIDUAL};
+use crate::from_point::{off_equilibrium, point_parameters};
 use crate::output::Destination;
 
 /// Loads the slow-flow point, builds the equations of motion's start and writes the
@@ -149,7 +149,7 @@ fn select<'a>(source: &'a Branch, spec: &str, path: &Path) -> Result<SlowFlowPoi
 }
 
 /// Refuses a point that is not an equilibrium of the slow flow (an edited file or another
-/// problem's): `|f(x, p)|` at most [`START_RESIDUAL`] times `max(1, |x|)`.
+/// problem's), by [`off_equilibrium`].
 fn check_equilibrium(
     slow: &dyn DynProblem,
     x: &[f64],
@@ -157,25 +157,14 @@ fn check_equilibrium(
     spec: &str,
     path: &Path,
 ) -> Result<()> {
-    let mut f = vec![0.0; x.len()];
-    slow.rhs_f64(x, p, &mut f);
-    let scale = x.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-    // The max-norm, NaN when any component is NaN (f64::max would drop it).
-    let residual = f.iter().fold(0.0_f64, |m, v| {
-        if m.is_nan() || v.is_nan() {
-            f64::NAN
-        } else {
-            m.max(v.abs())
-        }
-    });
-    if residual.is_nan() || residual > START_RESIDUAL * scale {
+    if let Some((residual, bound)) = off_equilibrium(slow, x, p) {
         bail!(
             "{}: point {spec} is not an equilibrium of the slow flow '{}': |f(x, p)| = \
              {residual:.3e} (at most {:.0e} expected); the file was changed or belongs to \
              another problem",
             path.display(),
             slow.info().name,
-            START_RESIDUAL * scale
+            bound
         );
     }
     Ok(())
