@@ -124,6 +124,9 @@ pub enum StepFailure {
         /// The angle the tangent turned by.
         angle: f64,
     },
+    /// The stability changed across the step with no special point between its ends
+    /// ([`crate::tracer::CurveSystem::consistent_step`]).
+    Inconsistent,
 }
 
 impl fmt::Display for Stop {
@@ -156,6 +159,14 @@ impl fmt::Display for Stop {
             } => write!(
                 f,
                 "the tangent turns by {angle:.3} rad at the minimum step size {ds_min}"
+            ),
+            Stop::StepUnderflow {
+                cause: StepFailure::Inconsistent,
+                ds_min,
+            } => write!(
+                f,
+                "the stability changes with no special point between the ends of a step at \
+                 the minimum step size {ds_min}"
             ),
             Stop::ClosedCurve => f.write_str("closed curve: the branch returned to its start"),
             Stop::StateBound { bound } => write!(f, "state bound exceeded (|x| > {bound})"),

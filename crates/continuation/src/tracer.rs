@@ -145,6 +145,15 @@ pub trait CurveSystem {
         -> Option<(Self::Point, usize)>;
     /// Cosine of the angle between the unit tangents of two points.
     fn tangent_cosine(&self, a: &Self::Point, b: &Self::Point) -> f64;
+    /// Whether the ends of a step agree with the test functions (true by default): false
+    /// when they differ in a way only a special point explains and no test function
+    /// changes sign between them, as when the corrector lands on the other arm of a fold
+    /// sharper than the step. Such a step is retried smaller while it is longer than
+    /// [`GUARDED_STEP`] of `ds_max` (below that it is accepted: a branch point changes the
+    /// stability with no sign change of the tests).
+    fn consistent_step(&self, _from: &Self::Point, _to: &Self::Point) -> bool {
+        true
+    }
     /// Distance between two points in the norm of the arclength (Euclidean by default).
     fn distance(&self, a: &Self::Point, b: &Self::Point) -> f64 {
         self.unknowns(a)
@@ -416,10 +425,15 @@ pub fn trace_side<S: CurveSystem>(
                     let turn = sys.tangent_cosine(prev, &next).clamp(-1.0, 1.0).acos();
                     let secant = (ds / sys.distance(prev, &next)).clamp(-1.0, 1.0).acos();
                     let angle = turn.max(secant);
-                    if step.accepts(angle) {
+                    if !step.accepts(angle) {
+                        StepFailure::Turn { angle }
+                    } else if ds > GUARDED_STEP * settings.ds_max
+                        && !sys.consistent_step(prev, &next)
+                    {
+                        StepFailure::Inconsistent
+                    } else {
                         break Ok((next, iterations, angle));
                     }
-                    StepFailure::Turn { angle }
                 }
                 None => StepFailure::Newton,
             };
@@ -705,6 +719,10 @@ fn trial<S: CurveSystem>(
 /// corrected points (`before` and `after` are the values at both ends; trials analysed as
 /// far as `detail` asks), with the point there analysed as far as `needed` asks (the last
 /// trial when it lies at the zero and `needed` is `detail`) and its arclength from `from`.
+/// Steps longer than this fraction of `ds_max` are retried smaller when their ends are not
+/// [consistent](CurveSystem::consistent_step).
+pub(crate) const GUARDED_STEP: f64 = 1.0 / 1024.0;
+
 fn locate<S: CurveSystem>(
     sys: &mut S,
     from: &S::Point,

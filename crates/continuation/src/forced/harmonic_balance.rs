@@ -428,6 +428,14 @@ impl<P: DynProblem + ?Sized> CurveSystem for Balance<'_, P> {
         self.step(from, ds)
     }
 
+    fn consistent_step(&self, from: &Series, to: &Series) -> bool {
+        let li = self.lambda_index();
+        !detection::unexplained_stability_change(
+            (from.tangent[li], from.multipliers.as_ref()),
+            (to.tangent[li], to.multipliers.as_ref()),
+        )
+    }
+
     fn tangent_cosine(&self, a: &Series, b: &Series) -> f64 {
         self.dot(&a.tangent, &b.tangent)
     }

@@ -163,6 +163,89 @@ fn linear_oscillator_matches_the_closed_forms(method: &ForcedSettings) {
     );
 }
 
+/// `u' = 1 - lambda^2 - u^2`, `v' = -v + cos t` (period `2 pi`): its periodic responses are
+/// `u` constant on the circle `lambda^2 + u^2 = 1`, with folds at `lambda = +-1`, and `v`
+/// the linear response; the multipliers are `exp(-4 pi u)` and `exp(-2 pi)`.
+struct Circle(ProblemInfo);
+
+impl Problem for Circle {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        self.rhs_at(x, S::from(0.0), p, f)
+    }
+    fn rhs_at<S: Scalar>(&self, x: &[S], t: S, p: &[S], f: &mut [S]) {
+        f[0] = -(p[0] * p[0]) - x[0] * x[0] + 1.0;
+        f[1] = -x[1] + t.cos();
+    }
+    fn forcing_period<S: Scalar>(&self, _p: &[S]) -> Option<S> {
+        Some(S::from(2.0 * PI))
+    }
+}
+
+/// The responses of [`Circle`] form a closed curve: on a fixed mesh (collocation without
+/// adaptation) and by harmonic balance the run ends as a closed curve, with both folds at
+/// `lambda = +-1` and the multipliers of the closed form.
+#[test]
+fn a_closed_curve_of_responses_ends_the_run_with_its_folds_located() {
+    let problem = Circle(ProblemInfo {
+        name: "circle-forced".into(),
+        description: String::new(),
+        variables: vec!["u".into(), "v".into()],
+        parameters: vec![Parameter::new("lambda", 0.0, "")],
+        derived: vec![],
+        start: vec![0.5, 0.0],
+    });
+    let run = Settings {
+        ds_max: 0.1,
+        direction: Direction::Forward,
+        ..settings(-2.0, 2.0)
+    };
+    let mut fixed_mesh = mesh(20, 4);
+    fixed_mesh.collocation.adapt_every = 0;
+    for method in [fixed_mesh, balance(3)] {
+        let name = format!("{:?}", method.method);
+        let branch = continue_forced(&problem, &[0.0], 0, &[0.5, 0.0], &run, &method).unwrap();
+        assert!(
+            branch.termination.is_closed(),
+            "{name}: {}",
+            branch.termination.reason
+        );
+        let mut folds: Vec<f64> = branch
+            .special_points
+            .iter()
+            .filter(|sp| sp.kind == SpecialKind::LPC)
+            .map(|sp| sp.parameter)
+            .collect();
+        folds.sort_by(f64::total_cmp);
+        assert_eq!(folds.len(), 2, "{name}: folds {folds:?}");
+        assert!(
+            (folds[0] + 1.0).abs() < 1e-8 && (folds[1] - 1.0).abs() < 1e-8,
+            "{name}: {folds:?}"
+        );
+        for p in &branch.points {
+            // The state at t = 0; u is constant on a response.
+            let u = p.x[0];
+            let circle = p.parameter.powi(2) + u * u - 1.0;
+            assert!(
+                circle.abs() < 1e-8,
+                "{name}: lambda^2 + u^2 - 1 = {circle:e}"
+            );
+            let mut want = [(-4.0 * PI * u).exp(), (-2.0 * PI).exp()];
+            want.sort_by(|a, b| b.total_cmp(a));
+            let got: Vec<f64> = p.multipliers.iter().map(|m| m[0]).collect();
+            // Relative: the unstable multiplier reaches exp(4 pi) = 3e5.
+            for (g, w) in got.iter().zip(&want) {
+                assert!(
+                    (g - w).abs() < 1e-7 * w,
+                    "{name}: multipliers {got:?}, want {want:?}"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn an_autonomous_problem_has_no_forced_response() {
     let problem = Free(linear(1.0, 0.1).0);

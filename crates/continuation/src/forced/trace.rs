@@ -289,6 +289,14 @@ impl<P: DynProblem + ?Sized> CurveSystem for Response<'_, P> {
         self.step(from, ds)
     }
 
+    fn consistent_step(&self, from: &Orbit, to: &Orbit) -> bool {
+        let li = self.disc.param_index();
+        !detection::unexplained_stability_change(
+            (from.tangent[li], from.multipliers.as_ref()),
+            (to.tangent[li], to.multipliers.as_ref()),
+        )
+    }
+
     fn tangent_cosine(&self, a: &Orbit, b: &Orbit) -> f64 {
         self.disc
             .dot(&self.weights, ARCLENGTH_TAIL, &a.tangent, &b.tangent)
@@ -392,9 +400,9 @@ impl<P: DynProblem + ?Sized> CurveSystem for Response<'_, P> {
     }
 
     fn detects_closed_curves(&self) -> bool {
-        // Node values on a mesh that adapts: a distance between orbits on different
-        // meshes says nothing.
-        false
+        // Node values on one fixed mesh are comparable; on a mesh that adapts, a distance
+        // between orbits on different meshes says nothing.
+        self.forced.collocation.adapt_every == 0
     }
 
     fn header(&self) -> Header {
