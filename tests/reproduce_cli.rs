@@ -83,6 +83,8 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
     // The small-amplitude branch is open.
     assert!(curves.iter().any(|c| c["closed"] == false));
 
+    equations_of_motion_converge(&dir, figures);
+
     // Fig. 4.4: the cycles born at the Hopf point of the large-amplitude 1:3 curve start at
     // the Hopf period 2 pi / omega and are followed to the period bound (the family ends in
     // a homoclinic orbit); the time-integration check agrees with the collocation period.
@@ -140,10 +142,82 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
         "-58.74",
         "-58.39",
         "Local maxima of a1",
+        "### Equations of motion of `halfcar-1to3-primary-sigma1` in sigma1",
+        "torus (Neimark-Sacker) point",
+        "**How large eps may be.**",
     ] {
         assert!(report.contains(needle), "REPORT.md lacks '{needle}'");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The equations of motion themselves (`halfcar-eom-*`) in `summary.json` and their branch
+/// files: every fold of the responses converges to its slow-flow limit point, and the
+/// torus point to the Hopf point of fig. 4.4, with order 1 in the parameter and `a1` as
+/// eps halves (the slow flows are an independent first-order derivation, checked against
+/// golden vectors); the torus point's multiplier angle gives the Hopf frequency; the eps
+/// predicted for a 1% difference measures 1% where the responses continue there.
+fn equations_of_motion_converge(dir: &std::path::Path, figures: &[serde_json::Value]) {
+    let mut points = 0;
+    let mut hopf = 0;
+    let mut one_percent = 0;
+    for run in figures.iter().flat_map(|f| f["runs"].as_array().unwrap()) {
+        let eom = &run["equations_of_motion"];
+        let problem = eom["problem"].as_str().unwrap();
+        assert!(eom["not_started"].as_array().unwrap().is_empty(), "{eom}");
+        for r in eom["responses"].as_array().unwrap() {
+            let Some(file) = r["file"].as_str() else {
+                continue;
+            };
+            let branch = continuation::Branch::read(&dir.join(file)).unwrap();
+            assert_eq!(
+                branch.kind,
+                Some(continuation::BranchKind::Forced),
+                "{file}"
+            );
+            assert_eq!(branch.problem, problem, "{file}");
+        }
+        for p in eom["points"].as_array().unwrap() {
+            let what = format!("{problem} curve {} {}", p["curve"], p["label"]);
+            for name in [run["parameter"].as_str().unwrap(), "a1"] {
+                let orders = p["orders"][name].as_array().unwrap();
+                assert_eq!(orders.len(), 2, "{what}");
+                for o in orders {
+                    let o = o
+                        .as_f64()
+                        .unwrap_or_else(|| panic!("{what}: no order in {name}"));
+                    assert!((0.9..=1.15).contains(&o), "{what}: order {o} in {name}");
+                }
+            }
+            if p["kind"] == "H" {
+                hopf += 1;
+                let slow = p["frequency"].as_f64().unwrap();
+                let full = p["full_model"][0]["slow_frequency"].as_f64().unwrap();
+                assert!(
+                    (full / slow - 1.0).abs() < 0.03,
+                    "{what}: {full} against {slow}"
+                );
+                for o in p["frequency_orders"].as_array().unwrap() {
+                    let o = o.as_f64().unwrap();
+                    assert!((0.9..=1.15).contains(&o), "{what}: frequency order {o}");
+                }
+            }
+            points += 1;
+        }
+        if let Some(measured) = eom["one_percent"]["measured"].as_f64() {
+            assert!(
+                (0.008..=0.0125).contains(&measured),
+                "{problem}: {measured}"
+            );
+            one_percent += 1;
+        }
+    }
+    // The isola's two limit points (fig. 4.3), four points of fig. 4.4 (three limit points
+    // and the Hopf point) and the two limit points of fig. 4.5.
+    assert_eq!((points, hopf), (8, 1));
+    assert_eq!(one_percent, 2, "figs. 4.4 and 4.5 measure their 1% eps");
+    let svg = std::fs::read_to_string(dir.join("fig4_4.svg")).unwrap();
+    assert!(svg.contains("equations of motion, eps = 5e-4"));
 }
 
 #[test]

@@ -1,12 +1,14 @@
 //! The figures as panels ([`plot::Panel`]): for each thesis figure the computed curves of
 //! its runs (stable solid, unstable dashed, each curve in its own colour, special points
-//! other than neutral saddles marked), with enlarged panels of the isolas; and for each run
-//! with cycles, the cycle families.
+//! other than neutral saddles marked) over the equations of motion's responses from them
+//! (black), with enlarged panels of the isolas; and for each run with cycles, the cycle
+//! families.
 
 use continuation::{Branch, Point, SpecialKind};
 use plot::{Marker, Panel, PlotError, Series};
 
 use super::cycles::CycleFamily;
+use super::full_model::FullModel;
 use super::search::Curve;
 use super::thesis::FigureSpec;
 use super::RunResult;
@@ -29,9 +31,10 @@ pub(super) fn curve_name(k: usize, curve: &Curve) -> String {
 
 /// A panel of the curves `which` (indices into `curves`) with `y` against `free`, each
 /// curve in its own colour (the same in every panel of the figure), special points other
-/// than neutral saddles marked (prefixed by the curve number when the run has several).
+/// than neutral saddles marked (prefixed by the curve number when the run has several),
+/// and the drawn responses of `full` from those curves in black beneath them.
 fn curves_panel(
-    curves: &[Curve],
+    (curves, full): (&[Curve], &FullModel),
     which: &[usize],
     free: &str,
     y: &str,
@@ -77,6 +80,22 @@ fn curves_panel(
         }
     }
     panel.markers = markers;
+    // Beneath the slow-flow curves, so that the equations of motion show where they differ.
+    let mut beneath = Vec::new();
+    for (_, response) in full.drawn() {
+        if !which.contains(&(response.curve - 1)) {
+            continue;
+        }
+        let window = (f64::NEG_INFINITY, f64::INFINITY);
+        for mut series in stability_series(&response.branch, y, window) {
+            series.color = 0;
+            if beneath.is_empty() {
+                series.label = format!("equations of motion, eps = {:e}", response.eps);
+            }
+            beneath.push(series);
+        }
+    }
+    panel.series.splice(0..0, beneath);
     Ok(panel)
 }
 
@@ -140,13 +159,18 @@ pub fn equilibrium_figure(
                 format!("{caption}; isolas {}: right", list.join(", "))
             };
             // With enlarged panels the full panel leaves the isolas' labels out.
-            let mut row = vec![curves_panel(curves, &shown, spec.free, y, title, &|k| {
-                !(enlarged && curves[k].is_closed())
-            })?];
+            let mut row = vec![curves_panel(
+                (curves, &run.full_model),
+                &shown,
+                spec.free,
+                y,
+                title,
+                &|k| !(enlarged && curves[k].is_closed()),
+            )?];
             for group in groups {
                 let list: Vec<String> = group.iter().map(|k| (k + 1).to_string()).collect();
                 let mut panel = curves_panel(
-                    curves,
+                    (curves, &run.full_model),
                     &group,
                     spec.free,
                     y,

@@ -1,7 +1,9 @@
 //! The reproduction of thesis Chapter 4: the fitted passive damper (figure 4.2, [`damper`]),
 //! and for figures 4.3, 4.4, 4.5 every curve of every run
 //! found by [`continuation::explore`] ([`search`]), the limit cycles from its Hopf points
-//! with their checks ([`cycles`]), the figures as panels ([`figures`]) and the report
+//! with their checks ([`cycles`]), the periodic responses of the equations of motion
+//! themselves at small eps and their convergence to the slow flows ([`full_model`]), the
+//! figures as panels ([`figures`]) and the report
 //! ([`report`]), all next to the values the thesis prints ([`thesis`]), which are reference
 //! data only.
 //!
@@ -22,6 +24,8 @@
 pub mod cycles;
 pub mod damper;
 pub mod figures;
+pub mod full_model;
+pub mod full_model_report;
 pub mod report;
 pub mod search;
 pub mod thesis;
@@ -31,6 +35,7 @@ use continuation::{Branch, ContinuationError};
 
 pub use cycles::{CycleFailure, CycleFamily};
 pub use figures::Figure;
+pub use full_model::FullModel;
 pub use search::{Curve, SeedDensity};
 use thesis::{FigureSpec, RunSpec};
 
@@ -104,6 +109,8 @@ pub struct RunResult {
     pub cycles: Vec<CycleFamily>,
     /// Hopf points from which no family could start.
     pub cycle_failures: Vec<CycleFailure>,
+    /// The equations of motion's responses of the curves.
+    pub full_model: FullModel,
 }
 
 /// The result of [`reproduce`].
@@ -125,13 +132,14 @@ pub struct Reproduction {
 }
 
 impl Reproduction {
-    /// Every branch to write, with its file name: the curves of each run, then its cycle
-    /// families.
+    /// Every branch to write, with its file name: the curves of each run, its cycle
+    /// families, then the equations of motion's responses drawn.
     pub fn branch_files(&self) -> impl Iterator<Item = (&str, &Branch)> {
         self.runs.iter().flatten().flat_map(|run| {
             let curves = run.curves.iter().map(|c| (c.file.as_str(), &c.branch));
             let cycles = run.cycles.iter().map(|f| (f.file.as_str(), &f.branch));
-            curves.chain(cycles)
+            let responses = run.full_model.drawn().map(|(file, r)| (file, &r.branch));
+            curves.chain(cycles).chain(responses)
         })
     }
 
@@ -187,6 +195,7 @@ pub fn reproduce_with_progress(
         for spec in &fig.runs {
             let found = search::search(spec, density)?;
             let (families, failures) = cycles::trace_families(spec, &found.curves)?;
+            let full_model = full_model::trace_responses(spec, &found.curves)?;
             if let Some(f) =
                 figures::cycle_figure(cycle_figure_stem(spec), spec.free, &found.curves, &families)
             {
@@ -200,6 +209,7 @@ pub fn reproduce_with_progress(
                 seconds: found.seconds,
                 cycles: families,
                 cycle_failures: failures,
+                full_model,
             });
             done += 1;
             progress(stage, done, total);

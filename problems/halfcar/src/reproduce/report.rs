@@ -10,6 +10,7 @@ use continuation::{Branch, Point, SpecialKind, SpecialPoint};
 
 use super::cycles::{trusted, CycleFamily, CHECK_RECORD, CHECK_RTOL, MAX_PERIOD, NTST};
 use super::figures::{curve_name, derived, Figure};
+use super::full_model_report;
 use super::search::{Curve, SeedDensity, GUESS_BOX};
 use super::thesis::{Amplitude, FigureSpec, Printed, PrintedKind, RunSpec};
 use super::RunResult;
@@ -705,6 +706,7 @@ pub fn report(
                 &run.cycles,
                 &files_of(figures, &stem),
             );
+            full_model_report::section(&mut w.sections, spec, &run.full_model);
         }
     }
     let mut report = String::new();
@@ -741,9 +743,51 @@ pub fn report(
     for row in &w.counts {
         let _ = writeln!(report, "{row}");
     }
+    one_percent_table(&mut report, figs, runs);
     let _ = writeln!(report);
     report.push_str(&w.sections);
     report
+}
+
+/// The summary table of how large eps may be before each run's slow-flow points are off by
+/// 1% from the equations of motion's (details in the runs' sections).
+fn one_percent_table(report: &mut String, figs: &[FigureSpec], runs: &[Vec<RunResult>]) {
+    let rows: Vec<String> = figs
+        .iter()
+        .zip(runs)
+        .flat_map(|(fig, fig_runs)| fig.runs.iter().zip(fig_runs).map(move |r| (fig, r)))
+        .filter_map(|(fig, (spec, run))| {
+            let one = run.full_model.one_percent.as_ref()?;
+            let measured = one.measured.map_or("not continued".to_owned(), |m| {
+                format!("{:.3}% at {}", 100.0 * m, one.measured_at)
+            });
+            Some(format!(
+                "| {} | `{}` in {} | {:.3e} | {} of {} | {measured} |",
+                fig.id,
+                spec.case.eom_name(),
+                spec.free,
+                one.eps,
+                one.coordinate,
+                one.point,
+            ))
+        })
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        report,
+        "
+The equations of motion themselves against the slow flows (sections \"Equations \
+         of motion\" below): the eps from which the slow flow's limit and Hopf points are off \
+         by 1% in the parameter or an amplitude, predicted from the measured first-order \
+         errors and then measured by continuing the responses at that eps.\n\n\
+         | figure | equations of motion | eps for 1% | first off | measured at that eps |\n\
+         |---|---|---|---|---|"
+    );
+    for row in rows {
+        let _ = writeln!(report, "{row}");
+    }
 }
 
 /// The summary of the curves for scripts and tests (schema [`SUMMARY_SCHEMA`]).
@@ -804,6 +848,7 @@ pub fn summary_json(figs: &[FigureSpec], runs: &[Vec<RunResult>]) -> serde_json:
                 "seeds": run.stats.samples * run.options.guesses,
                 "curves": curves,
                 "cycle_families": cycles,
+                "equations_of_motion": full_model_report::summary(spec, &run.full_model),
             }));
         }
         figures.push(serde_json::json!({ "figure": fig.id, "runs": run_list }));
