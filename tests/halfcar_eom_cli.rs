@@ -67,8 +67,28 @@ fn amplitudes(point: &Point) -> [f64; 2] {
     ["a1", "a2"].map(|n| point.derived.get(n).unwrap())
 }
 
+/// The coefficients `(p1, q1, p2, q2)` of `cos` and `sin` of the response's harmonics
+/// `a1`, `a2` (amplitude and phase), which the slow flow's state approximates.
+fn coefficients(point: &Point) -> [f64; 4] {
+    let d = &point.derived;
+    let [a1, a2] = amplitudes(point);
+    let (s1, c1) = d.get("a1_phase").unwrap().sin_cos();
+    let (s2, c2) = d.get("a2_phase").unwrap().sin_cos();
+    [a1 * c1, a1 * s1, a2 * c2, a2 * s2]
+}
+
+/// `log2(e(2 eps) / e(eps))` of successive errors.
+fn orders_of(errors: &[f64]) -> [f64; 2] {
+    [
+        (errors[1] / errors[0]).log2(),
+        (errors[2] / errors[1]).log2(),
+    ]
+}
+
 /// The distances of the full model's `(a1, a2)` from the slow flow's at each of [`EPS`],
-/// and the measured orders `log2(e(2 eps) / e(eps))`.
+/// and the measured orders `log2(e(2 eps) / e(eps))`; the orders of the distances of its
+/// harmonics' coefficients (amplitudes and phases) from the slow flow's state `(p1, q1,
+/// p2, q2)` are asserted to be 1 too.
 fn convergence(
     (slow, branch): (&Path, &Branch),
     index: usize,
@@ -77,20 +97,29 @@ fn convergence(
 ) -> [f64; 2] {
     let point = &branch.points[index];
     let want = amplitudes(point);
-    let errors: Vec<f64> = EPS
+    let (errors, cartesian): (Vec<f64>, Vec<f64>) = EPS
         .iter()
         .map(|&multiple| {
             let eps = multiple * smallest;
             let got = response(slow, index, param, eps, dir);
             assert!((got.parameter - point.parameter).abs() < 1e-12);
             let [a1, a2] = amplitudes(&got);
-            (a1 - want[0]).hypot(a2 - want[1])
+            let distance = coefficients(&got)
+                .iter()
+                .zip(&point.x)
+                .map(|(g, w)| (g - w).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            ((a1 - want[0]).hypot(a2 - want[1]), distance)
         })
-        .collect();
-    let orders = [
-        (errors[1] / errors[0]).log2(),
-        (errors[2] / errors[1]).log2(),
-    ];
+        .unzip();
+    let orders = orders_of(&errors);
+    let phase_orders = orders_of(&cartesian);
+    eprintln!("  with the phases: errors {cartesian:.4?}, orders {phase_orders:.4?}");
+    assert_order_one(
+        phase_orders,
+        &format!("{} point {index} (p, q)", branch.problem),
+    );
     eprintln!(
         "{} point {index} ({param} = {:.4}, a1 = {:.5}, a2 = {:.6}, {}): errors {:.4e} {:.4e} {:.4e}, orders {orders:.4?}",
         branch.problem,

@@ -15,7 +15,8 @@ pub fn run(_args: &Args) -> Result<()> {
     crate::output::print(listing().as_bytes())
 }
 
-/// Each built-in problem's name, description, variables, parameters and defaults.
+/// Each built-in problem's name, description, variables, the harmonics a forced problem
+/// records, parameters and defaults.
 pub fn listing() -> String {
     let mut out = String::new();
     for problem in crate::registry::builtin() {
@@ -25,6 +26,28 @@ pub fn listing() -> String {
         let _ = writeln!(out, "  variables: {}", abbreviated(&info.variables));
         if !info.derived.is_empty() {
             let _ = writeln!(out, "  derived:   {}", info.derived.join(", "));
+        }
+        let harmonics = problem.response_harmonics();
+        if !harmonics.is_empty() {
+            let listed: Vec<String> = harmonics
+                .iter()
+                .map(|h| {
+                    format!(
+                        "{} ({} at {} x the forcing frequency)",
+                        h.name, info.variables[h.variable], h.multiple
+                    )
+                })
+                .collect();
+            let _ = writeln!(
+                out,
+                "  harmonics: {}; with phases {}_phase",
+                listed.join(", "),
+                harmonics
+                    .iter()
+                    .map(|h| h.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join("_phase, ")
+            );
         }
         let _ = writeln!(out, "  parameters:");
         for p in &info.parameters {

@@ -147,6 +147,12 @@ pub(super) fn amplitude(c: &[f64], n: usize, k: usize, i: usize) -> f64 {
     c[cosine_block(k) * n + i].hypot(c[sine_block(k) * n + i])
 }
 
+/// The phase `atan2(b_k, a_k)` of harmonic `k >= 1` of component `i`: the harmonic is
+/// `A cos(k theta - phase)`.
+pub(super) fn phase(c: &[f64], n: usize, k: usize, i: usize) -> f64 {
+    c[sine_block(k) * n + i].atan2(c[cosine_block(k) * n + i])
+}
+
 #[cfg(test)]
 mod tests {
     use std::f64::consts::PI;

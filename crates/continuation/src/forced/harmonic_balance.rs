@@ -28,7 +28,7 @@ use crate::settings::Settings;
 use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
 
-use super::fourier::{amplitude, cosine_block, sine_block, value_at};
+use super::fourier::{amplitude, cosine_block, phase, sine_block, value_at};
 use super::galerkin::{Galerkin, Linearised};
 use super::start::{integrated_response, sampled_response};
 use super::{detection, harmonics, hill, ForcedSettings, Initial, START_NEWTON_ITERATIONS};
@@ -353,7 +353,10 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
         let extra = declared
             .iter()
             .map(|h| amplitude(&s.z, n, k * h.multiple, h.variable));
-        let values: Vec<f64> = first.chain(peaks).chain(extra).collect();
+        let phases = declared
+            .iter()
+            .map(|h| phase(&s.z, n, k * h.multiple, h.variable));
+        let values: Vec<f64> = first.chain(peaks).chain(extra).chain(phases).collect();
         let names = harmonics::names(&self.eval.problem().info().variables, declared);
         NamedValues::from_names(&names, &values)
     }

@@ -1,7 +1,7 @@
 //! The derived quantities of a forced response: the amplitude of each variable's first
 //! harmonic at the forcing frequency, its largest absolute value along the orbit, and the
-//! harmonics the problem declares ([`ResponseHarmonic`]) at multiples of the forcing
-//! frequency.
+//! amplitudes and phases of the harmonics the problem declares ([`ResponseHarmonic`]) at
+//! multiples of the forcing frequency.
 
 use std::f64::consts::TAU;
 
@@ -11,12 +11,16 @@ use crate::problem::ResponseHarmonic;
 
 /// Names of the quantities [`describe`] computes, for the variables `variables` and the
 /// declared harmonics `declared`: `h1_<v>` (first-harmonic amplitude) for each variable,
-/// then `max_abs_<v>` for each, then each declared harmonic's name.
+/// then `max_abs_<v>` for each, then each declared harmonic's amplitude under its name,
+/// then its phase as `<name>_phase` (radians: the harmonic is `A cos(k w t - phase)`, `w`
+/// the forcing frequency and `t = 0` the forcing's phase origin, so that `(A cos phase, A
+/// sin phase)` are the coefficients of `cos(k w t)` and `sin(k w t)`).
 pub(super) fn names(variables: &[String], declared: &[ResponseHarmonic]) -> Vec<String> {
     let first = variables.iter().map(|v| format!("h1_{v}"));
     let peak = variables.iter().map(|v| format!("max_abs_{v}"));
     let extra = declared.iter().map(|h| h.name.clone());
-    first.chain(peak).chain(extra).collect()
+    let phases = declared.iter().map(|h| format!("{}_phase", h.name));
+    first.chain(peak).chain(extra).chain(phases).collect()
 }
 
 /// The quantities of [`names`] for the orbit `y` on `disc`, in that order.
@@ -31,10 +35,12 @@ pub(super) fn describe(
         .collect();
     let (max, min) = extremes(disc, y, 0, &mut |_: &[f64], _: &mut [f64]| {});
     values.extend(max.iter().zip(&min).map(|(a, b)| a.abs().max(b.abs())));
-    for h in declared {
-        let (p, q) = harmonic(disc, y, h.multiple)[h.variable];
-        values.push(p.hypot(q));
-    }
+    let declared: Vec<(f64, f64)> = declared
+        .iter()
+        .map(|h| harmonic(disc, y, h.multiple)[h.variable])
+        .collect();
+    values.extend(declared.iter().map(|(p, q)| p.hypot(*q)));
+    values.extend(declared.iter().map(|(p, q)| q.atan2(*p)));
     values
 }
 
@@ -105,12 +111,21 @@ mod tests {
             multiple: 3,
         }];
         let names = names(&["x".into(), "v".into()], &declared);
-        assert_eq!(names, ["h1_x", "h1_v", "max_abs_x", "max_abs_v", "a"]);
+        assert_eq!(
+            names,
+            ["h1_x", "h1_v", "max_abs_x", "max_abs_v", "a", "a_phase"]
+        );
         let values = describe(&disc, &y, &declared);
         assert!(
             (values[4] - 0.3f64.hypot(0.7)).abs() < 1e-7,
             "{}",
             values[4]
+        );
+        // 0.3 cos - 0.7 sin = A cos(3 w t - phase), phase = atan2(-0.7, 0.3).
+        assert!(
+            (values[5] - (-0.7f64).atan2(0.3)).abs() < 1e-6,
+            "{}",
+            values[5]
         );
     }
 }

@@ -163,10 +163,12 @@ fn linear_oscillator_matches_the_closed_forms(method: &ForcedSettings) {
     );
 }
 
-/// `u' = 1 - lambda^2 - u^2`, `v' = -v + cos t` (period `2 pi`): its periodic responses are
-/// `u` constant on the circle `lambda^2 + u^2 = 1`, with folds at `lambda = +-1`, and `v`
-/// the linear response; the multipliers are `exp(-4 pi u)` and `exp(-2 pi)`.
-struct Circle(ProblemInfo);
+/// `u' = 1 - lambda^2 - u^2`, `v' = -v + cos(w t)` with the forcing period declared `2 pi`:
+/// its periodic responses are `u` constant on the circle `lambda^2 + u^2 = 1`, with folds
+/// at `lambda = +-1`, and `v` the linear response `(cos(w t) + w sin(w t)) / (1 + w^2)`;
+/// over a period `P` the multipliers are `exp(-2 P u)` and `exp(-P)`. With `w = 1` the
+/// responses have the forcing period, with `w = 1/2` twice it (a subharmonic response).
+struct Circle(ProblemInfo, f64);
 
 impl Problem for Circle {
     fn info(&self) -> &ProblemInfo {
@@ -177,10 +179,55 @@ impl Problem for Circle {
     }
     fn rhs_at<S: Scalar>(&self, x: &[S], t: S, p: &[S], f: &mut [S]) {
         f[0] = -(p[0] * p[0]) - x[0] * x[0] + 1.0;
-        f[1] = -x[1] + t.cos();
+        f[1] = -x[1] + (t * self.1).cos();
     }
     fn forcing_period<S: Scalar>(&self, _p: &[S]) -> Option<S> {
         Some(S::from(2.0 * PI))
+    }
+}
+
+fn circle(w: f64) -> Circle {
+    Circle(
+        ProblemInfo {
+            name: "circle-forced".into(),
+            description: String::new(),
+            variables: vec!["u".into(), "v".into()],
+            parameters: vec![Parameter::new("lambda", 0.0, "")],
+            derived: vec![],
+            start: vec![0.5, 0.0],
+        },
+        w,
+    )
+}
+
+/// Harmonic balance with `--subharmonic 2` continues the responses of period twice the
+/// forcing period of [`Circle`] at `w = 1/2` (no response of the forcing period exists):
+/// every point on the circle, `v(0) = 1 / (1 + 1/4)`, the multipliers over `4 pi` in closed
+/// form.
+#[test]
+fn a_subharmonic_response_is_continued_by_harmonic_balance() {
+    let problem = circle(0.5);
+    let run = Settings {
+        ds_max: 0.1,
+        max_steps: 30,
+        direction: Direction::Forward,
+        ..settings(-0.9, 0.9)
+    };
+    let mut method = balance(6);
+    method.harmonic_balance.subharmonic = 2;
+    let branch = continue_forced(&problem, &[0.0], 0, &[0.5, 0.0], &run, &method).unwrap();
+    assert!(branch.points.len() > 5, "{}", branch.termination.reason);
+    let period = 4.0 * PI;
+    for p in &branch.points {
+        let (u, v) = (p.x[0], p.x[1]);
+        assert!((p.parameter.powi(2) + u * u - 1.0).abs() < 1e-9, "{p:?}");
+        assert!((v - 0.8).abs() < 1e-9, "v(0) = {v}");
+        let mut want = [(-2.0 * period * u).exp(), (-period).exp()];
+        want.sort_by(|a, b| b.total_cmp(a));
+        let got: Vec<f64> = p.multipliers.iter().map(|m| m[0]).collect();
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - w).abs() < 1e-9, "multipliers {got:?}, want {want:?}");
+        }
     }
 }
 
@@ -189,14 +236,7 @@ impl Problem for Circle {
 /// `lambda = +-1` and the multipliers of the closed form.
 #[test]
 fn a_closed_curve_of_responses_ends_the_run_with_its_folds_located() {
-    let problem = Circle(ProblemInfo {
-        name: "circle-forced".into(),
-        description: String::new(),
-        variables: vec!["u".into(), "v".into()],
-        parameters: vec![Parameter::new("lambda", 0.0, "")],
-        derived: vec![],
-        start: vec![0.5, 0.0],
-    });
+    let problem = circle(1.0);
     let run = Settings {
         ds_max: 0.1,
         direction: Direction::Forward,
