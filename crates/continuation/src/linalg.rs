@@ -95,9 +95,10 @@ impl<D: Dim> Storage<D> for DefaultAllocator where DefaultAllocator: Allocator<D
 pub struct EigenError(pub usize);
 
 /// Eigenvalues of the `n x n` column-major matrix `a`, sorted by decreasing real part
-/// (then decreasing imaginary part). Closed form for `n <= 2`; otherwise nalgebra's Schur
-/// form with a bounded iteration count, one retry after a fixed orthogonal similarity,
-/// then faer.
+/// (then decreasing imaginary part). Closed form for `n <= 2`; from
+/// [`FAER_EIGEN_MIN_DIM`] on faer first; otherwise (or if faer fails) nalgebra's Schur form
+/// with a bounded iteration count, one retry after a fixed orthogonal similarity, then
+/// faer.
 pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<Complex<f64>>, EigenError> {
     if a.iter().any(|v| !v.is_finite()) {
         return Err(EigenError(n));
@@ -144,6 +145,11 @@ pub(crate) fn eigenvalues_from_trace(trace: f64, det: f64, disc: f64) -> [Comple
 
 fn eigenvalues_general(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, EigenError> {
     let n = m.nrows();
+    if n >= FAER_EIGEN_MIN_DIM {
+        if let Some(ev) = faer_eigenvalues(m) {
+            return Ok(ev);
+        }
+    }
     let max_iter = 100 * n.max(10);
     if let Some(schur) = Schur::try_new(m.clone(), f64::EPSILON, max_iter) {
         return Ok(schur.complex_eigenvalues().iter().copied().collect());
@@ -154,10 +160,23 @@ fn eigenvalues_general(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, EigenError
     if let Some(schur) = Schur::try_new(&q * m * &q, f64::EPSILON, max_iter) {
         return Ok(schur.complex_eigenvalues().iter().copied().collect());
     }
+    faer_eigenvalues(m).ok_or(EigenError(n))
+}
+
+/// From this dimension on, dense eigenvalues are computed by faer first (nalgebra's Schur
+/// form is the fallback): measured by `cargo bench -p continuation --bench eigen`, nalgebra
+/// takes 2.0, 8.6 and 49 us at n = 4, 8, 16 against faer's 4.7, 18 and 95 us, and 5.0 ms
+/// at n = 44 (the Hill matrix of harmonic balance at H = 5 on 4 states) against faer's
+/// 0.15 ms.
+pub const FAER_EIGEN_MIN_DIM: usize = 32;
+
+/// The eigenvalues of `m` by faer; `None` if its iteration fails.
+fn faer_eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let n = m.nrows();
     let fm = faer::Mat::<f64>::from_fn(n, n, |i, j| m[(i, j)]);
     fm.eigenvalues()
+        .ok()
         .map(|ev| ev.iter().map(|z| Complex::new(z.re, z.im)).collect())
-        .map_err(|_| EigenError(n))
 }
 
 /// Counts eigenvalues with positive real part, treating `|re| <= 1e-12 (1 + |lambda|)`
