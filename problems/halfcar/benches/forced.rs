@@ -39,14 +39,30 @@ fn slow_flow() -> (Vec<halfcar::reproduce::Curve>, Vec<f64>, usize) {
     (found.curves, params, free)
 }
 
-/// The forced options of a method.
-fn method(harmonic_balance: bool) -> ForcedSettings {
-    let collocation = CycleSettings {
+/// The collocation mesh of every run: NTST 40, NCOL 4, fixed.
+fn mesh() -> CycleSettings {
+    CycleSettings {
         ntst: 40,
         ncol: 4,
         adapt_every: 0,
         ..CycleSettings::default()
-    };
+    }
+}
+
+/// `branch`, checked to have taken `steps` steps (fixed steps: the same work each time).
+fn took(branch: Branch, steps: usize) -> Branch {
+    assert_eq!(
+        branch.points.len(),
+        steps + 1,
+        "{}",
+        branch.termination.reason
+    );
+    branch
+}
+
+/// The forced options of a method.
+fn method(harmonic_balance: bool) -> ForcedSettings {
+    let collocation = mesh();
     if harmonic_balance {
         ForcedSettings {
             method: ForcedMethod::HarmonicBalance,
@@ -117,16 +133,7 @@ fn benches(c: &mut Criterion) {
                 ..Settings::default()
             };
             group.bench_with_input(BenchmarkId::new(name, steps), &steps, |b, _| {
-                b.iter(|| {
-                    let branch = respond(&at, free, x, &settings, &forced);
-                    assert_eq!(
-                        branch.points.len(),
-                        steps + 1,
-                        "{}",
-                        branch.termination.reason
-                    );
-                    branch
-                })
+                b.iter(|| took(respond(&at, free, x, &settings, &forced), steps))
             });
         }
     }
@@ -144,12 +151,7 @@ fn benches(c: &mut Criterion) {
     };
     let mut slow_params = slow.info().default_parameters();
     slow_params[free] = h1.parameter;
-    let cycle = CycleSettings {
-        ntst: 40,
-        ncol: 4,
-        adapt_every: 0,
-        ..CycleSettings::default()
-    };
+    let cycle = mesh();
     for steps in [1, 1 + STEPS] {
         let settings = Settings {
             ds: 0.002,
@@ -163,15 +165,8 @@ fn benches(c: &mut Criterion) {
             |b, _| {
                 b.iter(|| {
                     let branch =
-                        continue_cycles(&slow, &slow_params, free, &hopf, &settings, &cycle)
-                            .unwrap();
-                    assert_eq!(
-                        branch.points.len(),
-                        steps + 1,
-                        "{}",
-                        branch.termination.reason
-                    );
-                    branch
+                        continue_cycles(&slow, &slow_params, free, &hopf, &settings, &cycle);
+                    took(branch.unwrap(), steps)
                 })
             },
         );
