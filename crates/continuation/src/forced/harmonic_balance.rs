@@ -509,6 +509,12 @@ impl<P: DynProblem + ?Sized> CurveSystem for Balance<'_, P> {
     }
 
     fn accept(&mut self, point: &mut Series, _steps: usize) -> Result<(), Stop> {
+        // The period is no unknown here (it follows from the parameter): the run ends at
+        // the first point whose forcing period exceeds the bound.
+        let bound = self.forced.collocation.max_period;
+        if point.period / self.galerkin.subharmonic as f64 > bound {
+            return Err(Stop::PeriodBound { bound });
+        }
         let options = &self.forced.harmonic_balance;
         let fraction = self.top_share(point);
         if fraction > options.resolution_tolerance {

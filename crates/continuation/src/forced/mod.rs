@@ -100,8 +100,9 @@ pub struct ForcedSettings {
     #[serde(default)]
     pub method: ForcedMethod,
     /// The collocation mesh, its adaptation and the stored profiles, as for cycles;
-    /// `max_period` bounds the forcing period of a collocation run. Harmonic balance
-    /// stores its profiles on this mesh too.
+    /// `max_period` bounds the forcing period of either method (collocation ends exactly
+    /// on the bound; harmonic balance, whose period follows from the parameter, at the
+    /// first point beyond it). Harmonic balance stores its profiles on this mesh too.
     pub collocation: CycleSettings,
     /// The harmonic-balance truncation (used with [`ForcedMethod::HarmonicBalance`]).
     #[serde(default)]

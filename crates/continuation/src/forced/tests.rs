@@ -286,6 +286,32 @@ fn a_closed_curve_of_responses_ends_the_run_with_its_folds_located() {
     }
 }
 
+/// Harmonic balance ends at the first response whose forcing period `2 pi / Omega`
+/// exceeds `max_period` (its period is no unknown: it follows from `Omega`).
+#[test]
+fn harmonic_balance_stops_beyond_the_period_bound() {
+    let problem = linear(1.0, 0.1);
+    let params = problem.info().default_parameters();
+    let run = Settings {
+        direction: Direction::Backward,
+        ..settings(0.5, 1.5)
+    };
+    let mut method = balance(3);
+    method.collocation.max_period = 7.0;
+    let branch = continue_forced(&problem, &params, 0, &[0.0, 0.0], &run, &method).unwrap();
+    assert_eq!(branch.termination.reason, "backward: period bound 7 reached");
+    let periods: Vec<f64> = branch.points.iter().map(|p| p.period.unwrap()).collect();
+    let (last, before) = periods.split_last().unwrap();
+    assert!(
+        *last > 7.0 && before.iter().all(|&t| t <= 7.0),
+        "{periods:?}"
+    );
+    for p in &branch.points {
+        let want = 2.0 * PI / p.parameter;
+        assert!((p.period.unwrap() - want).abs() < 1e-12, "{p:?}");
+    }
+}
+
 #[test]
 fn an_autonomous_problem_has_no_forced_response() {
     let problem = Free(linear(1.0, 0.1).0);
