@@ -299,7 +299,10 @@ fn harmonic_balance_stops_beyond_the_period_bound() {
     let mut method = balance(3);
     method.collocation.max_period = 7.0;
     let branch = continue_forced(&problem, &params, 0, &[0.0, 0.0], &run, &method).unwrap();
-    assert_eq!(branch.termination.reason, "backward: period bound 7 reached");
+    assert_eq!(
+        branch.termination.reason,
+        "backward: period bound 7 reached"
+    );
     let periods: Vec<f64> = branch.points.iter().map(|p| p.period.unwrap()).collect();
     let (last, before) = periods.split_last().unwrap();
     assert!(
