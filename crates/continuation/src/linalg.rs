@@ -112,7 +112,7 @@ pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<Complex<f64>>, EigenError>
     Ok(ev)
 }
 
-fn sort_eigenvalues(ev: &mut [Complex<f64>]) {
+pub(crate) fn sort_eigenvalues(ev: &mut [Complex<f64>]) {
     ev.sort_by(|x, y| {
         y.re.partial_cmp(&x.re)
             .unwrap_or(std::cmp::Ordering::Equal)
