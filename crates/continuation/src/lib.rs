@@ -47,6 +47,7 @@
 #![warn(missing_docs)]
 
 pub mod api;
+mod arnoldi;
 pub mod branch;
 mod codim2;
 mod corrector;
@@ -71,6 +72,7 @@ pub mod progress;
 pub mod settings;
 mod sparse_equilibria;
 mod sparse_kernel;
+mod sparse_spectrum;
 pub mod sparsity;
 pub mod special_kind;
 mod stepsize;

@@ -29,8 +29,9 @@ pub enum LinearAlgebra {
     /// Dense LU, eigenvalues at every point, every test function.
     Dense,
     /// Sparse LU of the bordered Jacobian with compressed AD Jacobians (the problem must
-    /// declare a pattern): folds only, no eigenvalues, so no stability, branch points or
-    /// Hopf points.
+    /// declare a pattern): stability and Hopf points from the [`Settings::eigenvalues`]
+    /// eigenvalues nearest the imaginary axis (shift-and-invert Arnoldi), folds; no branch
+    /// points.
     Sparse,
 }
 
@@ -39,6 +40,14 @@ pub enum LinearAlgebra {
 /// eigenvalues) until its `O(n^3)` work per step becomes the obstacle (about 0.5 s per
 /// step at n = 500 extrapolated from the dense timings, growing like n^2.5).
 pub const SPARSE_MIN_DIM: usize = 500;
+
+/// Default of [`Settings::eigenvalues`]: how many eigenvalues of `f_x` nearest the
+/// imaginary axis the sparse path computes at each point.
+pub const SPARSE_EIGENVALUES: usize = 6;
+
+fn default_eigenvalues() -> usize {
+    SPARSE_EIGENVALUES
+}
 
 /// Largest fraction of non-zero entries of `f_x` for which `LinearAlgebra::Auto` takes
 /// the sparse path.
@@ -131,6 +140,11 @@ pub struct Settings {
     /// Dense or sparse linear algebra for branches of equilibria (default automatic).
     #[serde(default)]
     pub linear_algebra: LinearAlgebra,
+    /// Eigenvalues of `f_x` nearest the imaginary axis computed at each point on the
+    /// sparse path, the window that decides stability (default [`SPARSE_EIGENVALUES`];
+    /// widened where it cannot decide). The dense path computes all of them.
+    #[serde(default = "default_eigenvalues")]
+    pub eigenvalues: usize,
 }
 
 impl Default for Settings {
@@ -153,6 +167,7 @@ impl Default for Settings {
             at: Vec::new(),
             stop_at: Vec::new(),
             linear_algebra: LinearAlgebra::Auto,
+            eigenvalues: SPARSE_EIGENVALUES,
         }
     }
 }
@@ -214,6 +229,13 @@ impl Settings {
                 name: format!("stop_at {}", stop.kind),
                 value: 0.0,
                 requirement: "a count of 1 or more".into(),
+            });
+        }
+        if self.eigenvalues == 0 {
+            return Err(ContinuationError::InvalidSetting {
+                name: "eigenvalues".into(),
+                value: 0.0,
+                requirement: "at least 1".into(),
             });
         }
         if self.max_newton_iterations == 0 {

@@ -1,20 +1,31 @@
 //! Branches of equilibria of large sparse systems as a curve kind of the
 //! [tracer](crate::tracer): the pseudo-arclength corrector and the tangent on the sparse
-//! bordered Jacobian ([`SparseKernel`]), and folds from the sign change of the tangent's
-//! parameter component (no determinant, no eigenvalues).
+//! bordered Jacobian ([`SparseKernel`]), stability from the eigenvalues of `f_x` nearest
+//! the imaginary axis ([`ShiftedJacobian`]: shift-and-invert Arnoldi), folds from the sign
+//! change of the tangent's parameter component (no determinant), and Hopf points from a
+//! complex pair of those eigenvalues crossing the imaginary axis.
 //!
-//! What this path does not compute yet: eigenvalues, hence stability (points are recorded
-//! with `stability_unknown: true`), branch points, Hopf points and fold normal forms.
-//! Folds are located by Brent's method on the tangent's parameter component, not refined
-//! on the minimally augmented system.
+//! The count of unstable eigenvalues is kept consistent along the branch: when it changes
+//! over a step, the window of eigenvalues at the new point is widened until a wider window
+//! confirms the new count (an eigenvalue may have entered or left the window unseen), up to
+//! [`MAX_WIDENINGS`] times. A point whose eigenvalues did not converge is recorded with
+//! `stability_unknown: true`.
+//!
+//! What this path does not compute yet: branch points, fold and Hopf normal forms. Folds
+//! are located by Brent's method on the tangent's parameter component, not refined on the
+//! minimally augmented system.
 
-use crate::branch::{Branch, NamedValues, Point, SpecialKind, SpecialPoint};
+use nalgebra::Complex;
+
+use crate::branch::{complex_pairs, Branch, NamedValues, Point, SpecialKind, SpecialPoint};
 use crate::corrector::max_norm;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
+use crate::linalg::sort_eigenvalues;
 use crate::problem::DynProblem;
 use crate::settings::Settings;
 use crate::sparse_kernel::SparseKernel;
+use crate::sparse_spectrum::{ShiftedJacobian, Spectrum};
 use crate::sparsity::Pattern;
 use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
@@ -22,25 +33,75 @@ use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limi
 /// Newton iterations allowed when converging onto the branch from the start guess.
 const START_ITERATIONS: usize = 50;
 
-/// A corrected point `y = (x, lambda)` with its unit tangent.
+/// Test functions, in the order of [`CurveSystem::test_value`].
+const FOLD: usize = 0;
+const HOPF: usize = 1;
+
+/// How many times the window of eigenvalues is doubled at one point to confirm a change
+/// of the unstable count.
+pub(crate) const MAX_WIDENINGS: usize = 3;
+
+/// Largest real part, relative to `1 + |z|`, of the pair at a located Hopf point.
+const ON_AXIS: f64 = 1e-6;
+
+/// A corrected point `y = (x, lambda)` with its unit tangent and, where computed, the
+/// eigenvalues of `f_x` nearest the imaginary axis.
 #[derive(Clone, Debug)]
 pub(crate) struct SparsePoint {
     y: Vec<f64>,
     tangent: Vec<f64>,
+    spectrum: Option<Spectrum>,
 }
 
-/// A located special point: a fold or a user point.
+impl SparsePoint {
+    /// The Hopf test: the smallest `|re|` of the complex eigenvalues found, with the sign
+    /// `(-1)^u`, `u` the number of those pairs in the right half-plane (`None` without
+    /// complex eigenvalues or without spectrum). It is continuous and changes sign where a
+    /// pair crosses the imaginary axis; it jumps (and may change sign) where a pair enters
+    /// or leaves the window, which [`SparseEquilibria::hopf_point`] tells apart.
+    fn hopf_test(&self) -> Option<f64> {
+        let spectrum = self.spectrum.as_ref()?;
+        let nearest = spectrum
+            .eigenvalues
+            .iter()
+            .filter(|z| is_complex(z))
+            .map(|z| z.re.abs())
+            .reduce(f64::min)?;
+        let pairs = complex_unstable(spectrum) / 2;
+        let sign = if pairs % 2 == 0 { 1.0 } else { -1.0 };
+        Some(sign * nearest)
+    }
+}
+
+/// Whether an eigenvalue is one of a complex pair (the dense path's threshold).
+fn is_complex(z: &Complex<f64>) -> bool {
+    z.im.abs() > 1e-8 * (1.0 + z.norm())
+}
+
+/// Complex eigenvalues with a positive real part among those found.
+fn complex_unstable(spectrum: &Spectrum) -> usize {
+    spectrum
+        .eigenvalues
+        .iter()
+        .filter(|z| is_complex(z) && z.re > 0.0)
+        .count()
+}
+
+/// A located special point: a fold, a Hopf point or a user point.
 #[derive(Clone, Debug)]
 pub(crate) struct SparseSpecial {
     kind: SpecialKind,
     y: Vec<f64>,
     residual: f64,
+    eigenvalues: Vec<Complex<f64>>,
+    frequency: Option<f64>,
 }
 
 /// Equilibria `f(x, lambda) = 0` of a problem with a sparse `f_x`.
 struct SparseEquilibria<'a, P: ?Sized> {
     eval: Evaluator<'a, P>,
     kernel: SparseKernel,
+    shifted: ShiftedJacobian,
     settings: Settings,
 }
 
@@ -49,10 +110,64 @@ impl<P: DynProblem + ?Sized> SparseEquilibria<'_, P> {
         self.eval.dim()
     }
 
-    /// The point `y` with its tangent oriented along `reference`.
-    fn analysed(&mut self, y: Vec<f64>, reference: &[f64]) -> Option<SparsePoint> {
+    /// The point `y` with its tangent oriented along `reference` and, when `window` is
+    /// given, the eigenvalues of `f_x` in a window of at least that many.
+    fn analysed(
+        &mut self,
+        y: Vec<f64>,
+        reference: &[f64],
+        window: Option<usize>,
+    ) -> Option<SparsePoint> {
         let tangent = self.kernel.tangent(&mut self.eval, &y, reference)?;
-        Some(SparsePoint { y, tangent })
+        let spectrum = window.and_then(|w| self.spectrum(&y, w));
+        Some(SparsePoint {
+            y,
+            tangent,
+            spectrum,
+        })
+    }
+
+    /// The eigenvalues of `f_x` at `y` nearest the imaginary axis, at least `window` of
+    /// them; `None` when Arnoldi fails (the point's stability is then unknown).
+    fn spectrum(&mut self, y: &[f64], window: usize) -> Option<Spectrum> {
+        let fx = self.kernel.jacobian_x(&mut self.eval, y)?;
+        self.shifted.spectrum(fx, window).ok()
+    }
+
+    /// The window of eigenvalues a step from `from` starts with: `from`'s (it only grows
+    /// along a branch), or the setting.
+    fn window(&self, from: &SparsePoint) -> usize {
+        from.spectrum
+            .as_ref()
+            .map_or(self.settings.eigenvalues, |s| s.window)
+    }
+
+    /// `next`'s spectrum checked where its unstable count differs from `from`'s: an
+    /// eigenvalue may have entered or left the window unseen. The window is doubled (up
+    /// to [`MAX_WIDENINGS`] times) until a wider window confirms the count; the widest
+    /// spectrum computed is kept, so the window only grows along the branch.
+    fn consistent(&mut self, from: &SparsePoint, next: &mut SparsePoint) {
+        let Some(before) = from.spectrum.as_ref().map(Spectrum::unstable) else {
+            return;
+        };
+        let n = self.n();
+        for _ in 0..MAX_WIDENINGS {
+            let Some(current) = &next.spectrum else {
+                return;
+            };
+            if current.unstable() == before || current.window >= n {
+                return;
+            }
+            let count = current.unstable();
+            let Some(wider) = self.spectrum(&next.y, 2 * current.window) else {
+                return;
+            };
+            let confirmed = wider.unstable() == count;
+            next.spectrum = Some(wider);
+            if confirmed {
+                return;
+            }
+        }
     }
 
     /// Newton from the start guess at the start parameter (the corrector with the border
@@ -78,13 +193,42 @@ impl<P: DynProblem + ?Sized> SparseEquilibria<'_, P> {
                 residual: max_norm(&f),
             });
         };
+        let window = Some(self.settings.eigenvalues);
         let start = self
-            .analysed(y, &e_lambda)
+            .analysed(y, &e_lambda, window)
             .ok_or(ContinuationError::SingularStart)?;
         Ok(if start.tangent[n] < 0.0 {
             self.reversed(&start)
         } else {
             start
+        })
+    }
+
+    /// The Hopf point at a sign change of the Hopf test: where a complex pair crosses the
+    /// imaginary axis, i.e. the ends of the step differ in their count of unstable complex
+    /// eigenvalues and the located point has a pair on the axis (real part at most
+    /// [`ON_AXIS`] relative to its modulus). `None` for a sign change from a pair entering
+    /// or leaving the window (the test jumps there, and the located point has no pair on
+    /// the axis), or an unlocated zero.
+    fn hopf_point(&mut self, crossing: Crossing<SparsePoint>) -> Option<SparseSpecial> {
+        let [before, after] = crossing.ends.each_ref().map(|p| p.spectrum.as_ref());
+        if !crossing.located || complex_unstable(before?) == complex_unstable(after?) {
+            return None;
+        }
+        let spectrum = crossing.point.spectrum?;
+        let pair = spectrum
+            .eigenvalues
+            .iter()
+            .filter(|z| is_complex(z) && z.im > 0.0)
+            .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+            .filter(|z| z.re.abs() <= ON_AXIS * (1.0 + z.norm()))?;
+        let y = crossing.point.y;
+        Some(SparseSpecial {
+            kind: SpecialKind::H,
+            residual: self.residual(&y).max(pair.re.abs()),
+            y,
+            frequency: Some(pair.im),
+            eigenvalues: spectrum.eigenvalues,
         })
     }
 
@@ -122,12 +266,17 @@ impl<P: DynProblem + ?Sized> CurveSystem for SparseEquilibria<'_, P> {
         &mut self,
         from: &Self::Point,
         ds: f64,
-        _detail: Detail,
+        detail: Detail,
     ) -> Option<(Self::Point, usize)> {
         let (y, iterations) =
             self.kernel
                 .correct(&mut self.eval, &from.y, &from.tangent, ds, &self.settings)?;
-        Some((self.analysed(y, &from.tangent)?, iterations))
+        let window = matches!(detail, Detail::Full | Detail::Test(HOPF)).then(|| self.window(from));
+        let mut next = self.analysed(y, &from.tangent, window)?;
+        if detail == Detail::Full {
+            self.consistent(from, &mut next);
+        }
+        Some((next, iterations))
     }
 
     fn tangent_cosine(&self, a: &Self::Point, b: &Self::Point) -> f64 {
@@ -138,6 +287,7 @@ impl<P: DynProblem + ?Sized> CurveSystem for SparseEquilibria<'_, P> {
         SparsePoint {
             y: point.y.clone(),
             tangent: point.tangent.iter().map(|v| -v).collect(),
+            spectrum: point.spectrum.clone(),
         }
     }
 
@@ -154,22 +304,35 @@ impl<P: DynProblem + ?Sized> CurveSystem for SparseEquilibria<'_, P> {
     }
 
     fn test_count(&self) -> usize {
-        1
+        2
     }
 
-    fn test_value(&self, _test: usize, point: &Self::Point) -> Option<f64> {
-        self.settings.detect.fold.then(|| point.tangent[self.n()])
+    fn test_value(&self, test: usize, point: &Self::Point) -> Option<f64> {
+        match test {
+            FOLD => self.settings.detect.fold.then(|| point.tangent[self.n()]),
+            _ => point.hopf_test().filter(|_| self.settings.detect.hopf),
+        }
     }
 
     fn special(&mut self, crossing: Crossing<Self::Point>) -> Option<Self::Special> {
+        if crossing.test == HOPF {
+            return self.hopf_point(crossing);
+        }
+        let window = self.window(&crossing.ends[0]);
         let y = crossing.point.y;
         let residual = self
             .residual(&y)
             .max(crossing.point.tangent[self.n()].abs());
+        let eigenvalues = self
+            .spectrum(&y, window)
+            .map(|s| s.eigenvalues)
+            .unwrap_or_default();
         Some(SparseSpecial {
             kind: SpecialKind::LP,
             y,
             residual,
+            eigenvalues,
+            frequency: None,
         })
     }
 
@@ -186,6 +349,8 @@ impl<P: DynProblem + ?Sized> CurveSystem for SparseEquilibria<'_, P> {
             kind: SpecialKind::UZ,
             y: point.y,
             residual,
+            eigenvalues: point.spectrum.map(|s| s.eigenvalues).unwrap_or_default(),
+            frequency: None,
         }
     }
 
@@ -214,13 +379,22 @@ impl<P: DynProblem + ?Sized> CurveSystem for SparseEquilibria<'_, P> {
 
     fn record(&mut self, point: &Self::Point, index: usize, _last: bool) -> Point {
         let n = self.n();
+        let (stable, unstable, eigenvalues) = match &point.spectrum {
+            Some(spectrum) => {
+                let unstable = spectrum.unstable();
+                (unstable == 0, unstable, sorted(&spectrum.eigenvalues))
+            }
+            None => (false, 0, Vec::new()),
+        };
         Point {
             index,
             parameter: point.y[n],
             x: point.y[..n].to_vec(),
             derived: self.derived(&point.y),
-            stable: false,
-            stability_unknown: true,
+            stable,
+            unstable,
+            eigenvalues,
+            stability_unknown: point.spectrum.is_none(),
             ..Point::default()
         }
     }
@@ -235,9 +409,18 @@ impl<P: DynProblem + ?Sized> CurveSystem for SparseEquilibria<'_, P> {
         let at = (special.y[n], special.y[..n].to_vec());
         SpecialPoint {
             derived: self.derived(&special.y),
+            eigenvalues: sorted(&special.eigenvalues),
+            frequency: special.frequency,
             ..SpecialPoint::new(special.kind, label, index, at, special.residual)
         }
     }
+}
+
+/// Eigenvalues as `[re, im]` pairs by decreasing real part, as the dense path writes them.
+fn sorted(eigenvalues: &[Complex<f64>]) -> Vec<[f64; 2]> {
+    let mut ev = eigenvalues.to_vec();
+    sort_eigenvalues(&mut ev);
+    complex_pairs(&ev)
 }
 
 /// Traces the branch of equilibria through the start guess `start` at parameters
@@ -252,13 +435,97 @@ pub(crate) fn run_sparse<P: DynProblem + ?Sized>(
     settings: &Settings,
 ) -> Result<Branch, ContinuationError> {
     let dim = pattern.dim() + 1;
+    let shifted =
+        ShiftedJacobian::new(&pattern).ok_or(ContinuationError::SparseAnalysis { dim: dim - 1 })?;
     let kernel = SparseKernel::new(pattern).ok_or(ContinuationError::SparseAnalysis { dim })?;
     let mut sys = SparseEquilibria {
         eval: Evaluator::new(problem, params, free),
         kernel,
+        shifted,
         settings: settings.clone(),
     };
     let start = sys.start(start)?;
     let run = trace(&mut sys, start, settings);
     Ok(assemble(&mut sys, run))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::branch::SpecialKind;
+    use crate::problem::{Parameter, Problem, ProblemInfo, Scalar};
+    use crate::settings::{LinearAlgebra, Settings};
+    use crate::sparsity::Pattern;
+
+    /// `m` uncoupled oscillators `z_b' = (lambda - c_b + i w_b) z_b - |z_b|^2 z_b` in real
+    /// form, `c_b = b + 1`, `w_b = 1 + b / 10`: the equilibrium 0 has the eigenvalues
+    /// `lambda - c_b +- i w_b`, so a Hopf point at `lambda = c_b` with frequency `w_b`.
+    struct Oscillators(ProblemInfo);
+
+    impl Oscillators {
+        fn new(m: usize) -> Self {
+            Oscillators(ProblemInfo {
+                name: "oscillators".into(),
+                description: String::new(),
+                variables: (0..2 * m).map(|i| format!("u{i}")).collect(),
+                parameters: vec![Parameter::new("lambda", 0.0, "")],
+                derived: vec![],
+                start: vec![0.0; 2 * m],
+            })
+        }
+    }
+
+    impl Problem for Oscillators {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, u: &[S], p: &[S], f: &mut [S]) {
+            for b in 0..u.len() / 2 {
+                let (x, y) = (u[2 * b], u[2 * b + 1]);
+                let growth = p[0] - (b as f64 + 1.0);
+                let w = 1.0 + b as f64 / 10.0;
+                let r2 = x * x + y * y;
+                f[2 * b] = growth * x - y * w - r2 * x;
+                f[2 * b + 1] = x * w + growth * y - r2 * y;
+            }
+        }
+        fn jacobian_pattern(&self) -> Option<Pattern> {
+            let n = self.0.dim();
+            let reads: Vec<Vec<usize>> = (0..n).map(|i| vec![i & !1, i | 1]).collect();
+            Some(Pattern::from_rows(n, &reads).unwrap())
+        }
+    }
+
+    #[test]
+    fn hopf_points_of_the_trivial_state_are_where_the_closed_form_puts_them() {
+        let problem = Oscillators::new(40);
+        let settings = Settings {
+            ds: 0.1,
+            ds_max: 0.2,
+            param_max: 3.5,
+            linear_algebra: LinearAlgebra::Sparse,
+            ..Settings::default()
+        };
+        let branch =
+            crate::continue_branch(&problem, &[0.0], 0, &problem.0.start, &settings).unwrap();
+        let hopf: Vec<_> = branch.special_points_of(SpecialKind::H).collect();
+        assert_eq!(hopf.len(), 3, "{:?}", branch.special_points);
+        for (b, h) in hopf.iter().enumerate() {
+            let (c, w) = (b as f64 + 1.0, 1.0 + b as f64 / 10.0);
+            assert!((h.parameter - c).abs() < 1e-9, "{b}: {}", h.parameter);
+            assert!(
+                (h.frequency.unwrap() - w).abs() < 1e-9,
+                "{b}: {:?}",
+                h.frequency
+            );
+        }
+        // Past lambda = 3 the pairs of c = 1, 2, 3 are unstable, although the pair of
+        // c = 1 is by then farther from 0 than stable ones: the window must have widened.
+        for p in &branch.points {
+            let expected = 2 * (0..40).filter(|&b| p.parameter > b as f64 + 1.0).count();
+            assert!(!p.stability_unknown);
+            assert_eq!(p.unstable, expected, "lambda = {}", p.parameter);
+            assert_eq!(p.stable, expected == 0);
+        }
+        assert_eq!(branch.points.last().unwrap().parameter, 3.5);
+    }
 }

@@ -20,6 +20,24 @@ use crate::problem::DynProblem;
 use crate::settings::Settings;
 use crate::sparsity::{Colouring, Pattern};
 
+/// Size of the border row relative to the largest entry of `f_x` after scaling: small
+/// enough that the row is never chosen as a pivot while `f_x` offers one.
+const BORDER_SIZE: f64 = 1e-8;
+
+/// The power of two that brings the largest entry of `border` to about [`BORDER_SIZE`]
+/// times the largest entry of `f_x` (values `fx`). The border row is dense: where partial
+/// pivoting picks it early (its Schur-complement entries grow along the elimination),
+/// the whole factor fills in. Scaled down it is picked only where `f_x` has no pivot
+/// left (at a fold), at the end. A power of two changes no rounding.
+fn border_scale(fx: &[f64], border: &[f64]) -> f64 {
+    let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (a, b) = (largest(fx), largest(border));
+    if !(a > 0.0 && b > 0.0 && a.is_finite() && b.is_finite()) {
+        return 1.0;
+    }
+    (BORDER_SIZE * a / b).log2().round().exp2()
+}
+
 /// The bordered sparse Jacobian of a problem of dimension `n` and its factorisation.
 pub(crate) struct SparseKernel {
     n: usize,
@@ -35,6 +53,8 @@ pub(crate) struct SparseKernel {
     f_lambda: Vec<f64>,
     f: Vec<f64>,
     symbolic: SymbolicLu<usize>,
+    /// The power of two the border row is multiplied by in the last factorisation.
+    border_scale: f64,
 }
 
 impl SparseKernel {
@@ -66,6 +86,7 @@ impl SparseKernel {
             col_ptr,
             row_idx,
             symbolic,
+            border_scale: 1.0,
         })
     }
 
@@ -78,22 +99,17 @@ impl SparseKernel {
         border: &[f64],
     ) -> Option<Lu<usize, f64>> {
         let n = self.n;
-        eval.jacobian_compressed(
-            y,
-            &mut self.f,
-            (&self.pattern, &self.colouring),
-            &mut self.fx_values,
-            &mut self.f_lambda,
-        );
+        self.evaluate(eval, y);
+        self.border_scale = border_scale(&self.fx_values, border);
         for (j, &b) in border[..n].iter().enumerate() {
             let (from, to) = (self.pattern.col_start()[j], self.pattern.col_start()[j + 1]);
             let start = self.col_ptr[j];
             self.values[start..start + to - from].copy_from_slice(&self.fx_values[from..to]);
-            self.values[start + to - from] = b;
+            self.values[start + to - from] = b * self.border_scale;
         }
         let last = self.col_ptr[n];
         self.values[last..last + n].copy_from_slice(&self.f_lambda);
-        self.values[last + n] = border[n];
+        self.values[last + n] = border[n] * self.border_scale;
         if self.values.iter().any(|v| !v.is_finite()) {
             return None;
         }
@@ -101,6 +117,31 @@ impl SparseKernel {
             SymbolicSparseColMatRef::new_checked(n + 1, n + 1, &self.col_ptr, None, &self.row_idx);
         let matrix = SparseColMatRef::new(structure, &self.values);
         Lu::try_new_with_symbolic(self.symbolic.clone(), matrix).ok()
+    }
+
+    /// Evaluates `f`, `f_x` and `f_lambda` at `y` by compressed AD.
+    fn evaluate<P: DynProblem + ?Sized>(&mut self, eval: &mut Evaluator<P>, y: &[f64]) {
+        eval.jacobian_compressed(
+            y,
+            &mut self.f,
+            (&self.pattern, &self.colouring),
+            &mut self.fx_values,
+            &mut self.f_lambda,
+        );
+    }
+
+    /// The entries of `f_x` at `y` in the order of the pattern; `None` when one is not
+    /// finite.
+    pub fn jacobian_x<P: DynProblem + ?Sized>(
+        &mut self,
+        eval: &mut Evaluator<P>,
+        y: &[f64],
+    ) -> Option<&[f64]> {
+        self.evaluate(eval, y);
+        self.fx_values
+            .iter()
+            .all(|v| v.is_finite())
+            .then_some(&self.fx_values[..])
     }
 
     /// Solves `A x = b` in place with a factorisation; `false` when `x` is not finite.
@@ -134,7 +175,7 @@ impl SparseKernel {
             for (ri, fi) in r.iter_mut().zip(&self.f) {
                 *ri = -fi;
             }
-            r[n] = -constraint;
+            r[n] = -constraint * self.border_scale;
             if !Self::solve(&lu, &mut r) {
                 return None;
             }

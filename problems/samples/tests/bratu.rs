@@ -1,6 +1,7 @@
 //! The 1-D Bratu problem at several grid sizes: its discrete folds against AUTO-07p's
-//! values, their convergence to the continuum fold with order 2, and the sparse path
-//! against the dense one on a whole branch.
+//! values, their convergence to the continuum fold with order 2, the sparse path against
+//! the dense one on a whole branch (points, folds, eigenvalues and stability), and the
+//! sparse path's eigenvalues at lambda = 0 against the discrete Laplacian's closed form.
 
 use continuation::{
     continue_branch, Branch, LinearAlgebra, Problem, Settings, SpecialKind, StopAt,
@@ -76,19 +77,41 @@ fn sparse_and_dense_paths_agree_on_the_whole_branch() {
     assert_eq!(dense.points.len(), sparse.points.len());
     assert!(dense.points.len() > 10);
     let mut largest = 0.0f64;
+    let mut largest_eigenvalue = 0.0f64;
     for (d, s) in dense.points.iter().zip(&sparse.points) {
         largest = largest.max((d.parameter - s.parameter).abs());
         for (a, b) in d.x.iter().zip(&s.x) {
             largest = largest.max((a - b).abs());
         }
-        // The dense path has the eigenvalues, the sparse one says it has none.
+        // The dense path has all n eigenvalues; the sparse path's few (nearest the
+        // imaginary axis) are the dense path's leading ones, by decreasing real part.
         assert!(!d.stability_unknown && d.eigenvalues.len() == n);
-        assert!(s.stability_unknown && s.eigenvalues.is_empty());
+        assert!(!s.stability_unknown && s.eigenvalues.len() >= 6);
+        for (a, b) in s.eigenvalues.iter().zip(&d.eigenvalues) {
+            largest_eigenvalue = largest_eigenvalue
+                .max((a[0] - b[0]).abs())
+                .max((a[1] - b[1]).abs());
+        }
+        assert_eq!(
+            (s.stable, s.unstable),
+            (d.stable, d.unstable),
+            "point {}",
+            d.index
+        );
     }
     assert!(largest < 1e-10, "largest difference {largest:e}");
+    assert!(
+        largest_eigenvalue < 1e-10,
+        "largest eigenvalue difference {largest_eigenvalue:e}"
+    );
     // The lower branch is stable, the upper one has one unstable eigenvalue.
-    assert!(dense.points[1].stable);
-    assert_eq!(dense.points.last().unwrap().unstable, 1);
+    for b in [&dense, &sparse] {
+        let fold = b.special_points_of(SpecialKind::LP).next().unwrap().index;
+        assert!(b.points[..=fold]
+            .iter()
+            .all(|p| p.stable && p.unstable == 0));
+        assert!(b.points[fold + 1..].iter().all(|p| p.unstable == 1));
+    }
     let folds = |b: &Branch| -> Vec<f64> {
         b.special_points_of(SpecialKind::LP)
             .map(|s| s.parameter)
@@ -98,4 +121,31 @@ fn sparse_and_dense_paths_agree_on_the_whole_branch() {
     assert_eq!(fd.len(), 1);
     assert_eq!(fs.len(), 1);
     assert!((fd[0] - fs[0]).abs() < 1e-10, "{fd:?} vs {fs:?}");
+}
+
+#[test]
+fn sparse_eigenvalues_at_lambda_zero_are_the_discrete_laplacians() {
+    // At lambda = 0, f_x is the 3-point Laplacian times h^2 (the problem's scaling): its
+    // eigenvalues are -4 sin^2(k pi h / 2), k = 1, ..., n.
+    let n = 500;
+    let settings = Settings {
+        max_steps: 1,
+        ..Settings::default()
+    };
+    let b = branch(n, LinearAlgebra::Sparse, settings);
+    let start = &b.points[0];
+    assert_eq!(start.parameter, 0.0);
+    assert!(start.stable && start.eigenvalues.len() >= 6);
+    let h = 1.0 / (n as f64 + 1.0);
+    for (k, z) in start.eigenvalues.iter().enumerate() {
+        let exact = -4.0
+            * ((k + 1) as f64 * std::f64::consts::PI * h / 2.0)
+                .sin()
+                .powi(2);
+        assert!(
+            (z[0] - exact).abs() < 1e-10 * exact.abs() && z[1] == 0.0,
+            "k = {}: {z:?} vs {exact}",
+            k + 1
+        );
+    }
 }
