@@ -1,5 +1,7 @@
-//! Criterion benchmarks of continuation steps on the 1-D Bratu problem: the sparse path at
-//! n = 100, 1000, 10000 and the dense path (with eigenvalues) at n = 100, 200. Each size
+//! Criterion benchmarks of continuation steps with stability on the 1-D Bratu problem: the
+//! sparse path (the default 6 eigenvalues nearest the imaginary axis by shift-and-invert
+//! Arnoldi) at n = 100, 1000, 10000, 100000 and the dense path (all eigenvalues) at
+//! n = 100, 200. Each size
 //! runs 1 and 21 steps of fixed length from lambda = 0; the time of one step is the
 //! difference of the medians over 20 (the start's Newton and the symbolic analysis cancel).
 //!
@@ -39,7 +41,7 @@ fn bench_size(c: &mut Criterion, linear_algebra: LinearAlgebra, n: usize) {
 }
 
 fn benches(c: &mut Criterion) {
-    for n in [100, 1000, 10_000] {
+    for n in [100, 1000, 10_000, 100_000] {
         bench_size(c, LinearAlgebra::Sparse, n);
     }
     for n in [100, 200] {

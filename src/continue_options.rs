@@ -131,9 +131,13 @@ pub struct Args {
     pub out_dir: Option<String>,
     /// Linear algebra of a branch of equilibria: auto (sparse for problems that declare a
     /// Jacobian pattern with at least 500 unknowns and at most 5% non-zeros), dense, or
-    /// sparse (folds only: no eigenvalues, so no stability, BP or Hopf points).
+    /// sparse (stability and Hopf points from a few eigenvalues, folds; no BP).
     #[arg(long = "linear-algebra", value_enum, default_value = "auto")]
     pub linear_algebra: LinearAlgebraArg,
+    /// Eigenvalues nearest the imaginary axis computed at each point on the sparse path
+    /// (at least 1; widened where they cannot decide stability).
+    #[arg(long, value_name = "K", default_value_t = continuation::settings::SPARSE_EIGENVALUES)]
+    pub eigenvalues: usize,
 }
 
 /// `--method` values.
@@ -153,7 +157,7 @@ pub enum LinearAlgebraArg {
     Auto,
     /// Dense LU and eigenvalues at every point.
     Dense,
-    /// Sparse LU of the bordered Jacobian; folds only, no stability.
+    /// Sparse LU of the bordered Jacobian, stability from a few eigenvalues (--eigenvalues).
     Sparse,
 }
 
@@ -300,6 +304,7 @@ impl Args {
                 LinearAlgebraArg::Dense => LinearAlgebra::Dense,
                 LinearAlgebraArg::Sparse => LinearAlgebra::Sparse,
             },
+            eigenvalues: self.eigenvalues,
             ..defaults
         };
         self.steps.apply(settings)

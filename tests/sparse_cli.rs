@@ -36,10 +36,56 @@ fn the_grid_size_is_part_of_the_name_and_the_sparse_fold_matches_auto() {
         "{}",
         fold.parameter
     );
+    // Up to the fold the branch is stable, judged from 6 eigenvalues at each point.
     assert!(branch
         .points
         .iter()
-        .all(|p| p.stability_unknown && p.eigenvalues.is_empty()));
+        .all(|p| !p.stability_unknown && p.stable && p.eigenvalues.len() >= 6));
+}
+
+#[test]
+fn the_eigenvalue_window_is_an_option() {
+    let path = temp_path("bratu-60-k3.json");
+    let out = bifurcar(&[
+        "continue",
+        "bratu-1d:n=60",
+        "--param",
+        "lambda",
+        "--max",
+        "1",
+        "--ds",
+        "0.5",
+        "--linear-algebra",
+        "sparse",
+        "--eigenvalues",
+        "3",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let branch = read_branch(&path);
+    assert!(branch
+        .points
+        .iter()
+        .all(|p| p.stable && (3..=4).contains(&p.eigenvalues.len())));
+    let out = bifurcar(&[
+        "continue",
+        "bratu-1d:n=60",
+        "--param",
+        "lambda",
+        "--linear-algebra",
+        "sparse",
+        "--eigenvalues",
+        "0",
+        "--out",
+        "-",
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("setting eigenvalues = 0 must be at least 1"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]

@@ -36,9 +36,10 @@ pub enum LinearAlgebra {
 }
 
 /// Smallest dimension for which `LinearAlgebra::Auto` takes the sparse path. The sparse
-/// path computes no stability yet, so the automatic choice keeps the dense path (with
-/// eigenvalues) until its `O(n^3)` work per step becomes the obstacle (about 0.5 s per
-/// step at n = 500 extrapolated from the dense timings, growing like n^2.5).
+/// path has no branch points and judges stability from a few eigenvalues, so the
+/// automatic choice keeps the dense path (every eigenvalue, every test function) until
+/// its `O(n^3)` work per step becomes the obstacle (about 0.5 s per step at n = 500
+/// extrapolated from the dense timings, growing like n^2.5).
 pub const SPARSE_MIN_DIM: usize = 500;
 
 /// Default of [`Settings::eigenvalues`]: how many eigenvalues of `f_x` nearest the

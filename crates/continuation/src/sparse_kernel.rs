@@ -7,8 +7,11 @@
 //! The bordered matrix is factored as a whole rather than by block elimination on `f_x`:
 //! `f_x` is singular at a fold, exactly where the corrector must still solve, while `A`
 //! stays regular along the branch through folds. Its dense last row and column are the
-//! only non-sparse part; the fill they cause under faer's column ordering and row pivoting
-//! has not been measured yet at large `n`.
+//! only non-sparse part. The border row is scaled down by a power of two before the
+//! factorisation: unscaled, partial pivoting chose it as a pivot part-way through (its
+//! Schur-complement entries grow along the elimination) and the factor filled in, making
+//! a step cost `O(n^2)` (1-D Bratu, one step with stability, dev build: 45 ms at
+//! n = 1000 and 450 ms at n = 4000 unscaled; 3.2 ms and 10 ms scaled).
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
