@@ -623,6 +623,61 @@ mod tests {
         assert_eq!(got[2], None);
     }
 
+    /// A point of curve 1 whose counterparts at `eps` are off by `shift(eps)`.
+    fn point(
+        label: &str,
+        slow: Coordinates,
+        ladder: &[f64],
+        shift: impl Fn(f64) -> Coordinates,
+    ) -> Convergence {
+        Convergence {
+            curve: 1,
+            label: label.into(),
+            kind: SpecialKind::LP,
+            slow,
+            slow_frequency: None,
+            full: ladder
+                .iter()
+                .map(|&eps| {
+                    let d = shift(eps);
+                    Some(Matched {
+                        label: "LPC1".into(),
+                        at: [slow[0] + d[0], slow[1] + d[1], slow[2] + d[2]],
+                        slow_frequency: None,
+                    })
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn the_one_percent_eps_follows_from_first_order_errors() {
+        let ladder = [1e-4, 2e-4, 4e-4];
+        // Relative errors 10 eps in the parameter, 50 eps in a1, 5 eps in a2: a1 reaches 1%
+        // first, at eps = 2e-4.
+        let points = [point("LP1", [-10.0, 0.5, 0.01], &ladder, |e| {
+            [-100.0 * e, 25.0 * e, 0.05 * e]
+        })];
+        let (eps, i, c) = predicted_one_percent(&points, &ladder).unwrap();
+        assert!(
+            (eps - 2e-4).abs() < 1e-15 && i == 0 && c == 1,
+            "{eps} {i} {c}"
+        );
+        let (worst, _, c) = largest_relative_error(&points, 2).unwrap();
+        assert!((worst - 0.02).abs() < 1e-12 && c == 1, "{worst}");
+    }
+
+    #[test]
+    fn a_fold_matched_to_two_limit_points_stays_with_the_nearer() {
+        let ladder = [1e-4];
+        let mut points = [
+            point("LP1", [-10.0, 0.5, 0.01], &ladder, |_| [0.01, 0.0, 0.0]),
+            point("LP2", [-9.0, 0.5, 0.01], &ladder, |_| [-0.99, 0.0, 0.0]),
+        ];
+        unique_matches(&mut points, 0);
+        assert!(points[0].full[0].is_some() && points[1].full[0].is_none());
+    }
+
     #[test]
     fn every_ladder_doubles() {
         for case in Case::ALL {
