@@ -131,7 +131,7 @@ pub struct Args {
     pub out_dir: Option<String>,
     /// Linear algebra of a branch of equilibria: auto (sparse for problems that declare a
     /// Jacobian pattern with at least 500 unknowns and at most 5% non-zeros), dense, or
-    /// sparse (stability and Hopf points from a few eigenvalues, folds; no BP).
+    /// sparse (stability, Hopf and branch points from a few eigenvalues, folds).
     #[arg(long = "linear-algebra", value_enum, default_value = "auto")]
     pub linear_algebra: LinearAlgebraArg,
     /// Eigenvalues nearest the imaginary axis computed at each point on the sparse path

@@ -72,6 +72,7 @@ pub mod progress;
 pub mod settings;
 mod sparse_equilibria;
 mod sparse_kernel;
+mod sparse_lu;
 mod sparse_spectrum;
 pub mod sparsity;
 pub mod special_kind;

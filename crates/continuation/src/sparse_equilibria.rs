@@ -2,8 +2,16 @@
 //! [tracer](crate::tracer): the pseudo-arclength corrector and the tangent on the sparse
 //! bordered Jacobian ([`SparseKernel`]), stability from the eigenvalues of `f_x` nearest
 //! the imaginary axis ([`ShiftedJacobian`]: shift-and-invert Arnoldi), folds from the sign
-//! change of the tangent's parameter component (no determinant), and Hopf points from a
-//! complex pair of those eigenvalues crossing the imaginary axis.
+//! change of the tangent's parameter component (no determinant), Hopf points from a
+//! complex pair of those eigenvalues crossing the imaginary axis, and branch points from a
+//! real one crossing zero where the tangent's parameter component keeps its sign.
+//!
+//! The branch-point test is the sign of the bordered Jacobian's determinant without the
+//! determinant: along the branch `f_x x' + f_lambda lambda' = 0`, so for a unit tangent
+//! `det [[f_x, f_lambda], [x'^T, lambda']] = det f_x / lambda'`, and `det f_x` has the sign
+//! `(-1)^r`, `r` the number of positive real eigenvalues (complex pairs contribute
+//! `|z|^2 > 0`). The test is `(-1)^r sign(lambda')` times the smallest `|z|` of the real
+//! eigenvalues found: it changes sign where a real eigenvalue crosses zero at no fold.
 //!
 //! The count of unstable eigenvalues is kept consistent along the branch: when it changes
 //! over a step, the window of eigenvalues at the new point is widened until a wider window
@@ -11,7 +19,8 @@
 //! [`MAX_WIDENINGS`] times. A point whose eigenvalues did not converge is recorded with
 //! `stability_unknown: true`.
 //!
-//! What this path does not compute yet: branch points, fold and Hopf normal forms. Folds
+//! What this path does not compute yet: fold and Hopf normal forms, the branch
+//! directions at a branch point (switching needs the dense path). Folds
 //! are located by Brent's method on the tangent's parameter component, not refined on the
 //! minimally augmented system.
 
@@ -36,12 +45,15 @@ const START_ITERATIONS: usize = 50;
 /// Test functions, in the order of [`CurveSystem::test_value`].
 const FOLD: usize = 0;
 const HOPF: usize = 1;
+const BRANCH_POINT: usize = 2;
 
 /// How many times the window of eigenvalues is doubled at one point to confirm a change
 /// of the unstable count.
 pub(crate) const MAX_WIDENINGS: usize = 3;
 
-/// Largest real part, relative to `1 + |z|`, of the pair at a located Hopf point.
+/// Largest real part, relative to `1 + |z|`, of the pair at a located Hopf point; largest
+/// `|z|` of the real eigenvalue at a located branch point, relative to the largest `|z|`
+/// found there.
 const ON_AXIS: f64 = 1e-6;
 
 /// A corrected point `y = (x, lambda)` with its unit tangent and, where computed, the
@@ -71,6 +83,27 @@ impl SparsePoint {
         let sign = if pairs % 2 == 0 { 1.0 } else { -1.0 };
         Some(sign * nearest)
     }
+
+    /// The branch-point test (module docs): `(-1)^r sign(lambda')` times the smallest `|z|`
+    /// of the real eigenvalues found, `r` the number of positive real eigenvalues; `None`
+    /// without real eigenvalues or without spectrum.
+    fn branch_point_test(&self) -> Option<f64> {
+        let spectrum = self.spectrum.as_ref()?;
+        let nearest = spectrum
+            .eigenvalues
+            .iter()
+            .filter(|z| !is_complex(z))
+            .map(|z| z.re.abs())
+            .reduce(f64::min)?;
+        let lambda_slope = self.tangent[self.tangent.len() - 1];
+        let odd = real_unstable(spectrum) % 2 == 1;
+        let sign = if odd != (lambda_slope < 0.0) {
+            -1.0
+        } else {
+            1.0
+        };
+        Some(sign * nearest)
+    }
 }
 
 /// Whether an eigenvalue is one of a complex pair (the dense path's threshold).
@@ -87,7 +120,13 @@ fn complex_unstable(spectrum: &Spectrum) -> usize {
         .count()
 }
 
-/// A located special point: a fold, a Hopf point or a user point.
+/// Real eigenvalues with a positive real part among those found: with the unstable count
+/// kept consistent, the number of positive real eigenvalues (complex ones come in pairs).
+fn real_unstable(spectrum: &Spectrum) -> usize {
+    spectrum.unstable() - complex_unstable(spectrum)
+}
+
+/// A located special point: a fold, a Hopf point, a branch point or a user point.
 #[derive(Clone, Debug)]
 pub(crate) struct SparseSpecial {
     kind: SpecialKind,
@@ -232,6 +271,38 @@ impl<P: DynProblem + ?Sized> SparseEquilibria<'_, P> {
         })
     }
 
+    /// The branch point at a sign change of the branch-point test: the ends of the step
+    /// differ in their count of positive real eigenvalues and the located point has a
+    /// real eigenvalue at zero (at most [`ON_AXIS`] times the largest `|z|` found). `None`
+    /// for an unlocated zero, or a change of sign with no real eigenvalue crossing zero.
+    fn branch_point(&mut self, crossing: Crossing<SparsePoint>) -> Option<SparseSpecial> {
+        let [before, after] = crossing.ends.each_ref().map(|p| p.spectrum.as_ref());
+        if !crossing.located || real_unstable(before?) == real_unstable(after?) {
+            return None;
+        }
+        let spectrum = crossing.point.spectrum?;
+        let scale = spectrum
+            .eigenvalues
+            .iter()
+            .map(|z| z.norm())
+            .fold(0.0, f64::max);
+        let zero = spectrum
+            .eigenvalues
+            .iter()
+            .filter(|z| !is_complex(z))
+            .map(|z| z.re.abs())
+            .reduce(f64::min)
+            .filter(|&re| re <= ON_AXIS * scale)?;
+        let y = crossing.point.y;
+        Some(SparseSpecial {
+            kind: SpecialKind::BP,
+            residual: self.residual(&y).max(zero),
+            y,
+            frequency: None,
+            eigenvalues: spectrum.eigenvalues,
+        })
+    }
+
     fn residual(&mut self, y: &[f64]) -> f64 {
         let mut f = vec![0.0; self.n()];
         self.eval.residual(y, &mut f);
@@ -271,12 +342,28 @@ impl<P: DynProblem + ?Sized> CurveSystem for SparseEquilibria<'_, P> {
         let (y, iterations) =
             self.kernel
                 .correct(&mut self.eval, &from.y, &from.tangent, ds, &self.settings)?;
-        let window = matches!(detail, Detail::Full | Detail::Test(HOPF)).then(|| self.window(from));
+        let window = matches!(
+            detail,
+            Detail::Full | Detail::Test(HOPF) | Detail::Test(BRANCH_POINT)
+        )
+        .then(|| self.window(from));
         let mut next = self.analysed(y, &from.tangent, window)?;
         if detail == Detail::Full {
             self.consistent(from, &mut next);
         }
         Some((next, iterations))
+    }
+
+    /// A step over which more than one real eigenvalue or more than one complex pair
+    /// crosses the imaginary axis is retried smaller: two crossings in one step cancel in
+    /// the sign of a test function (two branch points close together, as the
+    /// Swift-Hohenberg modes on either side of the critical wavenumber).
+    fn consistent_step(&self, from: &Self::Point, to: &Self::Point) -> bool {
+        let (Some(a), Some(b)) = (&from.spectrum, &to.spectrum) else {
+            return true;
+        };
+        real_unstable(a).abs_diff(real_unstable(b)) <= 1
+            && complex_unstable(a).abs_diff(complex_unstable(b)) <= 2
     }
 
     fn tangent_cosine(&self, a: &Self::Point, b: &Self::Point) -> f64 {
@@ -304,19 +391,23 @@ impl<P: DynProblem + ?Sized> CurveSystem for SparseEquilibria<'_, P> {
     }
 
     fn test_count(&self) -> usize {
-        2
+        3
     }
 
     fn test_value(&self, test: usize, point: &Self::Point) -> Option<f64> {
+        let detect = &self.settings.detect;
         match test {
-            FOLD => self.settings.detect.fold.then(|| point.tangent[self.n()]),
-            _ => point.hopf_test().filter(|_| self.settings.detect.hopf),
+            FOLD => detect.fold.then(|| point.tangent[self.n()]),
+            HOPF => point.hopf_test().filter(|_| detect.hopf),
+            _ => point.branch_point_test().filter(|_| detect.branch_point),
         }
     }
 
     fn special(&mut self, crossing: Crossing<Self::Point>) -> Option<Self::Special> {
-        if crossing.test == HOPF {
-            return self.hopf_point(crossing);
+        match crossing.test {
+            HOPF => return self.hopf_point(crossing),
+            BRANCH_POINT => return self.branch_point(crossing),
+            _ => {}
         }
         let window = self.window(&crossing.ends[0]);
         let y = crossing.point.y;
@@ -527,5 +618,61 @@ mod tests {
             assert_eq!(p.stable, expected == 0);
         }
         assert_eq!(branch.points.last().unwrap().parameter, 3.5);
+    }
+
+    /// `m` uncoupled transcritical bifurcations `x_b' = (lambda - c_b) x_b - x_b^2`,
+    /// `c_b = b + 1`: the equilibrium 0 has the real eigenvalues `lambda - c_b`, so a
+    /// branch point at every `lambda = c_b` and no fold.
+    struct Transcritical(ProblemInfo);
+
+    impl Problem for Transcritical {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, u: &[S], p: &[S], f: &mut [S]) {
+            for (b, (x, out)) in u.iter().zip(f.iter_mut()).enumerate() {
+                *out = (p[0] - (b as f64 + 1.0)) * *x - *x * *x;
+            }
+        }
+        fn jacobian_pattern(&self) -> Option<Pattern> {
+            Some(Pattern::banded(self.0.dim(), 0, 0))
+        }
+    }
+
+    #[test]
+    fn branch_points_of_the_trivial_state_are_where_the_closed_form_puts_them() {
+        let m = 30;
+        let problem = Transcritical(ProblemInfo {
+            name: "transcritical".into(),
+            description: String::new(),
+            variables: (0..m).map(|i| format!("x{i}")).collect(),
+            parameters: vec![Parameter::new("lambda", 0.0, "")],
+            derived: vec![],
+            start: vec![0.0; m],
+        });
+        let settings = Settings {
+            ds: 0.1,
+            ds_max: 0.3,
+            param_max: 4.5,
+            linear_algebra: LinearAlgebra::Sparse,
+            ..Settings::default()
+        };
+        let branch =
+            crate::continue_branch(&problem, &[0.0], 0, &problem.0.start, &settings).unwrap();
+        let bp: Vec<_> = branch.special_points_of(SpecialKind::BP).collect();
+        assert_eq!(bp.len(), 4, "{:?}", branch.special_points);
+        assert_eq!(branch.special_points_of(SpecialKind::LP).count(), 0);
+        for (b, s) in bp.iter().enumerate() {
+            assert!(
+                (s.parameter - (b as f64 + 1.0)).abs() < 1e-9,
+                "{b}: {}",
+                s.parameter
+            );
+            assert!(s.x.iter().all(|x| x.abs() < 1e-12), "{:?}", s.x);
+        }
+        for p in &branch.points {
+            let expected = (0..m).filter(|&b| p.parameter > b as f64 + 1.0).count();
+            assert_eq!(p.unstable, expected, "lambda = {}", p.parameter);
+        }
     }
 }

@@ -13,14 +13,11 @@
 //! a step cost `O(n^2)` (1-D Bratu, one step with stability, dev build: 45 ms at
 //! n = 1000 and 450 ms at n = 4000 unscaled; 3.2 ms and 10 ms scaled).
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-
 use crate::corrector::{converged, max_norm};
 use crate::eval::Evaluator;
 use crate::problem::DynProblem;
 use crate::settings::Settings;
+use crate::sparse_lu::{SparseLu, Variant};
 use crate::sparsity::{Colouring, Pattern};
 
 /// Size of the border row relative to the largest entry of `f_x` after scaling: small
@@ -55,7 +52,7 @@ pub(crate) struct SparseKernel {
     fx_values: Vec<f64>,
     f_lambda: Vec<f64>,
     f: Vec<f64>,
-    symbolic: SymbolicLu<usize>,
+    lu: SparseLu,
     /// The power of two the border row is multiplied by in the last factorisation.
     border_scale: f64,
 }
@@ -75,9 +72,7 @@ impl SparseKernel {
         }
         row_idx.extend(0..=n);
         col_ptr.push(row_idx.len());
-        let structure =
-            SymbolicSparseColMatRef::new_checked(n + 1, n + 1, &col_ptr, None, &row_idx);
-        let symbolic = SymbolicLu::try_new(structure).ok()?;
+        let lu = SparseLu::new(n + 1, &col_ptr, &row_idx, Variant::Simplicial)?;
         Some(SparseKernel {
             n,
             colouring: Colouring::greedy(&pattern),
@@ -88,19 +83,19 @@ impl SparseKernel {
             pattern,
             col_ptr,
             row_idx,
-            symbolic,
+            lu,
             border_scale: 1.0,
         })
     }
 
     /// Evaluates `f` and the Jacobian at `y`, bordered by `border`, and factors it; `None`
-    /// when the factorisation fails.
+    /// when an entry is not finite or the factorisation fails.
     fn factor<P: DynProblem + ?Sized>(
         &mut self,
         eval: &mut Evaluator<P>,
         y: &[f64],
         border: &[f64],
-    ) -> Option<Lu<usize, f64>> {
+    ) -> Option<()> {
         let n = self.n;
         self.evaluate(eval, y);
         self.border_scale = border_scale(&self.fx_values, border);
@@ -116,10 +111,9 @@ impl SparseKernel {
         if self.values.iter().any(|v| !v.is_finite()) {
             return None;
         }
-        let structure =
-            SymbolicSparseColMatRef::new_checked(n + 1, n + 1, &self.col_ptr, None, &self.row_idx);
-        let matrix = SparseColMatRef::new(structure, &self.values);
-        Lu::try_new_with_symbolic(self.symbolic.clone(), matrix).ok()
+        self.lu
+            .factor(&self.col_ptr, &self.row_idx, &self.values)
+            .then_some(())
     }
 
     /// Evaluates `f`, `f_x` and `f_lambda` at `y` by compressed AD.
@@ -147,13 +141,6 @@ impl SparseKernel {
             .then_some(&self.fx_values[..])
     }
 
-    /// Solves `A x = b` in place with a factorisation; `false` when `x` is not finite.
-    fn solve(lu: &Lu<usize, f64>, b: &mut [f64]) -> bool {
-        let mut rhs = faer::MatMut::from_column_major_slice_mut(b, b.len(), 1);
-        lu.solve_in_place(rhs.as_mut());
-        b.iter().all(|v| v.is_finite())
-    }
-
     /// Pseudo-arclength corrector: from the predictor `y0 + ds t`, Newton on
     /// `[f(y); t.(y - y0) - ds] = 0` with the convergence test of the dense kernel. The
     /// corrected point and the iteration count, or `None`.
@@ -169,7 +156,7 @@ impl SparseKernel {
         let mut y: Vec<f64> = y0.iter().zip(t).map(|(a, b)| a + ds * b).collect();
         let mut r = vec![0.0; n + 1];
         for it in 1..=settings.max_newton_iterations {
-            let lu = self.factor(eval, &y, t)?;
+            self.factor(eval, &y, t)?;
             let constraint = -ds
                 + t.iter()
                     .zip(y.iter().zip(y0))
@@ -179,7 +166,7 @@ impl SparseKernel {
                 *ri = -fi;
             }
             r[n] = -constraint * self.border_scale;
-            if !Self::solve(&lu, &mut r) {
+            if !self.lu.solve(&mut r) {
                 return None;
             }
             let step = max_norm(&r);
@@ -204,10 +191,10 @@ impl SparseKernel {
         y: &[f64],
         reference: &[f64],
     ) -> Option<Vec<f64>> {
-        let lu = self.factor(eval, y, reference)?;
+        self.factor(eval, y, reference)?;
         let mut t = vec![0.0; self.n + 1];
         t[self.n] = 1.0;
-        if !Self::solve(&lu, &mut t) {
+        if !self.lu.solve(&mut t) {
             return None;
         }
         let norm = t.iter().map(|v| v * v).sum::<f64>().sqrt();

@@ -10,13 +10,11 @@
 //! while every eigenvalue found has a positive real part, since then the disc may hold
 //! no stable eigenvalue at all and the count is open.
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use nalgebra::Complex;
 
 use crate::arnoldi::{nearest_eigenvalues, ArnoldiError};
 use crate::linalg::count_unstable;
+use crate::sparse_lu::{SparseLu, Variant};
 use crate::sparsity::Pattern;
 
 /// Residual tolerance of the Ritz pairs of `(f_x - s I)^{-1}`, relative to the Ritz value.
@@ -52,7 +50,7 @@ pub(crate) struct ShiftedJacobian {
     from_pattern: Vec<usize>,
     /// Position in `values` of each diagonal entry.
     diagonal: Vec<usize>,
-    symbolic: SymbolicLu<usize>,
+    lu: SparseLu,
 }
 
 impl ShiftedJacobian {
@@ -88,8 +86,7 @@ impl ShiftedJacobian {
             }
             col_ptr.push(row_idx.len());
         }
-        let structure = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-        let symbolic = SymbolicLu::try_new(structure).ok()?;
+        let lu = SparseLu::new(n, &col_ptr, &row_idx, Variant::Automatic)?;
         Some(ShiftedJacobian {
             n,
             values: vec![0.0; row_idx.len()],
@@ -97,13 +94,13 @@ impl ShiftedJacobian {
             row_idx,
             from_pattern,
             diagonal,
-            symbolic,
+            lu,
         })
     }
 
-    /// The LU of `f_x - shift I` for the entries `fx` of `f_x` in the pattern's order;
-    /// `None` when the factorisation fails.
-    fn factor(&mut self, fx: &[f64], shift: f64) -> Option<Lu<usize, f64>> {
+    /// Factors `f_x - shift I` for the entries `fx` of `f_x` in the pattern's order;
+    /// `false` when the factorisation fails.
+    fn factor(&mut self, fx: &[f64], shift: f64) -> bool {
         self.values.fill(0.0);
         for (&at, &v) in self.from_pattern.iter().zip(fx) {
             self.values[at] = v;
@@ -111,15 +108,7 @@ impl ShiftedJacobian {
         for &at in &self.diagonal {
             self.values[at] -= shift;
         }
-        let structure = SymbolicSparseColMatRef::new_checked(
-            self.n,
-            self.n,
-            &self.col_ptr,
-            None,
-            &self.row_idx,
-        );
-        let matrix = SparseColMatRef::new(structure, &self.values);
-        Lu::try_new_with_symbolic(self.symbolic.clone(), matrix).ok()
+        self.lu.factor(&self.col_ptr, &self.row_idx, &self.values)
     }
 
     /// At least `window` eigenvalues of `f_x` (entries `fx` in the pattern's order)
@@ -130,15 +119,11 @@ impl ShiftedJacobian {
         window: usize,
         shift: f64,
     ) -> Result<Vec<Complex<f64>>, ArnoldiError> {
-        let lu = self
-            .factor(fx, shift)
-            .ok_or(ArnoldiError::Singular { shift })?;
-        let solve = |x: &mut [f64]| {
-            let n = x.len();
-            lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(x, n, 1));
-            x.iter().all(|v| v.is_finite())
-        };
-        nearest_eigenvalues(self.n, window, shift, EIGENVALUE_TOLERANCE, solve)
+        if !self.factor(fx, shift) {
+            return Err(ArnoldiError::Singular { shift });
+        }
+        let lu = &mut self.lu;
+        nearest_eigenvalues(self.n, window, shift, EIGENVALUE_TOLERANCE, |x| lu.solve(x))
     }
 
     /// The spectrum of `f_x` (entries `fx`) near the imaginary axis: `window` eigenvalues
