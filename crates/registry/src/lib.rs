@@ -23,12 +23,14 @@ pub enum RegistryError {
         known: Vec<String>,
     },
     /// A sized family's name with a size that is no usable grid size.
-    #[error("problem '{name}': {reason} (write the size as {family}:n=N, N from 1 to {MAX_SIZE})")]
+    #[error("problem '{name}': {reason} (write the size as {family}:n=N, N from 1 to {max})")]
     Size {
         /// The name asked for.
         name: String,
         /// The family's name.
         family: String,
+        /// The family's largest grid size.
+        max: usize,
         /// What is wrong with the size.
         reason: String,
     },
@@ -91,22 +93,48 @@ pub fn equations_of_motion(slow_flow: &str) -> Option<EquationsOfMotion> {
     })
 }
 
-/// Largest grid size of a sized family (the state vector and its names must fit in memory).
-pub const MAX_SIZE: usize = 10_000_000;
+/// Largest number of unknowns of a problem of a sized family (the state vector and its
+/// names must fit in memory).
+pub const MAX_UNKNOWNS: usize = 10_000_000;
 
 /// A built-in family of discretised problems, one per grid size.
 struct SizedFamily {
     name: &'static str,
     default_size: usize,
+    /// Largest grid size: [`MAX_UNKNOWNS`] unknowns at most.
+    max_size: usize,
     build: fn(usize) -> Box<dyn DynProblem>,
 }
 
 /// The sized families: `FAMILY` alone is the default size, `FAMILY:n=N` size `N`.
-const SIZED: [SizedFamily; 1] = [SizedFamily {
-    name: samples::Bratu1d::FAMILY,
-    default_size: samples::Bratu1d::DEFAULT_SIZE,
-    build: |n| Box::new(samples::Bratu1d::new(n)),
-}];
+const SIZED: [SizedFamily; 4] = [
+    SizedFamily {
+        name: samples::Bratu1d::FAMILY,
+        default_size: samples::Bratu1d::DEFAULT_SIZE,
+        max_size: MAX_UNKNOWNS,
+        build: |n| Box::new(samples::Bratu1d::new(n)),
+    },
+    SizedFamily {
+        name: samples::Bratu2d::FAMILY,
+        default_size: samples::Bratu2d::DEFAULT_SIZE,
+        // n^2 unknowns.
+        max_size: 3162,
+        build: |n| Box::new(samples::Bratu2d::new(n)),
+    },
+    SizedFamily {
+        name: samples::Brusselator1d::FAMILY,
+        default_size: samples::Brusselator1d::DEFAULT_SIZE,
+        // 2 n unknowns.
+        max_size: MAX_UNKNOWNS / 2,
+        build: |n| Box::new(samples::Brusselator1d::new(n)),
+    },
+    SizedFamily {
+        name: samples::SwiftHohenberg1d::FAMILY,
+        default_size: samples::SwiftHohenberg1d::DEFAULT_SIZE,
+        max_size: MAX_UNKNOWNS,
+        build: |n| Box::new(samples::SwiftHohenberg1d::new(n)),
+    },
+];
 
 /// The problem of a sized family when `name` is `FAMILY` or `FAMILY:n=N`; `None` when it
 /// names no sized family.
@@ -118,25 +146,26 @@ fn find_sized(name: &str) -> Option<Result<Box<dyn DynProblem>, RegistryError>> 
     let family = SIZED.iter().find(|f| f.name == family_name)?;
     let size = match options {
         None => Ok(family.default_size),
-        Some(options) => parse_size(options),
+        Some(options) => parse_size(options, family.max_size),
     };
     Some(
         size.map(family.build)
             .map_err(|reason| RegistryError::Size {
                 name: name.to_owned(),
                 family: family.name.to_owned(),
+                max: family.max_size,
                 reason,
             }),
     )
 }
 
-/// The grid size of `n=N`, or what is wrong with it.
-fn parse_size(options: &str) -> Result<usize, String> {
+/// The grid size of `n=N`, at most `max`, or what is wrong with it.
+fn parse_size(options: &str, max: usize) -> Result<usize, String> {
     let Some(value) = options.strip_prefix("n=") else {
         return Err(format!("unknown size option '{options}'"));
     };
     match value.parse::<usize>() {
-        Ok(n) if (1..=MAX_SIZE).contains(&n) => Ok(n),
+        Ok(n) if (1..=max).contains(&n) => Ok(n),
         Ok(n) => Err(format!("grid size n = {n} is out of range")),
         Err(_) => Err(format!("grid size '{value}' is no positive integer")),
     }
@@ -210,6 +239,13 @@ mod tests {
                 format!("problem '{name}': {reason} (write the size as bratu-1d:n=N, N from 1 to 10000000)")
             );
         }
+        let err = find("bratu-2d:n=4000").err().unwrap().to_string();
+        assert_eq!(
+            err,
+            "problem 'bratu-2d:n=4000': grid size n = 4000 is out of range (write the size as \
+             bratu-2d:n=N, N from 1 to 3162)"
+        );
+        assert_eq!(find("bratu-2d:n=30").unwrap().info().dim(), 900);
         assert!(matches!(
             find("duffing:n=3"),
             Err(RegistryError::Unknown { .. })

@@ -4,7 +4,13 @@
 use continuation::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 
 mod bratu;
+mod bratu2d;
+mod brusselator1d;
+mod swift_hohenberg1d;
 pub use bratu::Bratu1d;
+pub use bratu2d::Bratu2d;
+pub use brusselator1d::Brusselator1d;
+pub use swift_hohenberg1d::SwiftHohenberg1d;
 
 fn info(
     name: &str,
@@ -359,5 +365,8 @@ pub fn all() -> Vec<Box<dyn DynProblem>> {
         Box::new(Bautin::default()),
         Box::new(FoldHopf::default()),
         Box::new(Bratu1d::default()),
+        Box::new(Bratu2d::default()),
+        Box::new(Brusselator1d::default()),
+        Box::new(SwiftHohenberg1d::default()),
     ]
 }
