@@ -31,8 +31,9 @@ pub struct Args {
     pub problem: String,
     /// Start from this special point of the branch file (`LP1`, `H2`, `BP1`, ...): a fold
     /// or Hopf curve with `--param2`, the other branch at a `BP`, cycles with `--cycles`;
-    /// with `--forced`, a special point or point index of a half-car slow-flow branch
-    /// starts the response of its equations of motion (`halfcar-eom-*`).
+    /// with `--forced`, a special point or point index of a slow-flow branch (`duffing`,
+    /// the half-car slow flows) starts the response of its equations of motion
+    /// (`duffing-eom`, `halfcar-eom-*`).
     #[arg(long, value_name = "LABEL|INDEX")]
     pub from: Option<String>,
     /// The model file (.toml) of a branch file whose problem is not built in.

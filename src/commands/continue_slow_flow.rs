@@ -35,9 +35,9 @@ pub fn run(args: &Args) -> Result<()> {
     let Some(eom) = registry::equations_of_motion(&source.problem) else {
         bail!(
             "{shown}: no equations of motion are built in for problem '{}'; --from ... --forced \
-             starts from a point of a half-car slow flow (halfcar-1to1, halfcar-1to3-primary, \
-             halfcar-1to3-superharmonic)",
-            source.problem
+             starts from a point of a slow flow that has them ({})",
+            source.problem,
+            registry::slow_flows_with_equations_of_motion().join(", ")
         );
     };
     let slow = crate::registry::find(&source.problem)?;

@@ -66,28 +66,79 @@ pub fn builtin() -> Vec<Box<dyn DynProblem>> {
 pub struct EquationsOfMotion {
     /// The forced problem `y' = f(y, t, p)`.
     pub problem: Box<dyn DynProblem>,
-    /// The half-car case whose slow flow and equations these are.
-    case: halfcar::Case,
+    /// Which slow flow's leading order starts it.
+    leading_order: LeadingOrder,
+}
+
+/// The slow flows with built-in equations of motion, each with its leading-order map.
+#[derive(Clone, Copy, Debug)]
+enum LeadingOrder {
+    /// The `duffing` slow flow and `duffing-eom`: [`samples::DuffingEom::leading_order`].
+    Duffing,
+    /// A half-car slow flow and `halfcar-eom-*`: [`halfcar::initial_state`].
+    HalfCar(halfcar::Case),
+}
+
+impl LeadingOrder {
+    /// Every slow flow with equations of motion, in listing order.
+    const ALL: [LeadingOrder; 4] = [
+        LeadingOrder::Duffing,
+        LeadingOrder::HalfCar(halfcar::Case::OneToOne),
+        LeadingOrder::HalfCar(halfcar::Case::OneToThreePrimary),
+        LeadingOrder::HalfCar(halfcar::Case::OneToThreeSuperharmonic),
+    ];
+
+    /// The name of the slow flow.
+    fn slow_flow(self) -> &'static str {
+        match self {
+            LeadingOrder::Duffing => samples::Duffing::NAME,
+            LeadingOrder::HalfCar(case) => case.name(),
+        }
+    }
+
+    /// Its equations of motion.
+    fn problem(self) -> Box<dyn DynProblem> {
+        match self {
+            LeadingOrder::Duffing => Box::new(samples::DuffingEom::default()),
+            LeadingOrder::HalfCar(case) => Box::new(halfcar::HalfCarEom::new(case)),
+        }
+    }
 }
 
 impl EquationsOfMotion {
     /// Writes into `y` the leading-order response at time `t` of the slow-flow state `x`
     /// (the slow flow's dimension) at the parameters `p` (in the equations of motion's
-    /// order): [`halfcar::initial_state`].
+    /// order): [`samples::DuffingEom::leading_order`] for the Duffing oscillator,
+    /// [`halfcar::initial_state`] for the half car.
     pub fn leading_order(&self, p: &[f64], x: &[f64], t: f64, y: &mut [f64]) {
-        let x = [x[0], x[1], x[2], x[3]];
-        y.copy_from_slice(&halfcar::initial_state(self.case, p, &x, t));
+        match self.leading_order {
+            LeadingOrder::Duffing => {
+                y.copy_from_slice(&samples::DuffingEom::leading_order(p, [x[0], x[1]], t));
+            }
+            LeadingOrder::HalfCar(case) => {
+                let x = [x[0], x[1], x[2], x[3]];
+                y.copy_from_slice(&halfcar::initial_state(case, p, &x, t));
+            }
+        }
     }
 }
 
-/// The equations of motion of the built-in slow flow called `slow_flow` (the half-car
-/// slow flows `halfcar-1to1`, `halfcar-1to3-primary`, `halfcar-1to3-superharmonic`, whose
-/// equations of motion are `halfcar-eom-*`); `None` for every other problem.
+/// The names of the built-in slow flows that have built-in equations of motion
+/// ([`equations_of_motion`]), in listing order.
+pub fn slow_flows_with_equations_of_motion() -> Vec<&'static str> {
+    LeadingOrder::ALL.map(LeadingOrder::slow_flow).to_vec()
+}
+
+/// The equations of motion of the built-in slow flow called `slow_flow`: `duffing-eom`
+/// for `duffing`, `halfcar-eom-*` for the half-car slow flows `halfcar-1to1`,
+/// `halfcar-1to3-primary`, `halfcar-1to3-superharmonic`; `None` for every other problem.
 pub fn equations_of_motion(slow_flow: &str) -> Option<EquationsOfMotion> {
-    let case = halfcar::Case::from_name(slow_flow)?;
+    let leading_order = LeadingOrder::ALL
+        .into_iter()
+        .find(|l| l.slow_flow() == slow_flow)?;
     Some(EquationsOfMotion {
-        problem: Box::new(halfcar::HalfCarEom::new(case)),
-        case,
+        problem: leading_order.problem(),
+        leading_order,
     })
 }
 
@@ -183,6 +234,38 @@ mod tests {
             assert!(!names[..i].contains(name), "{name} is listed twice");
             assert_eq!(find(name).unwrap().info().name, *name);
         }
+    }
+
+    /// Each slow flow with equations of motion is a built-in problem, and so are its
+    /// equations of motion, which have every one of its parameters.
+    #[test]
+    fn equations_of_motion_have_the_slow_flows_parameters() {
+        let names = slow_flows_with_equations_of_motion();
+        assert_eq!(names[0], "duffing");
+        for name in names {
+            let slow = find(name).unwrap();
+            let eom = equations_of_motion(name).unwrap();
+            let info = eom.problem.info();
+            assert!(find(&info.name).is_ok(), "{} is not listed", info.name);
+            let period = eom.problem.forcing_period_f64(&info.default_parameters());
+            assert!(period.is_some_and(f64::is_finite), "{name}: {period:?}");
+            for parameter in &slow.info().parameters {
+                assert!(info.parameter_index(&parameter.name).is_some(), "{name}: {}", parameter.name);
+            }
+        }
+        assert_eq!(equations_of_motion("duffing").unwrap().problem.info().name, "duffing-eom");
+        assert!(equations_of_motion("cusp").is_none());
+        assert!(equations_of_motion("duffing-eom").is_none());
+    }
+
+    /// The Duffing leading order through the registry is the sample's.
+    #[test]
+    fn the_duffing_leading_order_is_the_samples() {
+        let eom = equations_of_motion("duffing").unwrap();
+        let p = eom.problem.info().default_parameters();
+        let mut y = [0.0; 2];
+        eom.leading_order(&p, &[0.3, -0.4], 1.3, &mut y);
+        assert_eq!(y, samples::DuffingEom::leading_order(&p, [0.3, -0.4], 1.3));
     }
 
     #[test]

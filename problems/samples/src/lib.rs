@@ -4,7 +4,9 @@
 use continuation::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 
 mod bratu;
+mod duffing_eom;
 pub use bratu::Bratu1d;
+pub use duffing_eom::DuffingEom;
 
 fn info(
     name: &str,
@@ -26,16 +28,22 @@ fn info(
 
 /// Forced Duffing oscillator, primary-resonance slow flow in Cartesian variables:
 /// `p' = -mu p - (sigma - 3 alpha r^2/8) q`, `q' = -mu q + (sigma - 3 alpha r^2/8) p - k/2`,
-/// with `r^2 = p^2 + q^2`. Derived: amplitude `a = r`.
+/// with `r^2 = p^2 + q^2`. Derived: amplitude `a = r`. Its equation of motion is
+/// [`DuffingEom`].
 pub struct Duffing {
     info: ProblemInfo,
+}
+
+impl Duffing {
+    /// The name of the problem in the registry.
+    pub const NAME: &'static str = "duffing";
 }
 
 impl Default for Duffing {
     fn default() -> Self {
         Duffing {
             info: info(
-                "duffing",
+                Self::NAME,
                 "Forced Duffing oscillator, primary-resonance slow flow (Nayfeh & Mook): \
                  p' = -mu p - (sigma - 3 alpha (p^2+q^2)/8) q, \
                  q' = -mu q + (sigma - 3 alpha (p^2+q^2)/8) p - k/2",
@@ -350,6 +358,7 @@ impl Problem for FoldHopf {
 pub fn all() -> Vec<Box<dyn DynProblem>> {
     vec![
         Box::new(Duffing::default()),
+        Box::new(DuffingEom::default()),
         Box::new(Cusp::default()),
         Box::new(Pitchfork::new(false)),
         Box::new(Pitchfork::new(true)),
