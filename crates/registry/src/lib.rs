@@ -250,10 +250,17 @@ mod tests {
             let period = eom.problem.forcing_period_f64(&info.default_parameters());
             assert!(period.is_some_and(f64::is_finite), "{name}: {period:?}");
             for parameter in &slow.info().parameters {
-                assert!(info.parameter_index(&parameter.name).is_some(), "{name}: {}", parameter.name);
+                assert!(
+                    info.parameter_index(&parameter.name).is_some(),
+                    "{name}: {}",
+                    parameter.name
+                );
             }
         }
-        assert_eq!(equations_of_motion("duffing").unwrap().problem.info().name, "duffing-eom");
+        assert_eq!(
+            equations_of_motion("duffing").unwrap().problem.info().name,
+            "duffing-eom"
+        );
         assert!(equations_of_motion("cusp").is_none());
         assert!(equations_of_motion("duffing-eom").is_none());
     }

@@ -39,6 +39,8 @@ impl Default for DuffingEom {
     /// The slow flow's defaults and `eps = 0.01`.
     fn default() -> Self {
         let mut parameters = crate::Duffing::default().info.parameters;
+        parameters[0].description =
+            "detuning of the forcing frequency, Omega = 1 + eps sigma".into();
         parameters.push(Parameter::new(
             "eps",
             0.01,
@@ -185,12 +187,20 @@ mod tests {
             assert!((c + state[0]).abs() < 1e-14 && (s + state[1]).abs() < 1e-14);
             let mut a = [0.0];
             DynProblem::derived(&slow, &state, &p[..4], &mut a);
-            assert!((c.hypot(s) - a[0]).abs() < 1e-14, "{} vs {}", c.hypot(s), a[0]);
+            assert!(
+                (c.hypot(s) - a[0]).abs() < 1e-14,
+                "{} vs {}",
+                c.hypot(s),
+                a[0]
+            );
             let energy: f64 = (0..N)
                 .map(|j| x(TAU * j as f64 / (N as f64 * omega)).powi(2))
                 .sum::<f64>()
                 / N as f64;
-            assert!((energy - a[0] * a[0] / 2.0).abs() < 1e-14, "other harmonics");
+            assert!(
+                (energy - a[0] * a[0] / 2.0).abs() < 1e-14,
+                "other harmonics"
+            );
             for t in [0.0, 0.4, 2.9] {
                 let h = 1e-5;
                 let slope = (x(t + h) - x(t - h)) / (2.0 * h);
