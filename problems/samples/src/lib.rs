@@ -1,5 +1,6 @@
-//! Textbook problems whose special points are known in closed form. They serve the tests,
-//! the documentation and `bifurcar problems`.
+//! Textbook problems whose special points are known in closed form, and the equation of
+//! motion of the Duffing slow flow ([`DuffingEom`]). They serve the tests, the
+//! documentation and `bifurcar problems`.
 
 use continuation::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 
