@@ -193,6 +193,38 @@ fn an_unstable_slow_flow_point_starts_an_unstable_response() {
     assert_order_one(&rate_errors, "unstable point growth rate");
 }
 
+/// At the upper fold LP1 the start fails: the response's upper fold lies below it in
+/// sigma (measured in the test above), so Newton at LP1's sigma finds no response; the
+/// error says so on one line.
+#[test]
+fn a_start_at_a_fold_the_response_has_left_says_why_it_fails() {
+    let dir = temp_dir("fold-start");
+    let (slow, _) = slow_flow(&dir);
+    let out = bifurcar(&[
+        "continue",
+        slow.to_str().unwrap(),
+        "--from",
+        "LP1",
+        "--forced",
+        "--param",
+        "sigma",
+        "--set",
+        "eps=0.01",
+        "--method",
+        "harmonic-balance",
+    ]);
+    let err = stderr(&out);
+    assert!(!out.status.success());
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("from LP1 of")
+            && err.contains("LP1 is a fold of the slow flow")
+            && err.contains("start from a point index beside the fold")
+            && err.contains("did not converge to a periodic response"),
+        "{err}"
+    );
+}
+
 #[test]
 fn a_file_of_a_problem_without_equations_of_motion_is_a_one_line_error() {
     let dir = temp_dir("bad");

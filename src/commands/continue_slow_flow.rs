@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use continuation::{Branch, DynProblem, ForcedResponse, NamedValues};
+use continuation::{Branch, DynProblem, ForcedResponse, NamedValues, SpecialKind};
 
 use crate::continue_options::Args;
 use crate::from_point::{off_equilibrium, point_parameters};
@@ -90,8 +90,20 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let branch: Branch =
         crate::progress::counting_points(&stage, || setup.run()).with_context(|| {
+            // Newton corrects the start at the point's own parameter value, which need
+            // not be on the response curve when the response's fold has moved.
+            let fold = if point.fold {
+                format!(
+                    " ({spec} is a fold of the slow flow: the response's fold lies O(eps) \
+                     away, so at {spec}'s {} there may be no response near it whatever eps; \
+                     start from a point index beside the fold)",
+                    args.param
+                )
+            } else {
+                String::new()
+            };
             format!(
-                "cannot start the forced response of '{}' from {spec} of {shown}",
+                "cannot start the forced response of '{}' from {spec} of {shown}{fold}",
                 info.name
             )
         })?;
@@ -107,11 +119,12 @@ pub fn run(args: &Args) -> Result<()> {
 }
 
 /// The slow-flow point a `--from` names: its state, its own parameter values (codim-2
-/// points) and its continuation parameter's value.
+/// points), its continuation parameter's value and whether it is a fold (`LP`).
 struct SlowFlowPoint<'a> {
     x: Vec<f64>,
     own: Option<&'a NamedValues>,
     parameter: f64,
+    fold: bool,
 }
 
 /// The special point labelled `spec`, or else the point with index `spec`.
@@ -121,6 +134,7 @@ fn select<'a>(source: &'a Branch, spec: &str, path: &Path) -> Result<SlowFlowPoi
             x: sp.x.clone(),
             own: sp.parameters.as_ref(),
             parameter: sp.parameter,
+            fold: sp.kind == SpecialKind::LP,
         });
     }
     let point = spec
@@ -145,6 +159,7 @@ fn select<'a>(source: &'a Branch, spec: &str, path: &Path) -> Result<SlowFlowPoi
         x: point.x.clone(),
         own: point.parameters.as_ref(),
         parameter: point.parameter,
+        fold: false,
     })
 }
 
