@@ -1,15 +1,18 @@
-//! Textbook problems whose special points are known in closed form. They serve the tests,
-//! the documentation and `bifurcar problems`.
+//! Textbook problems whose special points are known in closed form, and the equation of
+//! motion of the Duffing slow flow ([`DuffingEom`]). They serve the tests, the
+//! documentation and `bifurcar problems`.
 
 use continuation::{DynProblem, Parameter, Problem, ProblemInfo, Scalar};
 
 mod bratu;
 mod bratu2d;
 mod brusselator1d;
+mod duffing_eom;
 mod swift_hohenberg1d;
 pub use bratu::Bratu1d;
 pub use bratu2d::Bratu2d;
 pub use brusselator1d::Brusselator1d;
+pub use duffing_eom::DuffingEom;
 pub use swift_hohenberg1d::SwiftHohenberg1d;
 
 fn info(
@@ -32,16 +35,22 @@ fn info(
 
 /// Forced Duffing oscillator, primary-resonance slow flow in Cartesian variables:
 /// `p' = -mu p - (sigma - 3 alpha r^2/8) q`, `q' = -mu q + (sigma - 3 alpha r^2/8) p - k/2`,
-/// with `r^2 = p^2 + q^2`. Derived: amplitude `a = r`.
+/// with `r^2 = p^2 + q^2`. Derived: amplitude `a = r`. Its equation of motion is
+/// [`DuffingEom`].
 pub struct Duffing {
     info: ProblemInfo,
+}
+
+impl Duffing {
+    /// The name of the problem in the registry.
+    pub const NAME: &'static str = "duffing";
 }
 
 impl Default for Duffing {
     fn default() -> Self {
         Duffing {
             info: info(
-                "duffing",
+                Self::NAME,
                 "Forced Duffing oscillator, primary-resonance slow flow (Nayfeh & Mook): \
                  p' = -mu p - (sigma - 3 alpha (p^2+q^2)/8) q, \
                  q' = -mu q + (sigma - 3 alpha (p^2+q^2)/8) p - k/2",
@@ -356,6 +365,7 @@ impl Problem for FoldHopf {
 pub fn all() -> Vec<Box<dyn DynProblem>> {
     vec![
         Box::new(Duffing::default()),
+        Box::new(DuffingEom::default()),
         Box::new(Cusp::default()),
         Box::new(Pitchfork::new(false)),
         Box::new(Pitchfork::new(true)),
