@@ -38,9 +38,20 @@ fn slow_flow(dir: &Path) -> (PathBuf, Branch) {
 }
 
 /// The response of `duffing-eom` at `eps` started from point `from` of the slow flow
-/// `slow`, continued in sigma with `extra` options.
+/// `slow`, continued in sigma by harmonic balance ([`METHOD`]) with `extra` options.
 fn forced(slow: &Path, from: &str, eps: f64, extra: &[&str], dir: &Path) -> Branch {
-    let out = forced_file(from, eps, dir);
+    forced_by(slow, from, eps, (&METHOD, extra), dir)
+}
+
+/// [`forced`] by the method options `method` (empty: the default, collocation).
+fn forced_by(
+    slow: &Path,
+    from: &str,
+    eps: f64,
+    (method, extra): (&[&str], &[&str]),
+    dir: &Path,
+) -> Branch {
+    let out = forced_file(&format!("{from}{}", method.join("")), eps, dir);
     let set = format!("eps={eps}");
     let mut args = vec![
         "continue",
@@ -55,7 +66,7 @@ fn forced(slow: &Path, from: &str, eps: f64, extra: &[&str], dir: &Path) -> Bran
         "--out",
         out.to_str().unwrap(),
     ];
-    args.extend_from_slice(&METHOD);
+    args.extend_from_slice(method);
     args.extend_from_slice(extra);
     ok(&args);
     let branch = read_branch(&out);
@@ -64,7 +75,7 @@ fn forced(slow: &Path, from: &str, eps: f64, extra: &[&str], dir: &Path) -> Bran
     branch
 }
 
-/// Where [`forced`] writes its branch.
+/// Where [`forced_by`] writes its branch: `from` is the start and the method's options.
 fn forced_file(from: &str, eps: f64, dir: &Path) -> PathBuf {
     dir.join(format!("eom-{from}-{eps}.json"))
 }
@@ -193,36 +204,56 @@ fn an_unstable_slow_flow_point_starts_an_unstable_response() {
     assert_order_one(&rate_errors, "unstable point growth rate");
 }
 
-/// At the upper fold LP1 the start fails: the response's upper fold lies below it in
-/// sigma (measured in the test above), so Newton at LP1's sigma finds no response; the
-/// error says so on one line.
+/// At the upper fold LP1 no response exists at LP1's sigma: the response's upper fold
+/// lies below it in sigma (measured in the test above). The start is then corrected with
+/// sigma free, on the hyperplane normal to the curve's direction; the runs from there, by
+/// harmonic balance and by collocation, pass through the same upper fold as the run from
+/// LP2 (a second, independent start), to 1e-8.
 #[test]
-fn a_start_at_a_fold_the_response_has_left_says_why_it_fails() {
+fn a_start_at_a_fold_the_response_has_left_is_corrected_with_the_parameter_free() {
     let dir = temp_dir("fold-start");
-    let (slow, _) = slow_flow(&dir);
-    let out = bifurcar(&[
-        "continue",
-        slow.to_str().unwrap(),
-        "--from",
-        "LP1",
-        "--forced",
-        "--param",
-        "sigma",
-        "--set",
-        "eps=0.01",
-        "--method",
-        "harmonic-balance",
-    ]);
-    let err = stderr(&out);
-    assert!(!out.status.success());
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    let (slow, branch) = slow_flow(&dir);
+    let lp1 = branch
+        .special_points
+        .iter()
+        .find(|s| s.label == "LP1")
+        .unwrap()
+        .parameter;
+    let eps = 0.01;
+    let window = ["--min", "0", "--max", "1.5"];
+    let mut extra = vec!["--direction", "both", "--max-steps", "400"];
+    extra.extend_from_slice(&window);
+    let from_fold = forced(&slow, "LP1", eps, &extra, &dir);
+    let start = from_fold
+        .points
+        .iter()
+        .find(|p| p.index == 0)
+        .expect("the start is point 0");
     assert!(
-        err.contains("from LP1 of")
-            && err.contains("LP1 is a fold of the slow flow")
-            && err.contains("start from a point index beside the fold")
-            && err.contains("did not converge to a periodic response"),
-        "{err}"
+        (start.parameter - lp1).abs() > 1e-3,
+        "the start moved off LP1's sigma {lp1}: {}",
+        start.parameter
     );
+    let mut extra = vec!["--direction", "backward", "--stop-at", "LPC2"];
+    extra.extend_from_slice(&window);
+    let from_lower = forced(&slow, "LP2", eps, &extra, &dir);
+    let upper = |b: &Branch| -> (f64, f64) {
+        folds(b, SpecialKind::LPC)
+            .into_iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("a response fold")
+    };
+    let mut extra = vec!["--direction", "both", "--max-steps", "400"];
+    extra.extend_from_slice(&window);
+    let by_collocation = forced_by(&slow, "LP1", eps, (&[], &extra), &dir);
+    let (b, c) = (upper(&from_lower), upper(&by_collocation));
+    for (name, a) in [("harmonic balance", upper(&from_fold)), ("collocation", c)] {
+        eprintln!("upper response fold from LP1 by {name} {a:?}, from LP2 {b:?}, LP1 sigma {lp1}");
+        assert!(
+            (a.0 - b.0).abs() < 1e-8 && (a.1 - b.1).abs() < 1e-8,
+            "{name}: {a:?} vs {b:?}"
+        );
+    }
 }
 
 #[test]
@@ -231,7 +262,7 @@ fn a_file_of_a_problem_without_equations_of_motion_is_a_one_line_error() {
     let (slow, _) = slow_flow(&dir);
     // The response's own file is no slow flow.
     forced(&slow, "LP2", 0.01, &["--max-steps", "1"], &dir);
-    let file = forced_file("LP2", 0.01, &dir);
+    let file = forced_file(&format!("LP2{}", METHOD.join("")), 0.01, &dir);
     let out = bifurcar(&[
         "continue",
         file.to_str().unwrap(),

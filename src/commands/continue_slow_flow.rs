@@ -90,13 +90,12 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let branch: Branch =
         crate::progress::counting_points(&stage, || setup.run()).with_context(|| {
-            // Newton corrects the start at the point's own parameter value, which need
-            // not be on the response curve when the response's fold has moved.
+            // Newton corrects the start at the point's own parameter value, then with the
+            // parameter free; near a fold whose response has moved far both may fail.
             let fold = if point.fold {
                 format!(
                     " ({spec} is a fold of the slow flow: the response's fold lies O(eps) \
-                     away, so at {spec}'s {} there may be no response near it whatever eps; \
-                     start from a point index beside the fold)",
+                     away in {} and the amplitude; start from a point index beside the fold)",
                     args.param
                 )
             } else {

@@ -231,14 +231,25 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
 
     /// The first response: the transformed first orbit `z0` corrected at its parameter,
     /// with its unit tangent oriented so that the parameter increases; `given` when `z0`
-    /// comes from a given orbit, not from a time integration (the error says which).
+    /// comes from a given orbit, not from a time integration (the error says which). A
+    /// given orbit that does not converge at its parameter is corrected once more with
+    /// the parameter free, on the hyperplane through `z0` normal to the curve's direction
+    /// at `z0` (the null vector of the Jacobian there): a slow-flow fold starts a response
+    /// whose own fold lies `O(eps)` away in the parameter and the amplitude, where no
+    /// response may exist at the fold's parameter, while that hyperplane crosses the
+    /// curve near its fold.
     fn start(&mut self, z0: Vec<f64>, given: bool) -> Result<Series, ContinuationError> {
         let li = self.lambda_index();
         let lambda = z0[li];
         let mut unit = vec![0.0; li + 1];
         unit[li] = 1.0;
         let fixed = |z: &[f64]| (unit.clone(), lambda - z[li]);
-        let Some((z, lin, _)) = self.newton(z0.clone(), &fixed, START_NEWTON_ITERATIONS) else {
+        let corrected = match self.newton(z0.clone(), &fixed, START_NEWTON_ITERATIONS) {
+            Some((z, lin, _)) => Some((z, lin, unit.clone())),
+            None if given => self.fold_start(&z0),
+            None => None,
+        };
+        let Some((z, lin, along)) = corrected else {
             let residual = self
                 .galerkin
                 .linearise(&mut self.eval, &z0)
@@ -253,15 +264,46 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
             });
         };
         let period = lin.period;
-        let (tangent, multipliers) = self
-            .analyse(lin, &unit)
+        let (mut tangent, multipliers) = self
+            .analyse(lin, &along)
             .ok_or(ContinuationError::SingularStart)?;
+        if tangent[li] < 0.0 {
+            tangent.iter_mut().for_each(|t| *t = -*t);
+        }
         Ok(Series {
             z,
             tangent,
             period,
             multipliers,
         })
+    }
+
+    /// The start of [`start`](Self::start) with the parameter free: the curve's direction
+    /// at `z0` (the Jacobian bordered by the orbit's own shape, `z0` without the
+    /// parameter), then Newton on the hyperplane through `z0` normal to it. The corrected
+    /// coefficients, the linearisation there and the hyperplane's row, or `None`.
+    fn fold_start(&mut self, z0: &[f64]) -> Option<(Vec<f64>, Linearised, Vec<f64>)> {
+        let li = self.lambda_index();
+        let mut shape: Vec<f64> = self.weights.iter().zip(z0).map(|(w, c)| w * c).collect();
+        shape[li] = 0.0;
+        let lin = self.galerkin.linearise(&mut self.eval, z0)?;
+        let (direction, _) = self.analyse(lin, &shape)?;
+        let normal: Vec<f64> = self
+            .weights
+            .iter()
+            .zip(&direction)
+            .map(|(w, t)| w * t)
+            .collect();
+        let row = |z: &[f64]| {
+            let moved: f64 = normal
+                .iter()
+                .zip(z.iter().zip(z0))
+                .map(|(c, (a, b))| c * (a - b))
+                .sum();
+            (normal.clone(), -moved)
+        };
+        let (z, lin, _) = self.newton(z0.to_vec(), &row, START_NEWTON_ITERATIONS)?;
+        Some((z, lin, normal.clone()))
     }
 
     /// A corrected and analysed response at arclength `ds` from `from`.

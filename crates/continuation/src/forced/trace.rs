@@ -176,7 +176,12 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
 
     /// The first response: the integrated (or, with `given`, the given) orbit `y0`
     /// corrected at its parameter, with its unit tangent oriented so that the parameter
-    /// increases.
+    /// increases. A given orbit that does not converge at its parameter is corrected
+    /// once more with the parameter free, on the hyperplane through `y0` normal to the
+    /// curve's direction at `y0` (the null vector of the Jacobian there): a slow-flow
+    /// fold starts a response whose own fold lies `O(eps)` away in the parameter and the
+    /// amplitude, where no response may exist at the fold's parameter, while that
+    /// hyperplane crosses the curve near its fold.
     fn start(&mut self, y0: Vec<f64>, given: bool) -> Result<Orbit, ContinuationError> {
         let li = self.disc.param_index();
         let lambda = y0[li];
@@ -189,7 +194,12 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
                 rhs: lambda - y[li],
             }
         };
-        let Some((y, _)) = self.newton(y0.clone(), &fixed, START_NEWTON_ITERATIONS) else {
+        let corrected = match self.newton(y0.clone(), &fixed, START_NEWTON_ITERATIONS) {
+            Some((y, _)) => Some((fixed(&self.disc, &y), y)),
+            None if given => self.fold_start(&y0),
+            None => None,
+        };
+        let Some((mut along, y)) = corrected else {
             let mut residual = vec![0.0; unknowns - 2];
             self.disc
                 .residual(&mut self.eval, Time::Forced, &y0, &mut residual);
@@ -203,17 +213,39 @@ impl<P: DynProblem + ?Sized> Response<'_, P> {
                 }
             });
         };
-        let mut along = fixed(&self.disc, &y);
         along.rhs = 1.0;
-        let (tangent, multipliers) = self
+        let (mut tangent, multipliers) = self
             .analyse(&y, &along)
             .ok_or(ContinuationError::SingularStart)?;
+        if tangent[li] < 0.0 {
+            tangent.iter_mut().for_each(|t| *t = -*t);
+        }
         Ok(Orbit {
             y,
             mesh: self.disc.mesh.clone(),
             tangent,
             multipliers,
         })
+    }
+
+    /// The start of [`start`](Self::start) with the parameter free: the curve's direction
+    /// at `y0` (the Jacobian bordered by the orbit's own shape, `y0` without period and
+    /// parameter), then Newton on the hyperplane through `y0` normal to it. The row of
+    /// that hyperplane and the corrected orbit, or `None`.
+    fn fold_start(&mut self, y0: &[f64]) -> Option<(Border, Vec<f64>)> {
+        let mut shape = y0.to_vec();
+        shape[self.disc.period_index()..].fill(0.0);
+        let mut size =
+            self.disc
+                .arclength_border((&self.weights, ARCLENGTH_TAIL), (y0, &shape, 0.0), y0);
+        size.rhs = 1.0;
+        let (direction, _) = self.analyse(y0, &size)?;
+        let weights = self.weights.clone();
+        let normal = |disc: &Discretisation, y: &[f64]| {
+            disc.arclength_border((&weights, ARCLENGTH_TAIL), (y0, &direction, 0.0), y)
+        };
+        let (y, _) = self.newton(y0.to_vec(), &normal, START_NEWTON_ITERATIONS)?;
+        Some((normal(&self.disc, &y), y))
     }
 
     /// A corrected and analysed response at arclength `ds` from `from`.
