@@ -15,6 +15,10 @@ pub fn write_and_summarise(branch: &Branch, destination: &Destination) -> Result
     Ok(())
 }
 
+/// Largest state printed in full at a special point; a larger one (a discretised PDE) is
+/// summarised by the point's derived quantities and its size.
+const PRINTED_STATE: usize = 12;
+
 /// A short human summary of a branch: size, stop reason, special points.
 pub fn summary(branch: &Branch, destination: &Destination) -> String {
     let mut text = format!(
@@ -27,12 +31,21 @@ pub fn summary(branch: &Branch, destination: &Destination) -> String {
         branch.termination.reason
     );
     for sp in &branch.special_points {
-        let x: Vec<String> = branch
-            .variables
-            .iter()
-            .zip(&sp.x)
-            .map(|(v, x)| format!("{v}={}", fixed(*x, 6)))
-            .collect();
+        let x: Vec<String> = if sp.x.len() <= PRINTED_STATE {
+            branch
+                .variables
+                .iter()
+                .zip(&sp.x)
+                .map(|(v, x)| format!("{v}={}", fixed(*x, 6)))
+                .collect()
+        } else {
+            sp.derived
+                .0
+                .iter()
+                .map(|(name, value)| format!("{name}={}", fixed(*value, 6)))
+                .chain([format!("(state of {} components in the file)", sp.x.len())])
+                .collect()
+        };
         let parameters = match &sp.parameters {
             Some(both) => both
                 .0

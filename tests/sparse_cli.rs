@@ -41,6 +41,19 @@ fn the_grid_size_is_part_of_the_name_and_the_sparse_fold_matches_auto() {
         .points
         .iter()
         .all(|p| !p.stability_unknown && p.stable && p.eigenvalues.len() >= 6));
+    // The summary line of the fold gives its derived quantities, not 50 components.
+    let err = stderr(&out);
+    let line = err
+        .lines()
+        .find(|l| l.trim_start().starts_with("LP1"))
+        .unwrap_or_else(|| panic!("{err}"));
+    let max_u = fold.derived.get("max_u").unwrap();
+    assert!(
+        line.contains(&format!("max_u={max_u:.6}"))
+            && line.contains("(state of 50 components in the file)")
+            && !line.contains("u1="),
+        "{line}"
+    );
 }
 
 #[test]
