@@ -143,19 +143,36 @@ where
 
     /// Hopf test: the bialternate-product determinant `prod_{i<j} (lambda_i + lambda_j)`,
     /// zero when a pair of eigenvalues sums to zero (Hopf pair `+-i omega` or neutral saddle
-    /// pair `+-mu`). `None` for `n < 2` or when the eigenvalues are unavailable.
+    /// pair `+-mu`). `None` for `n < 2` or when the eigenvalues are unavailable. Where the
+    /// product of the `n (n - 1) / 2` sums leaves the floating-point range (a discretised
+    /// PDE: 7140 sums at `n = 120`), the test is its sign times the smallest `|lambda_i +
+    /// lambda_j|`, which has the same zeros and sign changes.
     pub fn hopf_test(&self) -> Option<f64> {
         let ev = &self.eigenvalues;
         if ev.len() < 2 {
             return None;
         }
         let mut prod = Complex::new(1.0, 0.0);
+        let mut phase = Complex::new(1.0, 0.0);
+        let mut nearest = f64::INFINITY;
         for i in 0..ev.len() {
             for j in i + 1..ev.len() {
-                prod *= ev[i] + ev[j];
+                let sum = ev[i] + ev[j];
+                prod *= sum;
+                let size = sum.norm();
+                nearest = nearest.min(size);
+                phase = if size > 0.0 {
+                    phase * (sum / size)
+                } else {
+                    Complex::new(0.0, 0.0)
+                };
             }
         }
-        Some(prod.re)
+        if prod.re.is_finite() && prod.norm() >= f64::MIN_POSITIVE {
+            Some(prod.re)
+        } else {
+            Some(phase.re.signum() * nearest)
+        }
     }
 
     /// Whether the sign of [`Analysis::hopf_test`] means something here: no pair sums to
@@ -453,6 +470,34 @@ mod tests {
             Complex::new(-5.0 + 1e-15, 0.0),
         ]);
         assert!(!saddle.hopf_test_trusted());
+    }
+
+    /// With 120 eigenvalues of size up to 1e3 the product of the 7140 pair sums overflows:
+    /// the test still changes sign where a pair crosses the imaginary axis, with the
+    /// crossing pair's `|2 Re|` as its size there, as the exact product does for a few.
+    #[test]
+    fn the_hopf_test_changes_sign_where_the_product_leaves_the_floating_point_range() {
+        let analysis = |ev: Vec<Complex<f64>>| Analysis::<Const<3>> {
+            tangent: ExtVector::<Const<3>>::zeros(),
+            bp_test: 1.0,
+            eigenvalues: ev,
+        };
+        let spectrum = |re: f64, stable: usize| {
+            let mut ev = vec![Complex::new(re, 2.0), Complex::new(re, -2.0)];
+            ev.extend((0..stable).map(|k| Complex::new(-1.0 - 10.0 * k as f64, 0.0)));
+            ev
+        };
+        let (before, after) = (
+            analysis(spectrum(-1e-3, 118)),
+            analysis(spectrum(1e-3, 118)),
+        );
+        let (b, a) = (before.hopf_test().unwrap(), after.hopf_test().unwrap());
+        assert!(b * a < 0.0, "{b} {a}");
+        assert!((a.abs() - 2e-3).abs() < 1e-15 && (b.abs() - 2e-3).abs() < 1e-15);
+        // A few eigenvalues: the exact product, with the same sign change.
+        let (before, after) = (analysis(spectrum(-1e-3, 3)), analysis(spectrum(1e-3, 3)));
+        let (b3, a3) = (before.hopf_test().unwrap(), after.hopf_test().unwrap());
+        assert!(b3 * a3 < 0.0 && b3.signum() == b.signum(), "{b3} {a3}");
     }
 
     #[test]

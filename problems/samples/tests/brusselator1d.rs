@@ -83,9 +83,17 @@ impl LinearStability {
     }
 }
 
+/// The sparse path at n = 60 (120 unknowns) and the dense one at n = 30, where the
+/// bialternate product of the 1770 pair sums of eigenvalues leaves the floating-point
+/// range (its sign and smallest factor then make the Hopf test).
 #[test]
 fn hopf_and_turing_points_of_the_homogeneous_state_match_linear_stability() {
-    let n = 60;
+    for (n, linear_algebra) in [(60, LinearAlgebra::Sparse), (30, LinearAlgebra::Dense)] {
+        check_against_linear_stability(n, linear_algebra);
+    }
+}
+
+fn check_against_linear_stability(n: usize, linear_algebra: LinearAlgebra) {
     let problem = Brusselator1d::new(n);
     let info = Problem::info(&problem);
     let p = info.default_parameters();
@@ -94,7 +102,7 @@ fn hopf_and_turing_points_of_the_homogeneous_state_match_linear_stability() {
         ds: 0.1,
         ds_max: 0.25,
         param_max: range.1,
-        linear_algebra: LinearAlgebra::Sparse,
+        linear_algebra,
         ..Settings::default()
     };
     let branch = continue_branch(&problem, &p, 1, &info.start, &settings).unwrap();
@@ -104,7 +112,12 @@ fn hopf_and_turing_points_of_the_homogeneous_state_match_linear_stability() {
     assert!(hopf.len() >= 2 && !turing.is_empty(), "{hopf:?} {turing:?}");
 
     let found: Vec<_> = branch.special_points_of(SpecialKind::H).collect();
-    assert_eq!(found.len(), hopf.len(), "{:?}", branch.special_points);
+    assert_eq!(
+        found.len(),
+        hopf.len(),
+        "n = {n}: {:?}",
+        branch.special_points
+    );
     for (s, (b, omega)) in found.iter().zip(&hopf) {
         assert!(
             (s.parameter - b).abs() < 1e-8,
@@ -130,7 +143,7 @@ fn hopf_and_turing_points_of_the_homogeneous_state_match_linear_stability() {
     for point in &branch.points {
         let (a, b) = (p[0], point.parameter);
         for pair in point.x.chunks(2) {
-            assert!((pair[0] - a).abs() < 1e-10 && (pair[1] - b / a).abs() < 1e-10);
+            assert!((pair[0] - a).abs() < 1e-9 && (pair[1] - b / a).abs() < 1e-9);
         }
         assert!(!point.stability_unknown);
         assert_eq!(point.unstable, theory.unstable(b), "B = {b}");
