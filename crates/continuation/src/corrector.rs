@@ -153,12 +153,21 @@ where
             return None;
         }
         let mut prod = Complex::new(1.0, 0.0);
+        for i in 0..ev.len() {
+            for j in i + 1..ev.len() {
+                prod *= ev[i] + ev[j];
+            }
+        }
+        if prod.re.is_finite() && prod.norm() >= f64::MIN_POSITIVE {
+            return Some(prod.re);
+        }
+        // The product left the floating-point range: its sign from the product of the
+        // unit factors, its size from the factor nearest zero (rare, so not on the hot path).
         let mut phase = Complex::new(1.0, 0.0);
         let mut nearest = f64::INFINITY;
         for i in 0..ev.len() {
             for j in i + 1..ev.len() {
                 let sum = ev[i] + ev[j];
-                prod *= sum;
                 let size = sum.norm();
                 nearest = nearest.min(size);
                 phase = if size > 0.0 {
@@ -168,11 +177,7 @@ where
                 };
             }
         }
-        if prod.re.is_finite() && prod.norm() >= f64::MIN_POSITIVE {
-            Some(prod.re)
-        } else {
-            Some(phase.re.signum() * nearest)
-        }
+        Some(phase.re.signum() * nearest)
     }
 
     /// Whether the sign of [`Analysis::hopf_test`] means something here: no pair sums to
