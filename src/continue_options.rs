@@ -18,7 +18,8 @@ use crate::numbers::shown;
     From a special point of a branch file (the positional argument is then the file):\n  \
     bifurcar continue output/cusp-mu.json --from LP1 --param mu --param2 lambda\n  \
     bifurcar continue output/pitchfork-mu.json --from BP1 --param mu\n  \
-    bifurcar continue output/brusselator-B.json --from H1 --cycles --param B\n\n\
+    bifurcar continue output/brusselator-B.json --from H1 --cycles --param B\n  \
+    bifurcar continue output/bautin-beta1-H1-cycles.json --from LPC1 --param beta1 --param2 beta2 --min2 0.1\n\n\
     The periodic response of a forced problem (a model file with [forcing]), from a time \
     integration of the attracting response:\n  \
     bifurcar continue problems/models/duffing-forced.toml --forced --param Omega --min 0.8 --max 1.3 --direction both\n  \
@@ -30,7 +31,9 @@ pub struct Args {
     /// `--from`, a branch file (JSON).
     pub problem: String,
     /// Start from this special point of the branch file (`LP1`, `H2`, `BP1`, ...): a fold
-    /// or Hopf curve with `--param2`, the other branch at a `BP`, cycles with `--cycles`;
+    /// or Hopf curve with `--param2` (from `LPC1` or `PD1` of a cycle branch: the curve of
+    /// folds or period doublings of cycles), the other branch at a `BP`, cycles with
+    /// `--cycles`;
     /// with `--forced`, a special point or point index of a slow-flow branch (`duffing`,
     /// the half-car slow flows) starts the response of its equations of motion
     /// (`duffing-eom`, `halfcar-eom-*`).
@@ -39,7 +42,7 @@ pub struct Args {
     /// The model file (.toml) of a branch file whose problem is not built in.
     #[arg(long, value_name = "FILE.toml")]
     pub model: Option<String>,
-    /// Second continuation parameter (fold and Hopf curves).
+    /// Second continuation parameter (fold and Hopf curves, LPC and PD curves of cycles).
     #[arg(long)]
     pub param2: Option<String>,
     /// Lower bound of the second continuation parameter.

@@ -1,5 +1,6 @@
-//! `bifurcar continue BRANCH.json --from LP1|H1 --param P1 --param2 P2`: the fold or Hopf
-//! curve through a special point of a branch file, in two parameters.
+//! `bifurcar continue BRANCH.json --from LP1|H1|LPC1|PD1 --param P1 --param2 P2`: the fold
+//! or Hopf curve of equilibria, or the fold or period-doubling curve of cycles, through a
+//! special point of a branch file, in two parameters.
 
 use anyhow::{bail, Context, Result};
 use continuation::{Branch, SpecialKind};
@@ -7,8 +8,10 @@ use continuation::{Branch, SpecialKind};
 use crate::continue_options::Args;
 use crate::from_point::LoadedPoint;
 
-/// Continues the fold curve (from an LP) or the Hopf curve (from an H) in `--param` and
-/// `--param2`, with `--min/--max` bounding the first and `--min2/--max2` the second.
+/// Continues the fold curve (from an LP) or the Hopf curve (from an H) of equilibria, or
+/// the fold (from an LPC) or period-doubling curve (from a PD) of cycles, in `--param`
+/// and `--param2`, with `--min/--max` bounding the first and `--min2/--max2` the second.
+/// A cycle curve keeps the start cycle's mesh: `--ntst`/`--ncol` do not apply.
 pub fn run(from: &LoadedPoint, args: &Args) -> Result<Branch> {
     let name2 = args
         .param2
@@ -19,12 +22,23 @@ pub fn run(from: &LoadedPoint, args: &Args) -> Result<Branch> {
     let curve = match point.kind {
         SpecialKind::LP => "fold",
         SpecialKind::H => "Hopf",
+        SpecialKind::LPC => "fold of cycles",
+        SpecialKind::PD => "period-doubling",
         kind => bail!(
-            "{} is a {kind}: two-parameter curves start at a fold (LP) or a Hopf point (H)",
+            "{} is a {kind}: two-parameter curves start at a fold (LP), a Hopf point (H), a fold of cycles (LPC) or a period doubling (PD)",
             point.label
         ),
     };
     let mut run = from.run(&args.param, args.settings()?);
+    if matches!(point.kind, SpecialKind::LPC | SpecialKind::PD) {
+        if args.ntst.is_some() || args.ncol.is_some() {
+            bail!(
+                "--ntst/--ncol: the {curve} curve keeps the mesh of the cycle at {}",
+                point.label
+            );
+        }
+        run = run.cycle_settings(super::continue_cycles::cycle_settings(args));
+    }
     if let Some(min2) = args.min2 {
         run = run.min2(min2);
     }

@@ -9,7 +9,7 @@ use crate::continue_options::{Args, DirectionArg};
 use crate::from_point::LoadedPoint;
 
 /// The cycle options of `args` over the engine defaults.
-fn cycle_settings(args: &Args) -> CycleSettings {
+pub(crate) fn cycle_settings(args: &Args) -> CycleSettings {
     let defaults = CycleSettings::default();
     CycleSettings {
         ntst: args.ntst.unwrap_or(defaults.ntst),

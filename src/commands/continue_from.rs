@@ -1,7 +1,8 @@
 //! `bifurcar continue BRANCH.json --from LABEL`: start a new run at a special point of a
-//! branch file. The kind of point and the options choose the run: a fold or Hopf curve in
-//! two parameters (`--param2`), the second branch at a branch point (`BP`), or the family
-//! of periodic orbits born at a Hopf point (`--cycles`).
+//! branch file. The kind of point and the options choose the run: a fold or Hopf curve of
+//! equilibria or a fold or period-doubling curve of cycles in two parameters
+//! (`--param2`), the second branch at a branch point (`BP`), or the family of periodic
+//! orbits born at a Hopf point or a period doubling (`--cycles`).
 
 use std::path::Path;
 
@@ -42,16 +43,20 @@ fn run_from(from: &LoadedPoint, label: &str, args: &Args) -> Result<(Branch, Str
         (SpecialKind::H | SpecialKind::PD, true, None) => (super::continue_cycles::run(from, args)?, "cycles".to_owned()),
         (_, true, Some(_)) => bail!("--cycles and --param2 exclude each other"),
         (kind, true, None) => bail!("--cycles starts at a Hopf point (H) or a period doubling (PD); {label} is a {kind}"),
-        (SpecialKind::LP | SpecialKind::H, false, Some(p2)) => {
+        (SpecialKind::LP | SpecialKind::H | SpecialKind::LPC | SpecialKind::PD, false, Some(p2)) => {
             (super::continue_codim2::run(from, args)?, format!("{}-{p2}", args.param))
         }
         (SpecialKind::BP, false, None) => (super::continue_switch::run(from, args)?, args.param.clone()),
-        (kind @ (SpecialKind::LP | SpecialKind::H), false, None) => bail!(
+        (kind @ (SpecialKind::LP | SpecialKind::H | SpecialKind::LPC | SpecialKind::PD), false, None) => bail!(
             "{label} is a {kind}: give --param2 NAME to continue it in two parameters{}",
-            if kind == SpecialKind::H { ", or --cycles for the periodic orbits" } else { "" }
+            match kind {
+                SpecialKind::H => ", or --cycles for the periodic orbits",
+                SpecialKind::PD => ", or --cycles for the period-doubled orbits",
+                _ => "",
+            }
         ),
         (kind, false, _) => bail!(
-            "cannot start from {label}, a {kind}: fold (LP) and Hopf (H) curves need --param2, branch switching needs a BP, cycles need an H with --cycles"
+            "cannot start from {label}, a {kind}: curves in two parameters start at an LP, H, LPC or PD with --param2, branch switching needs a BP, cycles need an H or a PD with --cycles"
         ),
     })
 }

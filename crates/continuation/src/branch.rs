@@ -284,6 +284,11 @@ pub enum BranchKind {
     /// Periodic responses of a forced system `x' = f(x, t, p)`, period fixed by the
     /// forcing (points carry `period` and `multipliers` like a cycle branch's).
     Forced,
+    /// Folds of cycles (`LPC`) in two parameters: every point a cycle at a fold.
+    CycleFolds,
+    /// Period doublings of cycles (`PD`) in two parameters: every point a cycle with a
+    /// multiplier `-1`.
+    CyclePeriodDoublings,
 }
 
 /// A branch with everything needed to plot and restart it.

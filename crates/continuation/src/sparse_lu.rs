@@ -52,7 +52,8 @@ impl SparseLu {
                 Par::Seq,
                 Spec::<PartialPivLuParams, f64>::default(),
             )
-            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq))
+            .or(symbolic.solve_transpose_in_place_scratch::<f64>(1, Par::Seq));
         Some(SparseLu {
             n,
             symbolic,
@@ -91,5 +92,59 @@ impl SparseLu {
             MemStack::new(&mut self.workspace),
         );
         b.iter().all(|v| v.is_finite())
+    }
+
+    /// Solves `A^T x = b` in place with the last factorisation (a left null vector of a
+    /// bordered matrix); `false` when `x` is not finite.
+    pub fn solve_transpose(&mut self, b: &mut [f64]) -> bool {
+        let n = self.n;
+        let lu = LuRef::new_unchecked(&self.symbolic, &self.numeric);
+        lu.solve_transpose_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(b, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.workspace),
+        );
+        b.iter().all(|v| v.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `A = [[4, 1, 0], [0, 3, 2], [1, 0, 5]]` in compressed columns.
+    fn matrix() -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+        (
+            vec![0, 2, 4, 6],
+            vec![0, 2, 0, 1, 1, 2],
+            vec![4.0, 1.0, 1.0, 3.0, 2.0, 5.0],
+        )
+    }
+
+    #[test]
+    fn solves_with_the_matrix_and_its_transpose() {
+        let (col_ptr, row_idx, values) = matrix();
+        for variant in [Variant::Simplicial, Variant::Automatic] {
+            let mut lu = SparseLu::new(3, &col_ptr, &row_idx, variant).unwrap();
+            assert!(lu.factor(&col_ptr, &row_idx, &values));
+            let x = [1.0, -2.0, 0.5];
+            // A x and A^T x by hand.
+            let mut b = [
+                4.0 * x[0] + x[1],
+                3.0 * x[1] + 2.0 * x[2],
+                x[0] + 5.0 * x[2],
+            ];
+            assert!(lu.solve(&mut b));
+            let mut bt = [
+                4.0 * x[0] + x[2],
+                x[0] + 3.0 * x[1],
+                2.0 * x[1] + 5.0 * x[2],
+            ];
+            assert!(lu.solve_transpose(&mut bt));
+            for i in 0..3 {
+                assert!((b[i] - x[i]).abs() < 1e-14 && (bt[i] - x[i]).abs() < 1e-14);
+            }
+        }
     }
 }

@@ -34,6 +34,17 @@ pub enum SpecialKind {
     PD,
     /// Neimark-Sacker (torus) bifurcation.
     NS,
+    /// Fold-flip point: a fold and a period doubling of cycles together (multipliers
+    /// `+1` and `-1` besides the trivial one).
+    LPPD,
+    /// Fold-Neimark-Sacker point: a fold of cycles with a pair of multipliers
+    /// `e^(+-i theta)`.
+    LPNS,
+    /// 1:2 resonance: two multipliers `-1` on a period-doubling curve.
+    R2,
+    /// Flip-Neimark-Sacker point: a period doubling with a pair of multipliers
+    /// `e^(+-i theta)`.
+    PDNS,
     /// Point where a user function vanishes.
     UZ,
     /// End point of a branch.
@@ -41,7 +52,7 @@ pub enum SpecialKind {
 }
 
 /// Every kind, in the order of [`SpecialKind`].
-pub const ALL_KINDS: [SpecialKind; 14] = [
+pub const ALL_KINDS: [SpecialKind; 18] = [
     SpecialKind::LP,
     SpecialKind::H,
     SpecialKind::BP,
@@ -54,6 +65,10 @@ pub const ALL_KINDS: [SpecialKind; 14] = [
     SpecialKind::LPC,
     SpecialKind::PD,
     SpecialKind::NS,
+    SpecialKind::LPPD,
+    SpecialKind::LPNS,
+    SpecialKind::R2,
+    SpecialKind::PDNS,
     SpecialKind::UZ,
     SpecialKind::EP,
 ];
@@ -74,6 +89,10 @@ impl SpecialKind {
             SpecialKind::LPC => "LPC",
             SpecialKind::PD => "PD",
             SpecialKind::NS => "NS",
+            SpecialKind::LPPD => "LPPD",
+            SpecialKind::LPNS => "LPNS",
+            SpecialKind::R2 => "R2",
+            SpecialKind::PDNS => "PDNS",
             SpecialKind::UZ => "UZ",
             SpecialKind::EP => "EP",
         }

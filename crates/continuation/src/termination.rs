@@ -51,6 +51,11 @@ pub enum Stop {
     },
     /// The bordered system of a minimally augmented curve became singular.
     SingularBorders,
+    /// The cycles of a curve of cycle bifurcations shrank onto an equilibrium: the curve
+    /// ends at a codimension-two point of equilibria (a fold curve of cycles at a
+    /// generalised Hopf point). Beyond it the same cycles come back, shifted by half a
+    /// period.
+    ZeroAmplitude,
     /// The collocation mesh could not be adapted to the last cycle.
     MeshAdaptation {
         /// What went wrong.
@@ -171,6 +176,9 @@ impl fmt::Display for Stop {
             Stop::ClosedCurve => f.write_str("closed curve: the branch returned to its start"),
             Stop::StateBound { bound } => write!(f, "state bound exceeded (|x| > {bound})"),
             Stop::SingularBorders => f.write_str("the bordered system became singular"),
+            Stop::ZeroAmplitude => f.write_str(
+                "the cycles shrank onto an equilibrium: the curve ends at a codimension-two point of equilibria (GH on a fold curve of cycles)",
+            ),
             Stop::MeshAdaptation { cause } => write!(f, "mesh adaptation failed: {cause}"),
             Stop::UnresolvedHarmonics {
                 harmonics,

@@ -6,7 +6,8 @@
 use crate::branch::{Branch, SpecialKind, SpecialPoint};
 use crate::codim2::{continue_fold_curve, continue_hopf_curve};
 use crate::cycles::{
-    continue_cycles, continue_period_doubled, CycleSettings, HopfPoint, PeriodDoublingPoint,
+    continue_cycle_bifurcation_curve, continue_cycles, continue_period_doubled, CycleBifurcation,
+    CycleBifurcationPoint, CycleSettings, HopfPoint, PeriodDoublingPoint,
 };
 use crate::error::ContinuationError;
 use crate::problem::DynProblem;
@@ -157,10 +158,12 @@ impl<'a> FromPoint<'a> {
     step_setters!();
     user_point_setters!();
 
-    /// Continues the fold curve (from an `LP`) or the Hopf curve (from an `H`) in the
-    /// continuation parameter and `parameter2`, the first bounded by
-    /// [`bounds`](Self::bounds), the second by [`bounds2`](Self::bounds2). The curve's
-    /// codim-2 points (CP, BT, ZH, GH, HH) are located with their coefficients.
+    /// Continues the fold curve (from an `LP`) or the Hopf curve (from an `H`) of
+    /// equilibria, or the fold (from an `LPC`) or period-doubling curve (from a `PD`) of
+    /// cycles, in the continuation parameter and `parameter2`, the first bounded by
+    /// [`bounds`](Self::bounds), the second by [`bounds2`](Self::bounds2). The codim-2
+    /// points of equilibrium curves (CP, BT, ZH, GH, HH) are located with their
+    /// coefficients; a cycle curve keeps the start cycle's mesh and the cycle options.
     pub fn curve(&self, parameter2: &str) -> Result<Branch, ContinuationError> {
         let start = self.start()?;
         let free2 = parameter_index(self.problem.info(), parameter2)?;
@@ -190,7 +193,36 @@ impl<'a> FromPoint<'a> {
                 &settings,
                 bounds2,
             ),
-            kind => Err(self.wrong_kind(kind, &[SpecialKind::LP, SpecialKind::H])),
+            SpecialKind::LPC | SpecialKind::PD => {
+                let cycle_point = CycleBifurcationPoint {
+                    kind: if point.kind == SpecialKind::LPC {
+                        CycleBifurcation::Fold
+                    } else {
+                        CycleBifurcation::PeriodDoubling
+                    },
+                    profile: self.profile(point)?,
+                    period: self.period(point)?,
+                    parameter: start.params[start.free],
+                };
+                continue_cycle_bifurcation_curve(
+                    self.problem,
+                    params,
+                    [start.free, free2],
+                    &cycle_point,
+                    &settings,
+                    &self.cycle,
+                    bounds2,
+                )
+            }
+            kind => Err(self.wrong_kind(
+                kind,
+                &[
+                    SpecialKind::LP,
+                    SpecialKind::H,
+                    SpecialKind::LPC,
+                    SpecialKind::PD,
+                ],
+            )),
         }
     }
 
@@ -306,16 +338,8 @@ impl<'a> FromPoint<'a> {
             }
             SpecialKind::PD => {
                 let pd = PeriodDoublingPoint {
-                    profile: point.profile.clone().ok_or_else(|| {
-                        ContinuationError::MissingProfile {
-                            label: self.label.clone(),
-                        }
-                    })?,
-                    period: point
-                        .period
-                        .ok_or_else(|| ContinuationError::MissingPeriod {
-                            label: self.label.clone(),
-                        })?,
+                    profile: self.profile(point)?,
+                    period: self.period(point)?,
                     parameter,
                 };
                 continue_period_doubled(
@@ -392,6 +416,23 @@ impl<'a> FromPoint<'a> {
         point
             .frequency
             .ok_or_else(|| ContinuationError::MissingFrequency {
+                label: self.label.clone(),
+            })
+    }
+
+    fn profile(&self, point: &SpecialPoint) -> Result<crate::branch::Profile, ContinuationError> {
+        point
+            .profile
+            .clone()
+            .ok_or_else(|| ContinuationError::MissingProfile {
+                label: self.label.clone(),
+            })
+    }
+
+    fn period(&self, point: &SpecialPoint) -> Result<f64, ContinuationError> {
+        point
+            .period
+            .ok_or_else(|| ContinuationError::MissingPeriod {
                 label: self.label.clone(),
             })
     }
@@ -602,7 +643,12 @@ mod tests {
             ContinuationError::WrongPointKind {
                 label: "BP1".into(),
                 kind: SpecialKind::BP,
-                expected: vec![SpecialKind::LP, SpecialKind::H],
+                expected: vec![
+                    SpecialKind::LP,
+                    SpecialKind::H,
+                    SpecialKind::LPC,
+                    SpecialKind::PD
+                ],
             }
         );
         assert!(matches!(

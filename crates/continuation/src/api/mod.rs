@@ -27,7 +27,7 @@ mod from_point;
 mod info;
 mod names;
 #[cfg(test)]
-mod test_problems;
+pub(crate) mod test_problems;
 
 pub use equilibria::Equilibria;
 pub use explore::Explore;

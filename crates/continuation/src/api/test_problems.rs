@@ -82,7 +82,8 @@ pub(crate) fn hopf() -> HopfNormalForm {
 
 /// The twisted bundle: the Hopf normal form in `(p, q)` (cycles of period `2 pi` for
 /// `mu > 0`) driving `z`, whose cycles double their period at
-/// `sqrt(mu) = (sqrt(1.8) - 1) / 2`; the doubled cycles have period `4 pi`.
+/// `sqrt(mu) = (sqrt(1.8) - 1) / 2` for `a = 0.2`, on the curve `a = mu + sqrt(mu)` in
+/// general; the doubled cycles have period `4 pi`.
 pub(crate) struct Twisted(pub(crate) ProblemInfo);
 
 impl Problem for Twisted {
@@ -91,16 +92,16 @@ impl Problem for Twisted {
     }
     fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
         let (u, v, z1, z2) = (x[0], x[1], x[2], x[3]);
-        let mu = p[0];
+        let (mu, a) = (p[0], p[1]);
         let (r2, z2sq) = (u * u + v * v, z1 * z1 + z2 * z2);
         f[0] = mu * u - v - u * r2;
         f[1] = u + mu * v - v * r2;
-        f[2] = (mu - 0.2) * z1 + (u * z1 + v * z2) - z2 * 0.5 - z2sq * z1;
-        f[3] = (mu - 0.2) * z2 + (v * z1 - u * z2) + z1 * 0.5 - z2sq * z2;
+        f[2] = (mu - a) * z1 + (u * z1 + v * z2) - z2 * 0.5 - z2sq * z1;
+        f[3] = (mu - a) * z2 + (v * z1 - u * z2) + z1 * 0.5 - z2sq * z2;
     }
 }
 
-/// The twisted bundle at `mu = -0.05` from the origin.
+/// The twisted bundle at `mu = -0.05`, `a = 0.2` from the origin.
 pub(crate) fn twisted() -> Twisted {
     Twisted(
         ProblemInfo::builder("twisted")
@@ -109,6 +110,37 @@ pub(crate) fn twisted() -> Twisted {
             .variable("z1", 0.0)
             .variable("z2", 0.0)
             .parameter("mu", -0.05, "")
+            .parameter("a", 0.2, "")
+            .build()
+            .unwrap(),
+    )
+}
+
+/// Bautin normal form in polar form `r' = r (beta1 + beta2 r^2 - r^4)`, `theta' = 1`:
+/// cycles of period `2 pi` at the roots `r^2` of `beta1 + beta2 r^2 - r^4`, which fold on
+/// `beta1 = -beta2^2 / 4` (`r^2 = beta2 / 2`).
+pub(crate) struct Bautin(pub(crate) ProblemInfo);
+
+impl Problem for Bautin {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let r2 = x[0] * x[0] + x[1] * x[1];
+        let radial = p[0] + p[1] * r2 - r2 * r2;
+        f[0] = radial * x[0] - x[1];
+        f[1] = x[0] + radial * x[1];
+    }
+}
+
+/// The Bautin normal form at `beta1 = -0.5`, `beta2 = 1` from the origin.
+pub(crate) fn bautin() -> Bautin {
+    Bautin(
+        ProblemInfo::builder("bautin")
+            .variable("x", 0.0)
+            .variable("y", 0.0)
+            .parameter("beta1", -0.5, "")
+            .parameter("beta2", 1.0, "")
             .build()
             .unwrap(),
     )

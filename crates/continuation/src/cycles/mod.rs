@@ -19,6 +19,8 @@
 //! multipliers and mesh adaptation with [`collocation::Time::Forced`].
 
 pub(crate) mod basis;
+mod bifurcation_curve;
+mod bordered;
 #[doc(hidden)]
 pub mod collocation;
 mod condense;
@@ -31,6 +33,8 @@ pub mod periodic_schur;
 mod start;
 pub(crate) mod trace;
 
+pub use bifurcation_curve::continue_cycle_bifurcation_curve;
+pub use bordered::CycleBifurcation;
 pub use trace::{continue_cycles, continue_period_doubled, MULTIPLIER_TRUST};
 
 use serde::{Deserialize, Serialize};
@@ -147,6 +151,48 @@ pub struct PeriodDoublingPoint {
     pub period: f64,
     /// The continuation parameter's value.
     pub parameter: f64,
+}
+
+/// A fold (`LPC`) or period doubling (`PD`) of a cycle branch, from which its curve in two
+/// parameters starts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CycleBifurcationPoint {
+    /// Which bifurcation.
+    pub kind: CycleBifurcation,
+    /// The cycle at the point, on its collocation mesh.
+    pub profile: crate::branch::Profile,
+    /// Its period.
+    pub period: f64,
+    /// The (first) continuation parameter's value.
+    pub parameter: f64,
+}
+
+impl CycleBifurcationPoint {
+    /// The profile's discretisation for a system of dimension `n`, checked against it.
+    pub(crate) fn discretisation(
+        &self,
+        n: usize,
+    ) -> Result<collocation::Discretisation, ContinuationError> {
+        let profile = &self.profile;
+        let ntst = profile.mesh.len().saturating_sub(1);
+        if ntst < 2
+            || !(1..=7).contains(&profile.ncol)
+            || profile.x.len() != ntst * profile.ncol + 1
+            || profile.x.iter().any(|x| x.len() != n)
+        {
+            return Err(ContinuationError::InconsistentProfile {
+                mesh: profile.mesh.len(),
+                ncol: profile.ncol,
+                nodes: profile.x.len(),
+                dim: n,
+            });
+        }
+        Ok(collocation::Discretisation {
+            n,
+            mesh: profile.mesh.clone(),
+            basis: basis::Basis::new(profile.ncol),
+        })
+    }
 }
 
 #[cfg(test)]

@@ -21,7 +21,7 @@ use crate::corrector::max_norm;
 use crate::error::ContinuationError;
 use crate::eval::Evaluator;
 use crate::input::{self, RunInputs};
-use crate::problem::DynProblem;
+use crate::problem::{DynProblem, ProblemInfo};
 use crate::settings::{Direction, Settings};
 use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
@@ -361,45 +361,60 @@ impl<'a, P: DynProblem + ?Sized> Tracer<'a, P> {
         Ok(())
     }
 
-    /// The derived quantities of a cycle with its discretisation: the largest and
-    /// smallest value of every variable and derived quantity along the orbit, and its L2
-    /// norm.
+    /// The derived quantities of a cycle with its discretisation (see
+    /// [`cycle_quantities`]).
     fn describe(&self, c: &Cycle) -> (Discretisation, NamedValues) {
-        let info = self.eval.problem().info();
-        let n = info.dim();
         let disc = Discretisation {
-            n,
+            n: self.disc.n,
             mesh: c.mesh.clone(),
             basis: self.disc.basis.clone(),
         };
-        let names = self.derived_names();
         let mut p = self.eval.parameters().to_vec();
         p[self.eval.free()] = c.y[disc.param_index()];
-        let nd = info.derived.len();
-        let problem = self.eval.problem();
-        let (max, min) = extremes(&disc, &c.y, nd, &mut |u: &[f64], out: &mut [f64]| {
-            problem.derived(u, &p, out)
-        });
-        let mut values = Vec::with_capacity(names.len());
-        for v in 0..n + nd {
-            values.push(max[v]);
-            values.push(min[v]);
-        }
-        values.push(l2_norm(&disc, &c.y));
-        (disc, NamedValues::from_names(&names, &values))
+        let values = cycle_quantities(self.eval.problem(), &p, &disc, &c.y);
+        (disc, values)
     }
 
-    /// Names of the derived quantities of a cycle (see [`Tracer::describe`]).
+    /// Names of the derived quantities of a cycle (see [`cycle_quantities`]).
     fn derived_names(&self) -> Vec<String> {
-        let info = self.eval.problem().info();
-        let mut names: Vec<String> = Vec::new();
-        for v in info.variables.iter().chain(&info.derived) {
-            names.push(format!("max_{v}"));
-            names.push(format!("min_{v}"));
-        }
-        names.push("l2_norm".into());
-        names
+        cycle_quantity_names(self.eval.problem().info())
     }
+}
+
+/// The derived quantities of the cycle `y` on `disc` at the parameters `params`: the
+/// largest and smallest value of every variable and derived quantity along the orbit,
+/// and its L2 norm, named by [`cycle_quantity_names`].
+pub(crate) fn cycle_quantities<P: DynProblem + ?Sized>(
+    problem: &P,
+    params: &[f64],
+    disc: &Discretisation,
+    y: &[f64],
+) -> NamedValues {
+    let info = problem.info();
+    let n = info.dim();
+    let nd = info.derived.len();
+    let (max, min) = extremes(disc, y, nd, &mut |u: &[f64], out: &mut [f64]| {
+        problem.derived(u, params, out)
+    });
+    let mut values = Vec::with_capacity(2 * (n + nd) + 1);
+    for v in 0..n + nd {
+        values.push(max[v]);
+        values.push(min[v]);
+    }
+    values.push(l2_norm(disc, y));
+    NamedValues::from_names(&cycle_quantity_names(info), &values)
+}
+
+/// Names of the derived quantities of a cycle: `max_V` and `min_V` of every variable and
+/// derived quantity `V`, then `l2_norm`.
+pub(crate) fn cycle_quantity_names(info: &ProblemInfo) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for v in info.variables.iter().chain(&info.derived) {
+        names.push(format!("max_{v}"));
+        names.push(format!("min_{v}"));
+    }
+    names.push("l2_norm".into());
+    names
 }
 
 impl<P: DynProblem + ?Sized> CurveSystem for Tracer<'_, P> {

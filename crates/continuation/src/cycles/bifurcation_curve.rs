@@ -1,0 +1,864 @@
+//! The curve of folds (LPC) or period doublings (PD) of cycles in two parameters, as a
+//! curve kind of the [tracer](crate::tracer), on the minimally augmented systems of
+//! [`super::bordered`].
+//!
+//! Each step predicts along the unit tangent of `y = (u, T, p1, p2)` and corrects with
+//! Newton on the collocation and periodicity equations, the phase condition against the
+//! predicted orbit, `g = 0` and the arclength condition, in the inner product of a cycle
+//! family with the period weight and the parameter weight on both parameters. The mesh
+//! is the start cycle's, fixed along the curve. Every point records its cycle as a cycle
+//! family does (extremes, L2 norm, multipliers, profile every k-th point); `stable` and
+//! `unstable` refer to the multipliers other than the trivial one and the critical one
+//! (`+1` at a fold, `-1` at a period doubling), which lies on the unit circle only to
+//! Newton's tolerance. A curve whose cycles shrink onto an equilibrium (a fold curve of
+//! cycles at a generalised Hopf point) ends there.
+//!
+//! Codimension-two points are zeros of test functions of the multipliers other than the
+//! trivial and the critical one (see `tests`), located by the tracer: fold-flip (`LPPD`)
+//! and fold-Neimark-Sacker (`LPNS`) on a fold curve; fold-flip, 1:2 resonance (`R2`) and
+//! flip-Neimark-Sacker (`PDNS`) on a period-doubling curve. A zero is kept only where the
+//! multipliers show it (a multiplier within 1e-6 of `-1` or `+1`, a complex pair on the
+//! unit circle), not at a pole or a neutral saddle pair. The cusp of cycles, the
+//! generalised period doubling and the 1:1 resonance need normal-form coefficients of
+//! cycles and are not detected.
+
+use nalgebra::Complex;
+
+use crate::branch::{Branch, BranchKind, NamedValues, Point, SpecialKind, SpecialPoint};
+use crate::codim2::eval2::Eval2;
+use crate::corrector::max_norm;
+use crate::error::ContinuationError;
+use crate::eval::Evaluator;
+use crate::input::{self, RunInputs};
+use crate::problem::DynProblem;
+use crate::settings::Settings;
+use crate::termination::Stop;
+use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
+
+use super::bordered::{normalise, Bordered, CycleBifurcation, Samples};
+use super::collocation::{Border, Discretisation, Time};
+use super::ends::{has_no_amplitude, passes_through_zero_amplitude};
+use super::floquet::Multipliers;
+use super::trace::{
+    cycle_quantities, cycle_quantity_names, profile, EVENT_MULTIPLIER_TOLERANCE, MULTIPLIER_TRUST,
+};
+use super::{CycleBifurcationPoint, CycleSettings};
+
+/// Continues the fold or period-doubling curve of cycles through `start` (an `LPC` or a
+/// `PD` of a cycle branch in the parameter `free1`, with its profile) in `free1` and
+/// `free2`, the second bounded by `bounds2`. Fails only when the run cannot start.
+#[allow(clippy::too_many_arguments)]
+pub fn continue_cycle_bifurcation_curve(
+    problem: &dyn DynProblem,
+    params: &[f64],
+    free: [usize; 2],
+    start: &CycleBifurcationPoint,
+    settings: &Settings,
+    cycle: &CycleSettings,
+    bounds2: (f64, f64),
+) -> Result<Branch, ContinuationError> {
+    let n = problem.info().dim();
+    let disc = start.discretisation(n)?;
+    let mut p = params.to_vec();
+    p[free[0]] = start.parameter;
+    let inputs = RunInputs {
+        params: &p,
+        free: &free,
+        state: None,
+        settings,
+        forced: false,
+    };
+    input::check(problem, &inputs)?;
+    cycle.check()?;
+    let nodes = disc.nodes() * n;
+    let mut y0 = vec![0.0; nodes + 3];
+    for (k, x) in start.profile.x.iter().enumerate() {
+        y0[k * n..(k + 1) * n].copy_from_slice(x);
+    }
+    y0[nodes] = start.period;
+    y0[nodes + 1] = start.parameter;
+    y0[nodes + 2] = p[free[1]];
+    let mut eval = Eval2::new(problem, &p, free[0], free[1]);
+    let phase = disc.phase_coefficients(&y0);
+    let (v, w) = Bordered::null_vectors(start.kind, &mut eval, &disc, &y0, &phase)
+        .ok_or(ContinuationError::SingularStart)?;
+    let weights = disc.node_weights();
+    let w_p = cycle.parameter_weight;
+    let mut curve = Curve {
+        problem,
+        params: p,
+        free,
+        eval,
+        kind: start.kind,
+        bordered: Bordered::new(start.kind, w, v),
+        disc,
+        weights,
+        tail: [cycle.period_weight, w_p, w_p],
+        settings,
+        cycle,
+        bounds2,
+        previous: None,
+    };
+    // Onto the curve with the second parameter fixed, then its tangent.
+    let mut fixed = vec![0.0; nodes + 3];
+    fixed[nodes + 2] = 1.0;
+    let p2 = y0[nodes + 2];
+    let start_residual = max_norm(Samples::at(&mut curve.eval, &curve.disc, &y0).residual());
+    let (y0, samples, test, _) = curve.newton(y0, &fixed, &|y| y[nodes + 2] - p2).ok_or(
+        ContinuationError::StartNotConverged {
+            iterations: settings.max_newton_iterations,
+            residual: start_residual,
+        },
+    )?;
+    let mut t0 = curve
+        .tangent(&y0, &samples, &test, &fixed)
+        .ok_or(ContinuationError::SingularStart)?;
+    // Forward: the first parameter increases (the second where the curve is tangent to
+    // p1 = const).
+    let lead = if t0[nodes + 1].abs() > 1e-8 {
+        t0[nodes + 1]
+    } else {
+        t0[nodes + 2]
+    };
+    if lead < 0.0 {
+        t0.iter_mut().for_each(|t| *t = -*t);
+    }
+    let start = curve.point(y0, t0, test.v, test.w);
+    curve.bordered.b = start.w.clone();
+    curve.bordered.c = start.v.clone();
+    curve.previous = Some(start.y.clone());
+    let run = trace(&mut curve, start, settings);
+    Ok(assemble(&mut curve, run))
+}
+
+/// A corrected point of the curve with its unit tangent, null vectors and multipliers.
+#[derive(Clone, Debug)]
+pub(crate) struct CurvePoint {
+    y: Vec<f64>,
+    tangent: Vec<f64>,
+    /// Unit right null vector of the singular operator (the next border `c`).
+    v: Vec<f64>,
+    /// Unit left null vector (the next border `b`).
+    w: Vec<f64>,
+    multipliers: Option<Multipliers>,
+}
+
+/// A located codimension-two point or a user point (`UZ`) on the curve.
+pub(crate) struct Special {
+    kind: SpecialKind,
+    point: CurvePoint,
+    residual: f64,
+}
+
+/// The codimension-two points a curve of `kind` detects, in the order of its test
+/// functions, all read off the multipliers other than the trivial and the critical one:
+/// on a fold curve `prod (mu + 1)` (fold-flip) and `prod_{i<j} (mu_i mu_j - 1)`
+/// (fold-Neimark-Sacker); on a period-doubling curve `prod (mu - 1)` (fold-flip),
+/// `prod (mu + 1)` (1:2 resonance) and `prod_{i<j} (mu_i mu_j - 1)`
+/// (flip-Neimark-Sacker).
+fn tests(kind: CycleBifurcation) -> &'static [SpecialKind] {
+    match kind {
+        CycleBifurcation::Fold => &[SpecialKind::LPPD, SpecialKind::LPNS],
+        CycleBifurcation::PeriodDoubling => {
+            &[SpecialKind::LPPD, SpecialKind::R2, SpecialKind::PDNS]
+        }
+    }
+}
+
+/// `Re prod (mu + shift)`.
+fn shifted_product(mus: &[Complex<f64>], shift: f64) -> f64 {
+    mus.iter()
+        .fold(Complex::new(1.0, 0.0), |p, mu| p * (mu + shift))
+        .re
+}
+
+/// `Re prod_{i<j} (mu_i mu_j - 1)`; `None` with fewer than two multipliers.
+fn pair_product(mus: &[Complex<f64>]) -> Option<f64> {
+    if mus.len() < 2 {
+        return None;
+    }
+    let mut p = Complex::new(1.0, 0.0);
+    for i in 0..mus.len() {
+        for j in i + 1..mus.len() {
+            p *= mus[i] * mus[j] - 1.0;
+        }
+    }
+    Some(p.re)
+}
+
+/// The curve kind: the problem with both parameters free, the fixed mesh, the borders.
+struct Curve<'a> {
+    problem: &'a dyn DynProblem,
+    params: Vec<f64>,
+    free: [usize; 2],
+    eval: Eval2<'a, dyn DynProblem + 'a>,
+    kind: CycleBifurcation,
+    bordered: Bordered,
+    disc: Discretisation,
+    weights: Vec<f64>,
+    /// Arclength weights of the period and the two parameters.
+    tail: [f64; 3],
+    settings: &'a Settings,
+    cycle: &'a CycleSettings,
+    bounds2: (f64, f64),
+    /// The last accepted point's unknowns: a step from it through a cycle without
+    /// amplitude ends the curve.
+    previous: Option<Vec<f64>>,
+}
+
+impl Curve<'_> {
+    fn nodes(&self) -> usize {
+        self.disc.nodes() * self.disc.n
+    }
+
+    /// `<a, b>` in the arclength's inner product.
+    fn dot(&self, a: &[f64], b: &[f64]) -> f64 {
+        let (n, nodes) = (self.disc.n, self.nodes());
+        let mut sum = 0.0;
+        for (k, w) in self.weights.iter().enumerate() {
+            let range = k * n..(k + 1) * n;
+            sum += w * a[range.clone()]
+                .iter()
+                .zip(&b[range])
+                .map(|(x, y)| x * y)
+                .sum::<f64>();
+        }
+        sum + (0..3)
+            .map(|i| self.tail[i] * a[nodes + i] * b[nodes + i])
+            .sum::<f64>()
+    }
+
+    /// The coefficients of `<., t>` in the arclength's inner product.
+    fn weighted(&self, t: &[f64]) -> Vec<f64> {
+        let (n, nodes) = (self.disc.n, self.nodes());
+        let mut c = t.to_vec();
+        for (k, w) in self.weights.iter().enumerate() {
+            c[k * n..(k + 1) * n].iter_mut().for_each(|x| *x *= w);
+        }
+        for i in 0..3 {
+            c[nodes + i] *= self.tail[i];
+        }
+        c
+    }
+
+    /// Newton from `y` on the curve's equations with the last row `last . dy` and the
+    /// last equation's residual `last_residual(y)`. Returns the point with its samples,
+    /// test function and the iterations taken.
+    fn newton(
+        &mut self,
+        mut y: Vec<f64>,
+        last: &[f64],
+        last_residual: &dyn Fn(&[f64]) -> f64,
+    ) -> Option<(Vec<f64>, Samples, super::bordered::TestFunction, usize)> {
+        let nodes = self.nodes();
+        let n = self.disc.n;
+        let phase = self.disc.phase_coefficients(&y);
+        let phase_residual =
+            |y: &[f64]| -> f64 { phase[..nodes].iter().zip(y).map(|(a, b)| a * b).sum() };
+        let mut step = f64::INFINITY;
+        for iteration in 0..=self.settings.max_newton_iterations {
+            let samples = Samples::at(&mut self.eval, &self.disc, &y);
+            let test =
+                self.bordered
+                    .test_function(&mut self.eval, &self.disc, &y, &samples, &phase)?;
+            if step.min(step * step) <= self.settings.tolerance * (1.0 + max_norm(&y)) {
+                // The collocation residual divided by the period (at least 1) is that of
+                // x' = f(x) in the flow's time, as for a cycle family.
+                let (collocation, periodicity) = samples.residual().split_at(nodes - n);
+                let period = y[nodes].abs().max(1.0);
+                let size = (max_norm(collocation) / period)
+                    .max(max_norm(periodicity))
+                    .max(phase_residual(&y).abs())
+                    .max(test.g.abs())
+                    .max(last_residual(&y).abs());
+                if size <= self.settings.residual_tolerance {
+                    return Some((y, samples, test, iteration));
+                }
+            }
+            if iteration == self.settings.max_newton_iterations {
+                return None;
+            }
+            let d = self.bordered.newton_step(
+                &self.disc,
+                &y,
+                &samples,
+                &phase,
+                &test,
+                last,
+                None,
+                last_residual(&y),
+            )?;
+            for (a, b) in y.iter_mut().zip(&d) {
+                *a += b;
+            }
+            step = max_norm(&d);
+            if !step.is_finite() {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// The unit tangent at `y` with `<t, orient> = 1` for the row `orient`.
+    fn tangent(
+        &mut self,
+        y: &[f64],
+        samples: &Samples,
+        test: &super::bordered::TestFunction,
+        orient: &[f64],
+    ) -> Option<Vec<f64>> {
+        let nodes = self.nodes();
+        let phase = self.disc.phase_coefficients(y);
+        let mut rhs = vec![0.0; nodes + 3];
+        rhs[nodes + 2] = 1.0;
+        let mut t = self.bordered.newton_step(
+            &self.disc,
+            y,
+            samples,
+            &phase,
+            test,
+            orient,
+            Some(rhs),
+            0.0,
+        )?;
+        let norm = self.dot(&t, &t).sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        t.iter_mut().for_each(|x| *x /= norm);
+        Some(t)
+    }
+
+    /// The parameters at the curve point `y`.
+    fn parameters_at(&self, y: &[f64]) -> Vec<f64> {
+        let nodes = self.nodes();
+        let mut p = self.params.clone();
+        p[self.free[0]] = y[nodes + 1];
+        p[self.free[1]] = y[nodes + 2];
+        p
+    }
+
+    /// A point with its multipliers (of the collocation's condensed monodromy matrix).
+    fn point(&mut self, y: Vec<f64>, tangent: Vec<f64>, v: Vec<f64>, w: Vec<f64>) -> CurvePoint {
+        let mut v = v;
+        let mut w = w;
+        // The solves gave finite null vectors: they normalise.
+        let _ = normalise(&mut v);
+        let _ = normalise(&mut w);
+        let nodes = self.nodes();
+        let p = self.parameters_at(&y);
+        let mut eval = Evaluator::new(self.problem, &p, self.free[0]);
+        let cycle = &y[..nodes + 2];
+        let phase = Border {
+            coefficients: self.disc.phase_coefficients(cycle),
+            rhs: 0.0,
+        };
+        let mut e_period = vec![0.0; nodes + 2];
+        e_period[nodes] = 1.0;
+        let period = Border {
+            coefficients: e_period,
+            rhs: 0.0,
+        };
+        let multipliers = self
+            .disc
+            .assemble(&mut eval, Time::Autonomous, cycle, [&phase, &period], false)
+            .monodromy()
+            .and_then(|m| Multipliers::from_monodromy(&m));
+        CurvePoint {
+            y,
+            tangent,
+            v,
+            w,
+            multipliers,
+        }
+    }
+
+    /// The multipliers other than the trivial one and the critical one (the nearest to
+    /// `+1` on a fold curve, to `-1` on a period-doubling curve).
+    fn noncritical(&self, m: &Multipliers) -> Vec<Complex<f64>> {
+        let target = match self.kind {
+            CycleBifurcation::Fold => 1.0,
+            CycleBifurcation::PeriodDoubling => -1.0,
+        };
+        let mut rest: Vec<_> = m.nontrivial().collect();
+        if let Some(k) = (0..rest.len()).min_by(|&a, &b| {
+            (rest[a] - target)
+                .norm()
+                .total_cmp(&(rest[b] - target).norm())
+        }) {
+            rest.remove(k);
+        }
+        rest
+    }
+
+    fn trusted(point: &CurvePoint) -> bool {
+        point
+            .multipliers
+            .as_ref()
+            .and_then(|m| m.trivial_error())
+            .is_some_and(|e| e < MULTIPLIER_TRUST)
+    }
+
+    fn both_parameters(&self, y: &[f64]) -> NamedValues {
+        let info = self.problem.info();
+        let nodes = self.nodes();
+        NamedValues(vec![
+            (info.parameters[self.free[0]].name.clone(), y[nodes + 1]),
+            (info.parameters[self.free[1]].name.clone(), y[nodes + 2]),
+        ])
+    }
+
+    fn quantities(&self, y: &[f64]) -> NamedValues {
+        cycle_quantities(self.problem, &self.parameters_at(y), &self.disc, y)
+    }
+}
+
+impl CurveSystem for Curve<'_> {
+    type Point = CurvePoint;
+    type Special = Special;
+
+    fn unknowns<'p>(&self, point: &'p CurvePoint) -> &'p [f64] {
+        &point.y
+    }
+
+    fn unknowns_mut<'p>(&self, point: &'p mut CurvePoint) -> &'p mut [f64] {
+        &mut point.y
+    }
+
+    fn state<'p>(&self, point: &'p CurvePoint) -> &'p [f64] {
+        &point.y[..self.nodes()]
+    }
+
+    fn step(&mut self, from: &CurvePoint, ds: f64, _detail: Detail) -> Option<(CurvePoint, usize)> {
+        let y: Vec<f64> = from
+            .y
+            .iter()
+            .zip(&from.tangent)
+            .map(|(a, t)| a + ds * t)
+            .collect();
+        let arclength = self.weighted(&from.tangent);
+        let prev = from.y.clone();
+        let residual = {
+            let arclength = arclength.clone();
+            move |y: &[f64]| -> f64 {
+                arclength
+                    .iter()
+                    .zip(y.iter().zip(&prev))
+                    .map(|(c, (a, b))| c * (a - b))
+                    .sum::<f64>()
+                    - ds
+            }
+        };
+        let (y, samples, test, iterations) = self.newton(y, &arclength, &residual)?;
+        let tangent = self.tangent(&y, &samples, &test, &arclength)?;
+        Some((self.point(y, tangent, test.v, test.w), iterations.max(1)))
+    }
+
+    fn tangent_cosine(&self, a: &CurvePoint, b: &CurvePoint) -> f64 {
+        self.dot(&a.tangent, &b.tangent)
+    }
+
+    fn distance(&self, a: &CurvePoint, b: &CurvePoint) -> f64 {
+        let d: Vec<f64> = a.y.iter().zip(&b.y).map(|(x, y)| y - x).collect();
+        self.dot(&d, &d).sqrt()
+    }
+
+    fn reversed(&self, point: &CurvePoint) -> CurvePoint {
+        CurvePoint {
+            tangent: point.tangent.iter().map(|t| -t).collect(),
+            ..point.clone()
+        }
+    }
+
+    fn limits(&self) -> Vec<Limit> {
+        let nodes = self.nodes();
+        vec![
+            Limit {
+                component: nodes + 1,
+                min: self.settings.param_min,
+                max: self.settings.param_max,
+                stop: |bound| Stop::ParameterBound {
+                    bound,
+                    first_of_two: true,
+                },
+            },
+            Limit {
+                component: nodes + 2,
+                min: self.bounds2.0,
+                max: self.bounds2.1,
+                stop: |bound| Stop::SecondParameterBound { bound },
+            },
+            Limit {
+                component: nodes,
+                min: f64::NEG_INFINITY,
+                max: self.cycle.max_period,
+                stop: |bound| Stop::PeriodBound { bound },
+            },
+        ]
+    }
+
+    fn test_count(&self) -> usize {
+        tests(self.kind).len()
+    }
+
+    fn test_value(&self, test: usize, point: &CurvePoint) -> Option<f64> {
+        let mus = self.noncritical(point.multipliers.as_ref()?);
+        match (self.kind, tests(self.kind)[test]) {
+            (CycleBifurcation::Fold, SpecialKind::LPPD) | (_, SpecialKind::R2) => {
+                Some(shifted_product(&mus, 1.0))
+            }
+            (_, SpecialKind::LPPD) => Some(shifted_product(&mus, -1.0)),
+            _ => pair_product(&mus),
+        }
+    }
+
+    fn test_trusted(&self, _test: usize, point: &CurvePoint) -> bool {
+        Self::trusted(point)
+    }
+
+    fn special(&mut self, crossing: Crossing<CurvePoint>) -> Option<Special> {
+        if !crossing.located {
+            return None;
+        }
+        let kind = tests(self.kind)[crossing.test];
+        let point = crossing.point;
+        let mus = self.noncritical(point.multipliers.as_ref()?);
+        let near = |target: f64| {
+            mus.iter()
+                .any(|mu| (mu - target).norm() < EVENT_MULTIPLIER_TOLERANCE)
+        };
+        // A sign change through a pole or at a neutral saddle pair (real mu_i mu_j = 1)
+        // is no bifurcation.
+        let genuine = match (self.kind, kind) {
+            (CycleBifurcation::Fold, SpecialKind::LPPD) | (_, SpecialKind::R2) => near(-1.0),
+            (_, SpecialKind::LPPD) => near(1.0),
+            _ => mus.iter().any(|mu| {
+                mu.im.abs() > EVENT_MULTIPLIER_TOLERANCE
+                    && (mu.norm() - 1.0).abs() < EVENT_MULTIPLIER_TOLERANCE
+            }),
+        };
+        let residual = self.test_value(crossing.test, &point)?.abs();
+        genuine.then_some(Special {
+            kind,
+            point,
+            residual,
+        })
+    }
+
+    fn special_kind(&self, special: &Special) -> SpecialKind {
+        special.kind
+    }
+
+    fn user_special(&mut self, point: CurvePoint, residual: f64) -> Special {
+        Special {
+            kind: SpecialKind::UZ,
+            point,
+            residual,
+        }
+    }
+
+    fn parameter_component(&self, i: usize) -> usize {
+        self.nodes() + 1 + i
+    }
+
+    fn accept(&mut self, point: &mut CurvePoint, _steps: usize) -> Result<(), Stop> {
+        self.bordered.b = point.w.clone();
+        self.bordered.c = point.v.clone();
+        let shrank = has_no_amplitude(&self.disc, &self.weights, &point.y)
+            || self.previous.as_ref().is_some_and(|prev| {
+                passes_through_zero_amplitude(&self.disc, &self.weights, prev, &point.y)
+            });
+        self.previous = Some(point.y.clone());
+        if shrank {
+            return Err(Stop::ZeroAmplitude);
+        }
+        Ok(())
+    }
+
+    fn restart(&mut self, start: &CurvePoint) {
+        self.bordered.b = start.w.clone();
+        self.bordered.c = start.v.clone();
+        self.previous = Some(start.y.clone());
+    }
+
+    fn header(&self) -> Header {
+        let mut settings = self.settings.to_json();
+        settings["cycles"] = self.cycle.to_json();
+        let finite = |v: f64| {
+            if v.is_finite() {
+                serde_json::json!(v)
+            } else {
+                serde_json::Value::Null
+            }
+        };
+        settings["param2_min"] = finite(self.bounds2.0);
+        settings["param2_max"] = finite(self.bounds2.1);
+        let mut header = Header::new(
+            self.problem.info(),
+            &self.params,
+            &self.free,
+            cycle_quantity_names(self.problem.info()),
+            settings,
+        );
+        header.kind = Some(match self.kind {
+            CycleBifurcation::Fold => BranchKind::CycleFolds,
+            CycleBifurcation::PeriodDoubling => BranchKind::CyclePeriodDoublings,
+        });
+        header
+    }
+
+    fn record(&mut self, point: &CurvePoint, index: usize, last: bool) -> Point {
+        let y = &point.y;
+        let nodes = self.nodes();
+        let unstable = point.multipliers.as_ref().map_or(0, |m| {
+            self.noncritical(m)
+                .iter()
+                .filter(|mu| mu.norm() > 1.0)
+                .count()
+        });
+        let trusted = Self::trusted(point);
+        let store_profile = index % self.cycle.profile_every == 0 || last;
+        Point {
+            index,
+            parameter: y[nodes + 1],
+            x: y[..self.disc.n].to_vec(),
+            derived: self.quantities(y),
+            stable: trusted && unstable == 0,
+            unstable,
+            parameters: Some(self.both_parameters(y)),
+            period: Some(y[nodes]),
+            multipliers: point.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
+            profile: store_profile.then(|| profile(&self.disc, y)),
+            trivial_multiplier_error: point.multipliers.as_ref().and_then(|m| m.trivial_error()),
+            multipliers_trusted: Some(trusted),
+            ..Point::default()
+        }
+    }
+
+    fn record_special(&mut self, s: &Special, index: usize, label: String) -> SpecialPoint {
+        let y = &s.point.y;
+        let nodes = self.nodes();
+        let m = s.point.multipliers.as_ref();
+        SpecialPoint {
+            derived: self.quantities(y),
+            parameters: Some(self.both_parameters(y)),
+            period: Some(y[nodes]),
+            multipliers: m.map_or(Vec::new(), |m| m.pairs()),
+            profile: Some(profile(&self.disc, y)),
+            trivial_multiplier_error: m.and_then(|m| m.trivial_error()),
+            multipliers_trusted: Some(Self::trusted(&s.point)),
+            ..SpecialPoint::new(
+                s.kind,
+                label,
+                index,
+                (y[nodes + 1], y[..self.disc.n].to_vec()),
+                s.residual,
+            )
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::api::test_problems::{bautin, twisted};
+    use crate::api::{Equilibria, FromPoint};
+    use crate::branch::{Branch, SpecialKind};
+    use crate::problem::{Problem, ProblemInfo, Scalar};
+    use crate::settings::Direction;
+    use crate::termination::Stop;
+
+    /// A problem `base` (Bautin or the twisted bundle) with a decoupled pair
+    /// `w' = (p0 - c) w + 0.3 i w`, `w = w1 + i w2`, whose multipliers on a cycle of
+    /// period `2 pi` are `e^(2 pi (p0 - c) +- 0.6 pi i)`: on the unit circle where the
+    /// first parameter is `c`.
+    struct WithTorusPair<B> {
+        base: B,
+        info: ProblemInfo,
+        c: f64,
+    }
+
+    impl<B: Problem> WithTorusPair<B> {
+        fn new(base: B, c: f64) -> Self {
+            let mut builder = ProblemInfo::builder(&format!("{}-torus", base.info().name));
+            for v in &base.info().variables {
+                builder = builder.variable(v, 0.0);
+            }
+            builder = builder.variable("w1", 0.0).variable("w2", 0.0);
+            for p in &base.info().parameters {
+                builder = builder.parameter(&p.name, p.default, "");
+            }
+            let info = builder.build().unwrap();
+            WithTorusPair { base, info, c }
+        }
+    }
+
+    impl<B: Problem> Problem for WithTorusPair<B> {
+        fn info(&self) -> &ProblemInfo {
+            &self.info
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            let k = self.base.info().dim();
+            self.base.rhs(&x[..k], p, &mut f[..k]);
+            let (w1, w2) = (x[k], x[k + 1]);
+            let growth = p[0] - S::from(self.c);
+            f[k] = growth * w1 - w2 * S::from(0.3);
+            f[k + 1] = w1 * S::from(0.3) + growth * w2;
+        }
+    }
+
+    /// Both parameters of every point of a codim-2 branch.
+    fn parameters(curve: &Branch, names: [&str; 2]) -> Vec<(f64, f64)> {
+        curve
+            .points
+            .iter()
+            .map(|p| {
+                let both = p.parameters.as_ref().unwrap();
+                (both.get(names[0]).unwrap(), both.get(names[1]).unwrap())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_bautin_fold_curve_of_cycles_is_beta1_equal_to_minus_beta2_squared_over_4() {
+        let problem = bautin();
+        let equilibria = Equilibria::new(&problem, "beta1")
+            .bounds(-0.5, 0.5)
+            .run()
+            .unwrap();
+        let cycles = FromPoint::new(&problem, &equilibria, "H1")
+            .bounds(-0.5, 0.5)
+            .max_steps(200)
+            .cycles()
+            .unwrap();
+        let lpc = cycles.special_point("LPC1").unwrap();
+        assert!((lpc.parameter + 0.25).abs() < 1e-8, "{}", lpc.parameter);
+        let curve = FromPoint::new(&problem, &cycles, "LPC1")
+            .bounds(-2.0, 0.0)
+            .bounds2(0.3, 2.0)
+            .direction(Direction::Both)
+            .tolerance(1e-10)
+            .curve("beta2")
+            .unwrap();
+        let points = parameters(&curve, ["beta1", "beta2"]);
+        assert!(points.len() > 10, "{}", points.len());
+        let (lo, hi) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.1), hi.max(p.1))
+            });
+        assert!(lo < 0.31 && hi > 1.99, "beta2 from {lo} to {hi}");
+        for (point, &(beta1, beta2)) in curve.points.iter().zip(&points) {
+            assert!(
+                (beta1 + beta2 * beta2 / 4.0).abs() < 1e-8,
+                "beta1 {beta1}, beta2 {beta2}"
+            );
+            // The folding cycle is the circle r^2 = beta2 / 2 of period 2 pi.
+            let r = point.derived.get("max_x").unwrap();
+            assert!((r - (beta2 / 2.0).sqrt()).abs() < 1e-6, "{r} at {beta2}");
+            assert!((point.period.unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-8);
+        }
+        // Without a bound the curve runs into the generalised Hopf point beta = 0, where
+        // its cycles shrink onto the origin, and ends there.
+        let to_gh = FromPoint::new(&problem, &cycles, "LPC1")
+            .bounds(-2.0, 0.0)
+            .max_steps(500)
+            .curve("beta2")
+            .unwrap();
+        assert_eq!(to_gh.termination.ends[0].stop, Stop::ZeroAmplitude);
+        let last = to_gh.points.last().unwrap();
+        let both = last.parameters.as_ref().unwrap();
+        assert!(both.get("beta2").unwrap().abs() < 0.01, "{both:?}");
+        assert!(last.derived.get("max_x").unwrap() < 0.1, "{last:?}");
+    }
+
+    #[test]
+    fn the_period_doubling_curve_of_the_twisted_bundle_is_a_equal_to_mu_plus_sqrt_mu() {
+        let problem = twisted();
+        let equilibria = Equilibria::new(&problem, "mu")
+            .bounds(-0.05, 0.1)
+            .run()
+            .unwrap();
+        let cycles = FromPoint::new(&problem, &equilibria, "H1")
+            .bounds(-0.05, 0.1)
+            .cycles()
+            .unwrap();
+        assert_eq!(cycles.special_points_of(SpecialKind::PD).count(), 1);
+        let curve = FromPoint::new(&problem, &cycles, "PD1")
+            .bounds(0.01, 0.3)
+            .bounds2(0.0, 1.0)
+            .direction(Direction::Both)
+            .curve("a")
+            .unwrap();
+        let points = parameters(&curve, ["mu", "a"]);
+        assert!(points.len() > 10, "{}", points.len());
+        let (lo, hi) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.0), hi.max(p.0))
+            });
+        assert!(lo < 0.0101 && hi > 0.2999, "mu from {lo} to {hi}");
+        for &(mu, a) in &points {
+            assert!((a - mu - mu.sqrt()).abs() < 1e-8, "mu {mu}, a {a}");
+        }
+    }
+
+    #[test]
+    fn a_fold_neimark_sacker_point_on_the_bautin_fold_curve_where_the_torus_pair_is_critical() {
+        // On the fold curve beta1 = -beta2^2 / 4 the pair is critical at beta1 = -0.1. The
+        // origin has a Hopf point of the pair there (H1) and Bautin's at beta1 = 0 (H2).
+        let problem = WithTorusPair::new(bautin(), -0.1);
+        let equilibria = Equilibria::new(&problem, "beta1")
+            .bounds(-0.5, 0.5)
+            .run()
+            .unwrap();
+        let cycles = FromPoint::new(&problem, &equilibria, "H2")
+            .bounds(-0.5, 0.5)
+            .max_steps(200)
+            .cycles()
+            .unwrap();
+        let curve = FromPoint::new(&problem, &cycles, "LPC1")
+            .bounds(-2.0, 0.0)
+            .bounds2(0.3, 2.0)
+            .direction(Direction::Both)
+            .curve("beta2")
+            .unwrap();
+        let found: Vec<_> = curve.special_points.iter().map(|s| s.kind).collect();
+        assert_eq!(found, [SpecialKind::LPNS], "{:?}", curve.special_points);
+        let lpns = &curve.special_points[0];
+        let both = lpns.parameters.as_ref().unwrap();
+        assert!((both.get("beta1").unwrap() + 0.1).abs() < 1e-8, "{both:?}");
+        assert!(
+            (both.get("beta2").unwrap() - 0.4f64.sqrt()).abs() < 1e-7,
+            "{both:?}"
+        );
+    }
+
+    #[test]
+    fn a_flip_neimark_sacker_point_on_the_period_doubling_curve_where_the_torus_pair_is_critical() {
+        // On the curve a = mu + sqrt(mu) the pair is critical at mu = 0.1.
+        let problem = WithTorusPair::new(twisted(), 0.1);
+        let equilibria = Equilibria::new(&problem, "mu")
+            .bounds(-0.05, 0.09)
+            .run()
+            .unwrap();
+        let cycles = FromPoint::new(&problem, &equilibria, "H1")
+            .bounds(-0.05, 0.09)
+            .cycles()
+            .unwrap();
+        let curve = FromPoint::new(&problem, &cycles, "PD1")
+            .bounds(0.01, 0.3)
+            .bounds2(0.0, 1.0)
+            .direction(Direction::Both)
+            .curve("a")
+            .unwrap();
+        let found: Vec<_> = curve.special_points.iter().map(|s| s.kind).collect();
+        assert_eq!(found, [SpecialKind::PDNS], "{:?}", curve.special_points);
+        let pdns = &curve.special_points[0];
+        let both = pdns.parameters.as_ref().unwrap();
+        assert!((both.get("mu").unwrap() - 0.1).abs() < 1e-8, "{both:?}");
+        assert!(
+            (both.get("a").unwrap() - 0.1 - 0.1f64.sqrt()).abs() < 1e-8,
+            "{both:?}"
+        );
+    }
+}
