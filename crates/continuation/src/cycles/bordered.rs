@@ -122,80 +122,111 @@ impl Samples {
 /// A square sparse matrix collected entry by entry (repeated entries add up).
 pub(crate) struct Triplets {
     dim: usize,
-    entries: Vec<(usize, usize, f64)>,
+    /// `(column, row)` of every entry, in the order pushed.
+    keys: Vec<(usize, usize)>,
+    values: Vec<f64>,
 }
 
 impl Triplets {
     fn new(dim: usize) -> Self {
         Triplets {
             dim,
-            entries: Vec::new(),
+            keys: Vec::new(),
+            values: Vec::new(),
         }
     }
 
     fn push(&mut self, row: usize, col: usize, value: f64) {
-        self.entries.push((col, row, value));
-    }
-
-    /// The matrix in compressed columns: `(col_ptr, row_idx, values)`.
-    fn compressed(mut self) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
-        self.entries
-            .sort_unstable_by_key(|&(col, row, _)| (col, row));
-        let mut col_ptr = vec![0; self.dim + 1];
-        let mut row_idx = Vec::with_capacity(self.entries.len());
-        let mut values: Vec<f64> = Vec::with_capacity(self.entries.len());
-        let mut last = None;
-        for (col, row, value) in self.entries {
-            if last == Some((col, row)) {
-                *values.last_mut().expect("an entry was pushed") += value;
-            } else {
-                row_idx.push(row);
-                values.push(value);
-                col_ptr[col + 1] += 1;
-                last = Some((col, row));
-            }
-        }
-        for c in 0..self.dim {
-            col_ptr[c + 1] += col_ptr[c];
-        }
-        (col_ptr, row_idx, values)
+        self.keys.push((col, row));
+        self.values.push(value);
     }
 }
 
-/// A sparse LU that keeps its symbolic analysis while the structure repeats.
+/// The compressed-column structure of a [`Triplets`] sequence and where each pushed entry
+/// goes in its values.
+struct Structure {
+    keys: Vec<(usize, usize)>,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// Position in the compressed values of every pushed entry.
+    slot: Vec<usize>,
+}
+
+impl Structure {
+    fn of(matrix: &Triplets) -> Self {
+        let mut order: Vec<usize> = (0..matrix.keys.len()).collect();
+        order.sort_unstable_by_key(|&i| matrix.keys[i]);
+        let mut col_ptr = vec![0; matrix.dim + 1];
+        let mut row_idx = Vec::with_capacity(order.len());
+        let mut slot = vec![0; order.len()];
+        let mut last = None;
+        for &i in &order {
+            let (col, row) = matrix.keys[i];
+            if last != Some((col, row)) {
+                row_idx.push(row);
+                col_ptr[col + 1] += 1;
+                last = Some((col, row));
+            }
+            slot[i] = row_idx.len() - 1;
+        }
+        for c in 0..matrix.dim {
+            col_ptr[c + 1] += col_ptr[c];
+        }
+        Structure {
+            keys: matrix.keys.clone(),
+            col_ptr,
+            row_idx,
+            slot,
+        }
+    }
+}
+
+/// A sparse LU that keeps its symbolic analysis, and the map from pushed entries to its
+/// compressed values, while the sequence of pushed entries repeats (every assembly of a
+/// curve's matrices pushes the same entries in the same order, zeros included).
 #[derive(Default)]
 pub(crate) struct SparseSolver {
-    analysed: Option<(Vec<usize>, Vec<usize>, SparseLu)>,
+    analysed: Option<(Structure, SparseLu)>,
+    values: Vec<f64>,
 }
 
 impl SparseSolver {
     /// Factors `matrix`; `false` when the analysis or a pivot fails.
     fn factor(&mut self, matrix: Triplets) -> bool {
-        let dim = matrix.dim;
-        let (col_ptr, row_idx, values) = matrix.compressed();
         let same = self
             .analysed
             .as_ref()
-            .is_some_and(|(c, r, _)| *c == col_ptr && *r == row_idx);
+            .is_some_and(|(structure, _)| structure.keys == matrix.keys);
         if !same {
-            let Some(lu) = SparseLu::new(dim, &col_ptr, &row_idx, Variant::Simplicial) else {
+            let structure = Structure::of(&matrix);
+            let Some(lu) = SparseLu::new(
+                matrix.dim,
+                &structure.col_ptr,
+                &structure.row_idx,
+                Variant::Simplicial,
+            ) else {
                 self.analysed = None;
                 return false;
             };
-            self.analysed = Some((col_ptr, row_idx, lu));
+            self.analysed = Some((structure, lu));
         }
-        let (col_ptr, row_idx, lu) = self.analysed.as_mut().expect("analysed above");
-        lu.factor(col_ptr, row_idx, &values)
+        let (structure, lu) = self.analysed.as_mut().expect("analysed above");
+        self.values.clear();
+        self.values.resize(structure.row_idx.len(), 0.0);
+        for (&k, v) in structure.slot.iter().zip(&matrix.values) {
+            self.values[k] += v;
+        }
+        lu.factor(&structure.col_ptr, &structure.row_idx, &self.values)
     }
 
     fn solve(&mut self, b: &mut [f64]) -> bool {
-        self.analysed.as_mut().is_some_and(|(_, _, lu)| lu.solve(b))
+        self.analysed.as_mut().is_some_and(|(_, lu)| lu.solve(b))
     }
 
     fn solve_transpose(&mut self, b: &mut [f64]) -> bool {
         self.analysed
             .as_mut()
-            .is_some_and(|(_, _, lu)| lu.solve_transpose(b))
+            .is_some_and(|(_, lu)| lu.solve_transpose(b))
     }
 }
 
