@@ -90,6 +90,75 @@ fn the_bautin_fold_curve_of_cycles_from_the_command_line() {
 }
 
 #[test]
+fn the_bautin_fold_curve_of_cycles_from_the_generalised_hopf_point() {
+    let (_, _, equilibria) = run(&["bautin", "--param", "beta1", "--max", "1"], "gh-eq.json");
+    let (_, log, hopf) = run(
+        &[
+            equilibria.to_str().unwrap(),
+            "--from",
+            "H1",
+            "--param",
+            "beta2",
+            "--param2",
+            "beta1",
+            "--min",
+            "-1",
+            "--max",
+            "1",
+        ],
+        "gh-hopf.json",
+    );
+    assert!(log.contains("GH1"), "{log}");
+    let (curve, log, _) = run(
+        &[
+            hopf.to_str().unwrap(),
+            "--from",
+            "GH1",
+            "--param",
+            "beta1",
+            "--param2",
+            "beta2",
+            "--min",
+            "-2",
+            "--max",
+            "0.5",
+            "--max2",
+            "2",
+            "--direction",
+            "both",
+        ],
+        "gh-lpc.json",
+    );
+    assert_eq!(curve.kind, Some(BranchKind::CycleFolds));
+    assert!(
+        log.contains("the cycles shrank onto an equilibrium"),
+        "{log}"
+    );
+    for point in &curve.points {
+        let both = point.parameters.as_ref().unwrap();
+        let (b1, b2) = (both.get("beta1").unwrap(), both.get("beta2").unwrap());
+        assert!((b1 + b2 * b2 / 4.0).abs() < 1e-8, "beta1 {b1}, beta2 {b2}");
+    }
+    // A label the Hopf curve does not have is refused by name.
+    let out = bifurcar(&[
+        "continue",
+        hopf.to_str().unwrap(),
+        "--from",
+        "BT1",
+        "--param",
+        "beta1",
+        "--param2",
+        "beta2",
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("no special point 'BT1'"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
 fn a_cycle_curve_needs_its_second_parameter_and_keeps_the_start_mesh() {
     let cycles = bautin_cycles("bautin-errors");
     let cycles = cycles.to_str().unwrap();

@@ -11,7 +11,8 @@ use crate::from_point::LoadedPoint;
 /// Continues the fold curve (from an LP) or the Hopf curve (from an H) of equilibria, or
 /// the fold (from an LPC) or period-doubling curve (from a PD) of cycles, in `--param`
 /// and `--param2`, with `--min/--max` bounding the first and `--min2/--max2` the second.
-/// A cycle curve keeps the start cycle's mesh: `--ntst`/`--ncol` do not apply.
+/// A cycle curve keeps the start cycle's mesh: `--ntst`/`--ncol` do not apply. From a GH
+/// of a Hopf curve: the fold curve of cycles that ends there.
 pub fn run(from: &LoadedPoint, args: &Args) -> Result<Branch> {
     let name2 = args
         .param2
@@ -24,8 +25,9 @@ pub fn run(from: &LoadedPoint, args: &Args) -> Result<Branch> {
         SpecialKind::H => "Hopf",
         SpecialKind::LPC => "fold of cycles",
         SpecialKind::PD => "period-doubling",
+        SpecialKind::GH => "fold of cycles",
         kind => bail!(
-            "{} is a {kind}: two-parameter curves start at a fold (LP), a Hopf point (H), a fold of cycles (LPC) or a period doubling (PD)",
+            "{} is a {kind}: two-parameter curves start at a fold (LP), a Hopf point (H), a fold of cycles (LPC), a period doubling (PD) or a generalised Hopf point (GH)",
             point.label
         ),
     };
@@ -37,6 +39,10 @@ pub fn run(from: &LoadedPoint, args: &Args) -> Result<Branch> {
                 point.label
             );
         }
+        run = run.cycle_settings(super::continue_cycles::cycle_settings(args));
+    }
+    if point.kind == SpecialKind::GH {
+        // The cycles of a Hopf point next to GH are computed on the --ntst/--ncol mesh.
         run = run.cycle_settings(super::continue_cycles::cycle_settings(args));
     }
     if let Some(min2) = args.min2 {

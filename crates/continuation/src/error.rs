@@ -290,6 +290,12 @@ pub enum ContinuationError {
         /// Its entries.
         vector: Vec<f64>,
     },
+    /// The fold curve of cycles could not be started at a generalised Hopf point.
+    #[error("cannot start the fold curve of cycles at the generalised Hopf point: {why}")]
+    GeneralisedHopfStart {
+        /// What failed.
+        why: String,
+    },
     /// A Hopf curve or a cycle family asked of a problem with one state variable.
     #[error("problem '{problem}' has one state variable: it has no Hopf points")]
     NoHopfPoints {

@@ -6,8 +6,9 @@
 use crate::branch::{Branch, SpecialKind, SpecialPoint};
 use crate::codim2::{continue_fold_curve, continue_hopf_curve};
 use crate::cycles::{
-    continue_cycle_bifurcation_curve, continue_cycles, continue_period_doubled, CycleBifurcation,
-    CycleBifurcationPoint, CycleSettings, HopfPoint, PeriodDoublingPoint,
+    continue_cycle_bifurcation_curve, continue_cycles, continue_period_doubled,
+    fold_curve_from_generalised_hopf, CycleBifurcation, CycleBifurcationPoint, CycleSettings,
+    GeneralisedHopfPoint, HopfPoint, PeriodDoublingPoint,
 };
 use crate::error::ContinuationError;
 use crate::problem::DynProblem;
@@ -160,7 +161,8 @@ impl<'a> FromPoint<'a> {
 
     /// Continues the fold curve (from an `LP`) or the Hopf curve (from an `H`) of
     /// equilibria, or the fold (from an `LPC`) or period-doubling curve (from a `PD`) of
-    /// cycles, in the continuation parameter and `parameter2`, the first bounded by
+    /// cycles, or the fold curve of cycles that ends at a generalised Hopf point (from a
+    /// `GH` of a Hopf curve), in the continuation parameter and `parameter2`, the first bounded by
     /// [`bounds`](Self::bounds), the second by [`bounds2`](Self::bounds2). The codim-2
     /// points of equilibrium curves (CP, BT, ZH, GH, HH) are located with their
     /// coefficients; a cycle curve keeps the start cycle's mesh and the cycle options.
@@ -214,6 +216,22 @@ impl<'a> FromPoint<'a> {
                     bounds2,
                 )
             }
+            SpecialKind::GH => {
+                let gh = GeneralisedHopfPoint {
+                    x: point.x.clone(),
+                    frequency: self.frequency(point)?,
+                    l2: point.normal_form.get("l2").unwrap_or(f64::NAN),
+                };
+                fold_curve_from_generalised_hopf(
+                    self.problem,
+                    params,
+                    [start.free, free2],
+                    &gh,
+                    &settings,
+                    &self.cycle,
+                    bounds2,
+                )
+            }
             kind => Err(self.wrong_kind(
                 kind,
                 &[
@@ -221,6 +239,7 @@ impl<'a> FromPoint<'a> {
                     SpecialKind::H,
                     SpecialKind::LPC,
                     SpecialKind::PD,
+                    SpecialKind::GH,
                 ],
             )),
         }
@@ -647,7 +666,8 @@ mod tests {
                     SpecialKind::LP,
                     SpecialKind::H,
                     SpecialKind::LPC,
-                    SpecialKind::PD
+                    SpecialKind::PD,
+                    SpecialKind::GH
                 ],
             }
         );

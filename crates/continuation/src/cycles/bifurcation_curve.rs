@@ -772,6 +772,47 @@ mod tests {
     }
 
     #[test]
+    fn the_bautin_fold_curve_of_cycles_starts_at_the_generalised_hopf_point_too() {
+        let problem = bautin();
+        let equilibria = Equilibria::new(&problem, "beta1")
+            .bounds(-0.5, 0.5)
+            .run()
+            .unwrap();
+        // The Hopf curve beta1 = 0 in (beta2, beta1), with GH at beta2 = 0, l2 = -4.
+        let hopf = FromPoint::new(&problem, &equilibria, "H1")
+            .parameter("beta2")
+            .bounds(-1.0, 1.0)
+            .direction(Direction::Both)
+            .curve("beta1")
+            .unwrap();
+        let gh = hopf.special_point("GH1").unwrap();
+        assert!(gh.parameter.abs() < 1e-8);
+        let curve = FromPoint::new(&problem, &hopf, "GH1")
+            .parameter("beta1")
+            .bounds(-2.0, 0.5)
+            .bounds2(-1.0, 2.0)
+            .direction(Direction::Both)
+            .curve("beta2")
+            .unwrap();
+        assert_eq!(curve.kind, Some(crate::branch::BranchKind::CycleFolds));
+        let points = parameters(&curve, ["beta1", "beta2"]);
+        for &(beta1, beta2) in &points {
+            assert!(
+                (beta1 + beta2 * beta2 / 4.0).abs() < 1e-8,
+                "beta1 {beta1}, beta2 {beta2}"
+            );
+        }
+        // From next to GH (the run towards it ends there) to the bound beta2 = 2.
+        let stops: Vec<&Stop> = curve.termination.ends.iter().map(|e| &e.stop).collect();
+        assert!(stops.contains(&&Stop::ZeroAmplitude), "{stops:?}");
+        assert!(points.iter().any(|p| p.1 < 0.01), "{points:?}");
+        assert!(
+            points.iter().any(|p| (p.1 - 2.0).abs() < 1e-9),
+            "{points:?}"
+        );
+    }
+
+    #[test]
     fn the_period_doubling_curve_of_the_twisted_bundle_is_a_equal_to_mu_plus_sqrt_mu() {
         let problem = twisted();
         let equilibria = Equilibria::new(&problem, "mu")

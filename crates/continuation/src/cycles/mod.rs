@@ -11,6 +11,9 @@
 //! - `mesh`: mesh adaptation equidistributing the collocation error estimate;
 //! - `start`: the start at a Hopf point from the critical eigenvector;
 //! - `doubling`: the start of the doubled-period branch at a period-doubling point;
+//! - `bordered`, `bifurcation_curve`: the fold and period-doubling curves of cycles in
+//!   two parameters (minimally augmented systems), `generalised_hopf`: the fold curve's
+//!   start at a generalised Hopf point;
 //! - `ends`: where a family ends: the Hopf point it shrinks onto, the homoclinic orbit
 //!   its period grows towards;
 //! - `trace`: the pseudo-arclength loop, event location and the output branch.
@@ -27,6 +30,7 @@ mod condense;
 mod doubling;
 mod ends;
 pub(crate) mod floquet;
+mod generalised_hopf;
 pub(crate) mod mesh;
 #[doc(hidden)]
 pub mod periodic_schur;
@@ -35,6 +39,7 @@ pub(crate) mod trace;
 
 pub use bifurcation_curve::continue_cycle_bifurcation_curve;
 pub use bordered::CycleBifurcation;
+pub use generalised_hopf::{fold_curve_from_generalised_hopf, GeneralisedHopfPoint};
 pub use trace::{continue_cycles, continue_period_doubled, MULTIPLIER_TRUST};
 
 use serde::{Deserialize, Serialize};
