@@ -264,3 +264,85 @@ fn the_period_doubling_curve_of_a_model_file_from_the_command_line() {
         );
     }
 }
+
+/// Bautin with a decoupled pair whose multipliers on the Bautin cycles are
+/// `e^(2 pi (beta1 + 0.1)) e^(+-2 pi sqrt(beta2 - 1.5))`.
+const BAUTIN_PAIR: &str = r#"
+name = "bautin-pair"
+variables = ["x", "y", "w1", "w2"]
+
+[parameters]
+beta1 = -0.5
+beta2 = 1.0
+
+[equations]
+x = "(beta1 + beta2*(x^2 + y^2) - (x^2 + y^2)^2)*x - y"
+y = "x + (beta1 + beta2*(x^2 + y^2) - (x^2 + y^2)^2)*y"
+w1 = "(beta1 + 0.1)*w1 + w2"
+w2 = "(beta2 - 1.5)*w1 + (beta1 + 0.1)*w2"
+
+[start]
+x = 0.0
+y = 0.0
+w1 = 0.0
+w2 = 0.0
+"#;
+
+#[test]
+fn the_neimark_sacker_curve_of_a_model_file_from_the_command_line() {
+    let model = temp_path("bautin-pair.toml");
+    std::fs::write(&model, BAUTIN_PAIR).unwrap();
+    let model = model.to_str().unwrap();
+    let (_, _, equilibria) = run(
+        &[model, "--param", "beta1", "--max", "0.5"],
+        "bautin-pair-eq.json",
+    );
+    let (_, log, cycles) = run(
+        &[
+            equilibria.to_str().unwrap(),
+            "--model",
+            model,
+            "--from",
+            "H2",
+            "--cycles",
+            "--param",
+            "beta1",
+            "--min",
+            "-0.5",
+            "--max",
+            "0.5",
+        ],
+        "bautin-pair-cycles.json",
+    );
+    assert!(log.contains("NS1"), "{log}");
+    let (curve, log, _) = run(
+        &[
+            cycles.to_str().unwrap(),
+            "--model",
+            model,
+            "--from",
+            "NS1",
+            "--param",
+            "beta1",
+            "--param2",
+            "beta2",
+            "--min2",
+            "0.3",
+            "--max2",
+            "2",
+            "--direction",
+            "both",
+        ],
+        "bautin-pair-ns.json",
+    );
+    assert_eq!(curve.kind, Some(BranchKind::CycleNeimarkSackers));
+    assert!(log.contains("R1") && log.contains("LPNS"), "{log}");
+    for point in &curve.points {
+        let both = point.parameters.as_ref().unwrap();
+        assert!((both.get("beta1").unwrap() + 0.1).abs() < 1e-8, "{both:?}");
+        assert!(point.derived.get("kappa").is_some());
+    }
+    let r1 = curve.special_point("R1_1").unwrap();
+    let both = r1.parameters.as_ref().unwrap();
+    assert!((both.get("beta2").unwrap() - 1.5).abs() < 1e-7, "{both:?}");
+}

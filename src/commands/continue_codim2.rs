@@ -1,6 +1,6 @@
-//! `bifurcar continue BRANCH.json --from LP1|H1|LPC1|PD1 --param P1 --param2 P2`: the fold
-//! or Hopf curve of equilibria, or the fold or period-doubling curve of cycles, through a
-//! special point of a branch file, in two parameters.
+//! `bifurcar continue BRANCH.json --from LP1|H1|LPC1|PD1|NS1|GH1 --param P1 --param2 P2`:
+//! the fold or Hopf curve of equilibria, or the fold, period-doubling or Neimark-Sacker
+//! curve of cycles, through a special point of a branch file, in two parameters.
 
 use anyhow::{bail, Context, Result};
 use continuation::{Branch, SpecialKind};
@@ -25,14 +25,18 @@ pub fn run(from: &LoadedPoint, args: &Args) -> Result<Branch> {
         SpecialKind::H => "Hopf",
         SpecialKind::LPC => "fold of cycles",
         SpecialKind::PD => "period-doubling",
+        SpecialKind::NS => "Neimark-Sacker",
         SpecialKind::GH => "fold of cycles",
         kind => bail!(
-            "{} is a {kind}: two-parameter curves start at a fold (LP), a Hopf point (H), a fold of cycles (LPC), a period doubling (PD) or a generalised Hopf point (GH)",
+            "{} is a {kind}: two-parameter curves start at a fold (LP), a Hopf point (H), a fold of cycles (LPC), a period doubling (PD), a Neimark-Sacker point (NS) or a generalised Hopf point (GH)",
             point.label
         ),
     };
     let mut run = from.run(&args.param, args.settings()?);
-    if matches!(point.kind, SpecialKind::LPC | SpecialKind::PD) {
+    if matches!(
+        point.kind,
+        SpecialKind::LPC | SpecialKind::PD | SpecialKind::NS
+    ) {
         if args.ntst.is_some() || args.ncol.is_some() {
             bail!(
                 "--ntst/--ncol: the {curve} curve keeps the mesh of the cycle at {}",

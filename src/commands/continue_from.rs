@@ -43,11 +43,11 @@ fn run_from(from: &LoadedPoint, label: &str, args: &Args) -> Result<(Branch, Str
         (SpecialKind::H | SpecialKind::PD, true, None) => (super::continue_cycles::run(from, args)?, "cycles".to_owned()),
         (_, true, Some(_)) => bail!("--cycles and --param2 exclude each other"),
         (kind, true, None) => bail!("--cycles starts at a Hopf point (H) or a period doubling (PD); {label} is a {kind}"),
-        (SpecialKind::LP | SpecialKind::H | SpecialKind::LPC | SpecialKind::PD | SpecialKind::GH, false, Some(p2)) => {
+        (SpecialKind::LP | SpecialKind::H | SpecialKind::LPC | SpecialKind::PD | SpecialKind::NS | SpecialKind::GH, false, Some(p2)) => {
             (super::continue_codim2::run(from, args)?, format!("{}-{p2}", args.param))
         }
         (SpecialKind::BP, false, None) => (super::continue_switch::run(from, args)?, args.param.clone()),
-        (kind @ (SpecialKind::LP | SpecialKind::H | SpecialKind::LPC | SpecialKind::PD), false, None) => bail!(
+        (kind @ (SpecialKind::LP | SpecialKind::H | SpecialKind::LPC | SpecialKind::PD | SpecialKind::NS), false, None) => bail!(
             "{label} is a {kind}: give --param2 NAME to continue it in two parameters{}",
             match kind {
                 SpecialKind::H => ", or --cycles for the periodic orbits",
@@ -56,7 +56,7 @@ fn run_from(from: &LoadedPoint, label: &str, args: &Args) -> Result<(Branch, Str
             }
         ),
         (kind, false, _) => bail!(
-            "cannot start from {label}, a {kind}: curves in two parameters start at an LP, H, LPC, PD or GH with --param2, branch switching needs a BP, cycles need an H or a PD with --cycles"
+            "cannot start from {label}, a {kind}: curves in two parameters start at an LP, H, LPC, PD, NS or GH with --param2, branch switching needs a BP, cycles need an H or a PD with --cycles"
         ),
     })
 }

@@ -85,11 +85,17 @@ pub struct Labeler {
 }
 
 impl Labeler {
-    /// The label of the next special point of `kind`.
+    /// The label of the next special point of `kind`: its code and its count (`LP2`),
+    /// with an underscore between them when the code ends in a digit (`R1_2`).
     pub fn next(&mut self, kind: SpecialKind) -> String {
         let count = self.counts.entry(kind).or_insert(0);
         *count += 1;
-        format!("{}{}", kind.code(), count)
+        let code = kind.code();
+        if code.ends_with(|c: char| c.is_ascii_digit()) {
+            format!("{code}_{count}")
+        } else {
+            format!("{code}{count}")
+        }
     }
 }
 
@@ -289,6 +295,10 @@ pub enum BranchKind {
     /// Period doublings of cycles (`PD`) in two parameters: every point a cycle with a
     /// multiplier `-1`.
     CyclePeriodDoublings,
+    /// Neimark-Sacker bifurcations of cycles (`NS`) in two parameters: every point a
+    /// cycle with multipliers `e^(+-i theta)`, `kappa = cos theta` among its derived
+    /// quantities (`|kappa| > 1`: a neutral saddle cycle, real multipliers `mu`, `1/mu`).
+    CycleNeimarkSackers,
 }
 
 /// A branch with everything needed to plot and restart it.
@@ -785,11 +795,17 @@ mod tests {
     #[test]
     fn labels_count_per_kind_and_pairs_split_complex_numbers() {
         let mut labels = Labeler::default();
-        let got: Vec<String> = [SpecialKind::LP, SpecialKind::H, SpecialKind::LP]
-            .into_iter()
-            .map(|k| labels.next(k))
-            .collect();
-        assert_eq!(got, ["LP1", "H1", "LP2"]);
+        let got: Vec<String> = [
+            SpecialKind::LP,
+            SpecialKind::H,
+            SpecialKind::LP,
+            SpecialKind::R1,
+            SpecialKind::R1,
+        ]
+        .into_iter()
+        .map(|k| labels.next(k))
+        .collect();
+        assert_eq!(got, ["LP1", "H1", "LP2", "R1_1", "R1_2"]);
         assert_eq!(complex_pairs(&[Complex::new(1.0, -2.0)]), vec![[1.0, -2.0]]);
     }
 }

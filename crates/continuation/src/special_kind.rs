@@ -40,7 +40,11 @@ pub enum SpecialKind {
     /// Fold-Neimark-Sacker point: a fold of cycles with a pair of multipliers
     /// `e^(+-i theta)`.
     LPNS,
-    /// 1:2 resonance: two multipliers `-1` on a period-doubling curve.
+    /// 1:1 resonance: a double multiplier `+1` besides the trivial one (a
+    /// Neimark-Sacker curve at `kappa = 1`).
+    R1,
+    /// 1:2 resonance: a double multiplier `-1` (a Neimark-Sacker curve at `kappa = -1`,
+    /// a period-doubling curve where a second multiplier is `-1`).
     R2,
     /// Flip-Neimark-Sacker point: a period doubling with a pair of multipliers
     /// `e^(+-i theta)`.
@@ -52,7 +56,7 @@ pub enum SpecialKind {
 }
 
 /// Every kind, in the order of [`SpecialKind`].
-pub const ALL_KINDS: [SpecialKind; 18] = [
+pub const ALL_KINDS: [SpecialKind; 19] = [
     SpecialKind::LP,
     SpecialKind::H,
     SpecialKind::BP,
@@ -67,6 +71,7 @@ pub const ALL_KINDS: [SpecialKind; 18] = [
     SpecialKind::NS,
     SpecialKind::LPPD,
     SpecialKind::LPNS,
+    SpecialKind::R1,
     SpecialKind::R2,
     SpecialKind::PDNS,
     SpecialKind::UZ,
@@ -91,6 +96,7 @@ impl SpecialKind {
             SpecialKind::NS => "NS",
             SpecialKind::LPPD => "LPPD",
             SpecialKind::LPNS => "LPNS",
+            SpecialKind::R1 => "R1",
             SpecialKind::R2 => "R2",
             SpecialKind::PDNS => "PDNS",
             SpecialKind::UZ => "UZ",
@@ -147,18 +153,33 @@ pub struct StopAt {
 }
 
 impl fmt::Display for StopAt {
+    /// As the label of that point (`LP2`, `R1_2`).
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        write!(f, "{}{}", self.kind.code(), self.count)
+        let code = self.kind.code();
+        if code.ends_with(|c: char| c.is_ascii_digit()) {
+            write!(f, "{code}_{}", self.count)
+        } else {
+            write!(f, "{code}{}", self.count)
+        }
     }
 }
 
 impl FromStr for StopAt {
     type Err = String;
 
-    /// A kind's code with an optional count from 1: `LP2`, `H`, `UZ3`.
+    /// A kind's code with an optional count from 1, as labels write them: `LP2`, `H`,
+    /// `UZ3`, and `R1_2` for a code that ends in a digit (`R1` alone is the first).
     fn from_str(text: &str) -> Result<Self, Self::Err> {
-        let digits = text.len() - text.trim_end_matches(|c: char| c.is_ascii_digit()).len();
-        let (code, count) = text.split_at(text.len() - digits);
+        if let Ok(kind) = text.parse::<SpecialKind>() {
+            return Ok(StopAt { kind, count: 1 });
+        }
+        let (code, count) = match text.rsplit_once('_') {
+            Some(split) => split,
+            None => {
+                let digits = text.len() - text.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+                text.split_at(text.len() - digits)
+            }
+        };
         let kind: SpecialKind = code.parse().map_err(|e| format!("{e}"))?;
         let count = if count.is_empty() {
             1
@@ -198,6 +219,16 @@ mod tests {
             Ok((SpecialKind::LPC, 1))
         );
         assert!("LP0".parse::<StopAt>().unwrap_err().contains("1 or more"));
+        let r1 = StopAt {
+            kind: SpecialKind::R1,
+            count: 2,
+        };
+        assert_eq!("R1_2".parse::<StopAt>(), Ok(r1));
+        assert_eq!(r1.to_string(), "R1_2");
+        assert_eq!(
+            "R1".parse::<StopAt>().map(|s| (s.kind, s.count)),
+            Ok((SpecialKind::R1, 1))
+        );
         assert!("X3".parse::<StopAt>().unwrap_err().contains("'X'"));
     }
 }

@@ -160,8 +160,8 @@ impl<'a> FromPoint<'a> {
     user_point_setters!();
 
     /// Continues the fold curve (from an `LP`) or the Hopf curve (from an `H`) of
-    /// equilibria, or the fold (from an `LPC`) or period-doubling curve (from a `PD`) of
-    /// cycles, or the fold curve of cycles that ends at a generalised Hopf point (from a
+    /// equilibria, or the fold (from an `LPC`), period-doubling (from a `PD`) or
+    /// Neimark-Sacker curve (from an `NS`) of cycles, or the fold curve of cycles that ends at a generalised Hopf point (from a
     /// `GH` of a Hopf curve), in the continuation parameter and `parameter2`, the first bounded by
     /// [`bounds`](Self::bounds), the second by [`bounds2`](Self::bounds2). The codim-2
     /// points of equilibrium curves (CP, BT, ZH, GH, HH) are located with their
@@ -195,12 +195,12 @@ impl<'a> FromPoint<'a> {
                 &settings,
                 bounds2,
             ),
-            SpecialKind::LPC | SpecialKind::PD => {
+            SpecialKind::LPC | SpecialKind::PD | SpecialKind::NS => {
                 let cycle_point = CycleBifurcationPoint {
-                    kind: if point.kind == SpecialKind::LPC {
-                        CycleBifurcation::Fold
-                    } else {
-                        CycleBifurcation::PeriodDoubling
+                    kind: match point.kind {
+                        SpecialKind::LPC => CycleBifurcation::Fold,
+                        SpecialKind::PD => CycleBifurcation::PeriodDoubling,
+                        _ => CycleBifurcation::NeimarkSacker,
                     },
                     profile: self.profile(point)?,
                     period: self.period(point)?,
@@ -239,6 +239,7 @@ impl<'a> FromPoint<'a> {
                     SpecialKind::H,
                     SpecialKind::LPC,
                     SpecialKind::PD,
+                    SpecialKind::NS,
                     SpecialKind::GH,
                 ],
             )),
@@ -667,6 +668,7 @@ mod tests {
                     SpecialKind::H,
                     SpecialKind::LPC,
                     SpecialKind::PD,
+                    SpecialKind::NS,
                     SpecialKind::GH
                 ],
             }

@@ -1,26 +1,30 @@
-//! The curve of folds (LPC) or period doublings (PD) of cycles in two parameters, as a
-//! curve kind of the [tracer](crate::tracer), on the minimally augmented systems of
-//! [`super::bordered`].
+//! The curve of folds (LPC), period doublings (PD) or Neimark-Sacker bifurcations (NS) of
+//! cycles in two parameters, as a curve kind of the [tracer](crate::tracer), on the
+//! minimally augmented systems of [`super::bordered`].
 //!
-//! Each step predicts along the unit tangent of `y = (u, T, p1, p2)` and corrects with
-//! Newton on the collocation and periodicity equations, the phase condition against the
-//! predicted orbit, `g = 0` and the arclength condition, in the inner product of a cycle
-//! family with the period weight and the parameter weight on both parameters. The mesh
-//! is the start cycle's, fixed along the curve. Every point records its cycle as a cycle
-//! family does (extremes, L2 norm, multipliers, profile every k-th point); `stable` and
-//! `unstable` refer to the multipliers other than the trivial one and the critical one
-//! (`+1` at a fold, `-1` at a period doubling), which lies on the unit circle only to
-//! Newton's tolerance. A curve whose cycles shrink onto an equilibrium (a fold curve of
-//! cycles at a generalised Hopf point) ends there.
+//! Each step predicts along the unit tangent of `y = (u, T, p1, p2)` (with `kappa` on a
+//! Neimark-Sacker curve) and corrects with Newton on the collocation and periodicity
+//! equations, the phase condition against the predicted orbit, the curve's one or two
+//! bordered equations and the arclength condition, in the inner product of a cycle
+//! family with the period weight and the parameter weight on both parameters (and on
+//! `kappa`). The mesh is the start cycle's, fixed along the curve. Every point records its
+//! cycle as a cycle family does (extremes, L2 norm, multipliers, profile every k-th point,
+//! and `kappa` on a Neimark-Sacker curve); `stable` and `unstable` refer to the multipliers
+//! other than the trivial one and the critical ones (`+1` at a fold, `-1` at a period
+//! doubling, the pair `kappa +- i sqrt(1 - kappa^2)` at a Neimark-Sacker point), which lie
+//! on the unit circle only to Newton's tolerance. Where `|kappa| > 1` a Neimark-Sacker
+//! curve continues as a curve of neutral saddle cycles (real multipliers `mu`, `1/mu`). A
+//! curve whose cycles shrink onto an equilibrium (a fold curve of cycles at a generalised
+//! Hopf point) ends there.
 //!
-//! Codimension-two points are zeros of test functions of the multipliers other than the
-//! trivial and the critical one (see `tests`), located by the tracer: fold-flip (`LPPD`)
-//! and fold-Neimark-Sacker (`LPNS`) on a fold curve; fold-flip, 1:2 resonance (`R2`) and
-//! flip-Neimark-Sacker (`PDNS`) on a period-doubling curve. A zero is kept only where the
-//! multipliers show it (a multiplier within 1e-6 of `-1` or `+1`, a complex pair on the
-//! unit circle), not at a pole or a neutral saddle pair. The cusp of cycles, the
-//! generalised period doubling and the 1:1 resonance need normal-form coefficients of
-//! cycles and are not detected.
+//! Codimension-two points are zeros of test functions (see `tests`), located by the
+//! tracer: fold-flip (`LPPD`) and fold-Neimark-Sacker (`LPNS`) on a fold curve; fold-flip,
+//! 1:2 resonance (`R2`) and flip-Neimark-Sacker (`PDNS`) on a period-doubling curve; 1:1
+//! and 1:2 resonances (`R1`, `R2`: `kappa = +-1`), `LPNS` and `PDNS` on a Neimark-Sacker
+//! curve. A zero of a test function of the multipliers is kept only where they show it (a
+//! multiplier within 1e-6 of `-1` or `+1`, a complex pair on the unit circle), not at a
+//! pole or a neutral saddle pair. The cusp of cycles and the generalised period doubling
+//! need normal-form coefficients of cycles and are not detected.
 
 use nalgebra::Complex;
 
@@ -35,7 +39,7 @@ use crate::settings::Settings;
 use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
 
-use super::bordered::{normalise, Bordered, CycleBifurcation, Samples};
+use super::bordered::{Bordered, CycleBifurcation, Samples};
 use super::collocation::{Border, Discretisation, Time};
 use super::ends::{has_no_amplitude, passes_through_zero_amplitude};
 use super::floquet::Multipliers;
@@ -71,13 +75,18 @@ pub fn continue_cycle_bifurcation_curve(
     input::check(problem, &inputs)?;
     cycle.check()?;
     let nodes = disc.nodes() * n;
-    let mut y0 = vec![0.0; nodes + 3];
+    let unknowns = nodes + 3 + start.kind.extra_unknowns();
+    let mut y0 = vec![0.0; unknowns];
     for (k, x) in start.profile.x.iter().enumerate() {
         y0[k * n..(k + 1) * n].copy_from_slice(x);
     }
     y0[nodes] = start.period;
     y0[nodes + 1] = start.parameter;
     y0[nodes + 2] = p[free[1]];
+    if start.kind == CycleBifurcation::NeimarkSacker {
+        y0[nodes + 3] = critical_kappa(problem, &p, free[0], &disc, &y0)
+            .ok_or(ContinuationError::SingularStart)?;
+    }
     let mut eval = Eval2::new(problem, &p, free[0], free[1]);
     let phase = disc.phase_coefficients(&y0);
     let (v, w) = Bordered::null_vectors(start.kind, &mut eval, &disc, &y0, &phase)
@@ -93,14 +102,14 @@ pub fn continue_cycle_bifurcation_curve(
         bordered: Bordered::new(start.kind, w, v),
         disc,
         weights,
-        tail: [cycle.period_weight, w_p, w_p],
+        tail: [cycle.period_weight, w_p, w_p, w_p][..3 + start.kind.extra_unknowns()].to_vec(),
         settings,
         cycle,
         bounds2,
         previous: None,
     };
     // Onto the curve with the second parameter fixed, then its tangent.
-    let mut fixed = vec![0.0; nodes + 3];
+    let mut fixed = vec![0.0; unknowns];
     fixed[nodes + 2] = 1.0;
     let p2 = y0[nodes + 2];
     let start_residual = max_norm(Samples::at(&mut curve.eval, &curve.disc, &y0).residual());
@@ -124,8 +133,7 @@ pub fn continue_cycle_bifurcation_curve(
         t0.iter_mut().for_each(|t| *t = -*t);
     }
     let start = curve.point(y0, t0, test.v, test.w);
-    curve.bordered.b = start.w.clone();
-    curve.bordered.c = start.v.clone();
+    curve.bordered.update(&start.v, &start.w);
     curve.previous = Some(start.y.clone());
     let run = trace(&mut curve, start, settings);
     Ok(assemble(&mut curve, run))
@@ -136,10 +144,10 @@ pub fn continue_cycle_bifurcation_curve(
 pub(crate) struct CurvePoint {
     y: Vec<f64>,
     tangent: Vec<f64>,
-    /// Unit right null vector of the singular operator (the next border `c`).
-    v: Vec<f64>,
-    /// Unit left null vector (the next border `b`).
-    w: Vec<f64>,
+    /// Right null vectors of the singular operator (the next borders `c`).
+    v: Vec<Vec<f64>>,
+    /// Left null vectors (the next borders `b`).
+    w: Vec<Vec<f64>>,
     multipliers: Option<Multipliers>,
 }
 
@@ -151,10 +159,12 @@ pub(crate) struct Special {
 }
 
 /// The codimension-two points a curve of `kind` detects, in the order of its test
-/// functions, all read off the multipliers other than the trivial and the critical one:
-/// on a fold curve `prod (mu + 1)` (fold-flip) and `prod_{i<j} (mu_i mu_j - 1)`
+/// functions, read off the multipliers other than the trivial and the critical ones: on a
+/// fold curve `prod (mu + 1)` (fold-flip) and `prod_{i<j} (mu_i mu_j - 1)`
 /// (fold-Neimark-Sacker); on a period-doubling curve `prod (mu - 1)` (fold-flip),
 /// `prod (mu + 1)` (1:2 resonance) and `prod_{i<j} (mu_i mu_j - 1)`
+/// (flip-Neimark-Sacker); on a Neimark-Sacker curve `kappa - 1` (1:1 resonance),
+/// `kappa + 1` (1:2 resonance), `prod (mu - 1)` (fold-Neimark-Sacker) and `prod (mu + 1)`
 /// (flip-Neimark-Sacker).
 fn tests(kind: CycleBifurcation) -> &'static [SpecialKind] {
     match kind {
@@ -162,7 +172,83 @@ fn tests(kind: CycleBifurcation) -> &'static [SpecialKind] {
         CycleBifurcation::PeriodDoubling => {
             &[SpecialKind::LPPD, SpecialKind::R2, SpecialKind::PDNS]
         }
+        CycleBifurcation::NeimarkSacker => &[
+            SpecialKind::R1,
+            SpecialKind::R2,
+            SpecialKind::LPNS,
+            SpecialKind::PDNS,
+        ],
     }
+}
+
+/// What a test function of a curve measures.
+enum Test {
+    /// `kappa - shift` (strong resonances on a Neimark-Sacker curve).
+    Kappa(f64),
+    /// `Re prod (mu + shift)` over the non-critical multipliers, zero where one of them is
+    /// `-shift`.
+    Multiplier(f64),
+    /// `Re prod_{i<j} (mu_i mu_j - 1)` over the non-critical multipliers, zero where a
+    /// pair reaches the unit circle.
+    Pair,
+}
+
+/// The test function of `special` on a curve of `kind`.
+fn test_of(kind: CycleBifurcation, special: SpecialKind) -> Test {
+    use CycleBifurcation::*;
+    match (kind, special) {
+        (NeimarkSacker, SpecialKind::R1) => Test::Kappa(1.0),
+        (NeimarkSacker, SpecialKind::R2) => Test::Kappa(-1.0),
+        (Fold, SpecialKind::LPPD) | (PeriodDoubling, SpecialKind::R2) => Test::Multiplier(1.0),
+        (NeimarkSacker, SpecialKind::PDNS) => Test::Multiplier(1.0),
+        (PeriodDoubling, SpecialKind::LPPD) | (NeimarkSacker, SpecialKind::LPNS) => {
+            Test::Multiplier(-1.0)
+        }
+        _ => Test::Pair,
+    }
+}
+
+/// The multipliers of the cycle `y` (its first `N + 2` unknowns: nodes, period, first
+/// parameter) at the parameters `params`, from the condensed collocation system.
+fn cycle_multipliers(
+    problem: &dyn DynProblem,
+    params: &[f64],
+    free: usize,
+    disc: &Discretisation,
+    y: &[f64],
+) -> Option<Multipliers> {
+    let nodes = disc.nodes() * disc.n;
+    let mut eval = Evaluator::new(problem, params, free);
+    let cycle = &y[..nodes + 2];
+    let phase = Border {
+        coefficients: disc.phase_coefficients(cycle),
+        rhs: 0.0,
+    };
+    let mut e_period = vec![0.0; nodes + 2];
+    e_period[nodes] = 1.0;
+    let period = Border {
+        coefficients: e_period,
+        rhs: 0.0,
+    };
+    disc.assemble(&mut eval, Time::Autonomous, cycle, [&phase, &period], false)
+        .monodromy()
+        .and_then(|m| Multipliers::from_monodromy(&m))
+}
+
+/// `kappa = Re mu / |mu|` of the non-trivial complex multiplier nearest the unit circle
+/// of the cycle `y`: the start of a Neimark-Sacker curve.
+fn critical_kappa(
+    problem: &dyn DynProblem,
+    params: &[f64],
+    free: usize,
+    disc: &Discretisation,
+    y: &[f64],
+) -> Option<f64> {
+    let m = cycle_multipliers(problem, params, free, disc, y)?;
+    m.nontrivial()
+        .filter(|mu| mu.im > 0.0)
+        .min_by(|a, b| (a.norm() - 1.0).abs().total_cmp(&(b.norm() - 1.0).abs()))
+        .map(|mu| mu.re / mu.norm())
 }
 
 /// `Re prod (mu + shift)`.
@@ -196,8 +282,8 @@ struct Curve<'a> {
     bordered: Bordered,
     disc: Discretisation,
     weights: Vec<f64>,
-    /// Arclength weights of the period and the two parameters.
-    tail: [f64; 3],
+    /// Arclength weights of the period, the two parameters (and `kappa`).
+    tail: Vec<f64>,
     settings: &'a Settings,
     cycle: &'a CycleSettings,
     bounds2: (f64, f64),
@@ -223,8 +309,11 @@ impl Curve<'_> {
                 .map(|(x, y)| x * y)
                 .sum::<f64>();
         }
-        sum + (0..3)
-            .map(|i| self.tail[i] * a[nodes + i] * b[nodes + i])
+        sum + self
+            .tail
+            .iter()
+            .enumerate()
+            .map(|(i, w)| w * a[nodes + i] * b[nodes + i])
             .sum::<f64>()
     }
 
@@ -235,8 +324,8 @@ impl Curve<'_> {
         for (k, w) in self.weights.iter().enumerate() {
             c[k * n..(k + 1) * n].iter_mut().for_each(|x| *x *= w);
         }
-        for i in 0..3 {
-            c[nodes + i] *= self.tail[i];
+        for (i, w) in self.tail.iter().enumerate() {
+            c[nodes + i] *= w;
         }
         c
     }
@@ -261,6 +350,12 @@ impl Curve<'_> {
             let test =
                 self.bordered
                     .test_function(&mut self.eval, &self.disc, &y, &samples, &phase)?;
+            if iteration == 0 {
+                // Each step chooses its equations from G (a Neimark-Sacker curve's pair).
+                self.bordered.select(&test);
+            }
+            let equations = self.bordered.equations(&test);
+            let equations_size = equations.iter().fold(0.0f64, |m, (g, _)| m.max(g.abs()));
             if step.min(step * step) <= self.settings.tolerance * (1.0 + max_norm(&y)) {
                 // The collocation residual divided by the period (at least 1) is that of
                 // x' = f(x) in the flow's time, as for a cycle family.
@@ -269,7 +364,7 @@ impl Curve<'_> {
                 let size = (max_norm(collocation) / period)
                     .max(max_norm(periodicity))
                     .max(phase_residual(&y).abs())
-                    .max(test.g.abs())
+                    .max(equations_size)
                     .max(last_residual(&y).abs());
                 if size <= self.settings.residual_tolerance {
                     return Some((y, samples, test, iteration));
@@ -283,7 +378,7 @@ impl Curve<'_> {
                 &y,
                 &samples,
                 &phase,
-                &test,
+                &equations,
                 last,
                 None,
                 last_residual(&y),
@@ -307,16 +402,16 @@ impl Curve<'_> {
         test: &super::bordered::TestFunction,
         orient: &[f64],
     ) -> Option<Vec<f64>> {
-        let nodes = self.nodes();
         let phase = self.disc.phase_coefficients(y);
-        let mut rhs = vec![0.0; nodes + 3];
-        rhs[nodes + 2] = 1.0;
+        let mut rhs = vec![0.0; y.len()];
+        rhs[y.len() - 1] = 1.0;
+        let equations = self.bordered.equations(test);
         let mut t = self.bordered.newton_step(
             &self.disc,
             y,
             samples,
             &phase,
-            test,
+            &equations,
             orient,
             Some(rhs),
             0.0,
@@ -339,31 +434,15 @@ impl Curve<'_> {
     }
 
     /// A point with its multipliers (of the collocation's condensed monodromy matrix).
-    fn point(&mut self, y: Vec<f64>, tangent: Vec<f64>, v: Vec<f64>, w: Vec<f64>) -> CurvePoint {
-        let mut v = v;
-        let mut w = w;
-        // The solves gave finite null vectors: they normalise.
-        let _ = normalise(&mut v);
-        let _ = normalise(&mut w);
-        let nodes = self.nodes();
+    fn point(
+        &mut self,
+        y: Vec<f64>,
+        tangent: Vec<f64>,
+        v: Vec<Vec<f64>>,
+        w: Vec<Vec<f64>>,
+    ) -> CurvePoint {
         let p = self.parameters_at(&y);
-        let mut eval = Evaluator::new(self.problem, &p, self.free[0]);
-        let cycle = &y[..nodes + 2];
-        let phase = Border {
-            coefficients: self.disc.phase_coefficients(cycle),
-            rhs: 0.0,
-        };
-        let mut e_period = vec![0.0; nodes + 2];
-        e_period[nodes] = 1.0;
-        let period = Border {
-            coefficients: e_period,
-            rhs: 0.0,
-        };
-        let multipliers = self
-            .disc
-            .assemble(&mut eval, Time::Autonomous, cycle, [&phase, &period], false)
-            .monodromy()
-            .and_then(|m| Multipliers::from_monodromy(&m));
+        let multipliers = cycle_multipliers(self.problem, &p, self.free[0], &self.disc, &y);
         CurvePoint {
             y,
             tangent,
@@ -373,20 +452,28 @@ impl Curve<'_> {
         }
     }
 
-    /// The multipliers other than the trivial one and the critical one (the nearest to
-    /// `+1` on a fold curve, to `-1` on a period-doubling curve).
-    fn noncritical(&self, m: &Multipliers) -> Vec<Complex<f64>> {
-        let target = match self.kind {
-            CycleBifurcation::Fold => 1.0,
-            CycleBifurcation::PeriodDoubling => -1.0,
+    /// The multipliers other than the trivial one and the critical ones: the nearest to
+    /// `+1` on a fold curve, to `-1` on a period-doubling curve, the two nearest to the
+    /// roots of `mu^2 - 2 kappa mu + 1` on a Neimark-Sacker curve.
+    fn noncritical(&self, m: &Multipliers, y: &[f64]) -> Vec<Complex<f64>> {
+        let targets = match self.kind {
+            CycleBifurcation::Fold => vec![Complex::new(1.0, 0.0)],
+            CycleBifurcation::PeriodDoubling => vec![Complex::new(-1.0, 0.0)],
+            CycleBifurcation::NeimarkSacker => {
+                let kappa = Complex::new(y[self.nodes() + 3], 0.0);
+                let root = (kappa * kappa - 1.0).sqrt();
+                vec![kappa + root, kappa - root]
+            }
         };
         let mut rest: Vec<_> = m.nontrivial().collect();
-        if let Some(k) = (0..rest.len()).min_by(|&a, &b| {
-            (rest[a] - target)
-                .norm()
-                .total_cmp(&(rest[b] - target).norm())
-        }) {
-            rest.remove(k);
+        for target in targets {
+            if let Some(k) = (0..rest.len()).min_by(|&a, &b| {
+                (rest[a] - target)
+                    .norm()
+                    .total_cmp(&(rest[b] - target).norm())
+            }) {
+                rest.remove(k);
+            }
         }
         rest
     }
@@ -408,8 +495,22 @@ impl Curve<'_> {
         ])
     }
 
+    /// The cycle's derived quantities and, on a Neimark-Sacker curve, `kappa`.
     fn quantities(&self, y: &[f64]) -> NamedValues {
-        cycle_quantities(self.problem, &self.parameters_at(y), &self.disc, y)
+        let mut values = cycle_quantities(self.problem, &self.parameters_at(y), &self.disc, y);
+        if self.kind == CycleBifurcation::NeimarkSacker {
+            values.0.push(("kappa".into(), y[self.nodes() + 3]));
+        }
+        values
+    }
+
+    /// Names of [`quantities`](Self::quantities).
+    fn quantity_names(&self) -> Vec<String> {
+        let mut names = cycle_quantity_names(self.problem.info());
+        if self.kind == CycleBifurcation::NeimarkSacker {
+            names.push("kappa".into());
+        }
+        names
     }
 }
 
@@ -502,18 +603,18 @@ impl CurveSystem for Curve<'_> {
     }
 
     fn test_value(&self, test: usize, point: &CurvePoint) -> Option<f64> {
-        let mus = self.noncritical(point.multipliers.as_ref()?);
-        match (self.kind, tests(self.kind)[test]) {
-            (CycleBifurcation::Fold, SpecialKind::LPPD) | (_, SpecialKind::R2) => {
-                Some(shifted_product(&mus, 1.0))
+        match test_of(self.kind, tests(self.kind)[test]) {
+            Test::Kappa(shift) => Some(point.y[self.nodes() + 3] - shift),
+            Test::Multiplier(shift) => {
+                let mus = self.noncritical(point.multipliers.as_ref()?, &point.y);
+                Some(shifted_product(&mus, shift))
             }
-            (_, SpecialKind::LPPD) => Some(shifted_product(&mus, -1.0)),
-            _ => pair_product(&mus),
+            Test::Pair => pair_product(&self.noncritical(point.multipliers.as_ref()?, &point.y)),
         }
     }
 
-    fn test_trusted(&self, _test: usize, point: &CurvePoint) -> bool {
-        Self::trusted(point)
+    fn test_trusted(&self, test: usize, point: &CurvePoint) -> bool {
+        matches!(test_of(self.kind, tests(self.kind)[test]), Test::Kappa(_)) || Self::trusted(point)
     }
 
     fn special(&mut self, crossing: Crossing<CurvePoint>) -> Option<Special> {
@@ -522,20 +623,21 @@ impl CurveSystem for Curve<'_> {
         }
         let kind = tests(self.kind)[crossing.test];
         let point = crossing.point;
-        let mus = self.noncritical(point.multipliers.as_ref()?);
-        let near = |target: f64| {
-            mus.iter()
-                .any(|mu| (mu - target).norm() < EVENT_MULTIPLIER_TOLERANCE)
-        };
         // A sign change through a pole or at a neutral saddle pair (real mu_i mu_j = 1)
-        // is no bifurcation.
-        let genuine = match (self.kind, kind) {
-            (CycleBifurcation::Fold, SpecialKind::LPPD) | (_, SpecialKind::R2) => near(-1.0),
-            (_, SpecialKind::LPPD) => near(1.0),
-            _ => mus.iter().any(|mu| {
-                mu.im.abs() > EVENT_MULTIPLIER_TOLERANCE
-                    && (mu.norm() - 1.0).abs() < EVENT_MULTIPLIER_TOLERANCE
-            }),
+        // is no bifurcation: the multipliers must show it.
+        let genuine = match test_of(self.kind, kind) {
+            Test::Kappa(_) => true,
+            Test::Multiplier(shift) => self
+                .noncritical(point.multipliers.as_ref()?, &point.y)
+                .iter()
+                .any(|mu| (mu + shift).norm() < EVENT_MULTIPLIER_TOLERANCE),
+            Test::Pair => self
+                .noncritical(point.multipliers.as_ref()?, &point.y)
+                .iter()
+                .any(|mu| {
+                    mu.im.abs() > EVENT_MULTIPLIER_TOLERANCE
+                        && (mu.norm() - 1.0).abs() < EVENT_MULTIPLIER_TOLERANCE
+                }),
         };
         let residual = self.test_value(crossing.test, &point)?.abs();
         genuine.then_some(Special {
@@ -562,8 +664,7 @@ impl CurveSystem for Curve<'_> {
     }
 
     fn accept(&mut self, point: &mut CurvePoint, _steps: usize) -> Result<(), Stop> {
-        self.bordered.b = point.w.clone();
-        self.bordered.c = point.v.clone();
+        self.bordered.update(&point.v, &point.w);
         let shrank = has_no_amplitude(&self.disc, &self.weights, &point.y)
             || self.previous.as_ref().is_some_and(|prev| {
                 passes_through_zero_amplitude(&self.disc, &self.weights, prev, &point.y)
@@ -576,8 +677,7 @@ impl CurveSystem for Curve<'_> {
     }
 
     fn restart(&mut self, start: &CurvePoint) {
-        self.bordered.b = start.w.clone();
-        self.bordered.c = start.v.clone();
+        self.bordered.update(&start.v, &start.w);
         self.previous = Some(start.y.clone());
     }
 
@@ -597,12 +697,13 @@ impl CurveSystem for Curve<'_> {
             self.problem.info(),
             &self.params,
             &self.free,
-            cycle_quantity_names(self.problem.info()),
+            self.quantity_names(),
             settings,
         );
         header.kind = Some(match self.kind {
             CycleBifurcation::Fold => BranchKind::CycleFolds,
             CycleBifurcation::PeriodDoubling => BranchKind::CyclePeriodDoublings,
+            CycleBifurcation::NeimarkSacker => BranchKind::CycleNeimarkSackers,
         });
         header
     }
@@ -611,7 +712,7 @@ impl CurveSystem for Curve<'_> {
         let y = &point.y;
         let nodes = self.nodes();
         let unstable = point.multipliers.as_ref().map_or(0, |m| {
-            self.noncritical(m)
+            self.noncritical(m, y)
                 .iter()
                 .filter(|mu| mu.norm() > 1.0)
                 .count()
@@ -668,17 +769,20 @@ mod tests {
     use crate::termination::Stop;
 
     /// A problem `base` (Bautin or the twisted bundle) with a decoupled pair
-    /// `w' = (p0 - c) w + 0.3 i w`, `w = w1 + i w2`, whose multipliers on a cycle of
-    /// period `2 pi` are `e^(2 pi (p0 - c) +- 0.6 pi i)`: on the unit circle where the
-    /// first parameter is `c`.
+    /// `w1' = (p0 - c) w1 + w2`, `w2' = b w1 + (p0 - c) w2`, `b = b0 + b1 p1`, whose
+    /// multipliers on a cycle of period `2 pi` are `e^(2 pi (p0 - c)) e^(+-2 pi sqrt b)`:
+    /// for `b = -nu^2 < 0` the pair `e^(+-2 pi i nu)` (`kappa = cos 2 pi nu`), on the unit
+    /// circle where the first parameter is `c`; for `b > 0` a real pair (`kappa = cosh 2
+    /// pi sqrt b`).
     struct WithTorusPair<B> {
         base: B,
         info: ProblemInfo,
         c: f64,
+        b: [f64; 2],
     }
 
     impl<B: Problem> WithTorusPair<B> {
-        fn new(base: B, c: f64) -> Self {
+        fn new(base: B, c: f64, b: [f64; 2]) -> Self {
             let mut builder = ProblemInfo::builder(&format!("{}-torus", base.info().name));
             for v in &base.info().variables {
                 builder = builder.variable(v, 0.0);
@@ -688,7 +792,7 @@ mod tests {
                 builder = builder.parameter(&p.name, p.default, "");
             }
             let info = builder.build().unwrap();
-            WithTorusPair { base, info, c }
+            WithTorusPair { base, info, c, b }
         }
     }
 
@@ -701,8 +805,9 @@ mod tests {
             self.base.rhs(&x[..k], p, &mut f[..k]);
             let (w1, w2) = (x[k], x[k + 1]);
             let growth = p[0] - S::from(self.c);
-            f[k] = growth * w1 - w2 * S::from(0.3);
-            f[k + 1] = w1 * S::from(0.3) + growth * w2;
+            let b = p[1] * S::from(self.b[1]) + S::from(self.b[0]);
+            f[k] = growth * w1 + w2;
+            f[k + 1] = b * w1 + growth * w2;
         }
     }
 
@@ -847,7 +952,7 @@ mod tests {
     fn a_fold_neimark_sacker_point_on_the_bautin_fold_curve_where_the_torus_pair_is_critical() {
         // On the fold curve beta1 = -beta2^2 / 4 the pair is critical at beta1 = -0.1. The
         // origin has a Hopf point of the pair there (H1) and Bautin's at beta1 = 0 (H2).
-        let problem = WithTorusPair::new(bautin(), -0.1);
+        let problem = WithTorusPair::new(bautin(), -0.1, [-0.09, 0.0]);
         let equilibria = Equilibria::new(&problem, "beta1")
             .bounds(-0.5, 0.5)
             .run()
@@ -877,7 +982,7 @@ mod tests {
     #[test]
     fn a_flip_neimark_sacker_point_on_the_period_doubling_curve_where_the_torus_pair_is_critical() {
         // On the curve a = mu + sqrt(mu) the pair is critical at mu = 0.1.
-        let problem = WithTorusPair::new(twisted(), 0.1);
+        let problem = WithTorusPair::new(twisted(), 0.1, [-0.09, 0.0]);
         let equilibria = Equilibria::new(&problem, "mu")
             .bounds(-0.05, 0.09)
             .run()
@@ -900,6 +1005,78 @@ mod tests {
         assert!(
             (both.get("a").unwrap() - 0.1 - 0.1f64.sqrt()).abs() < 1e-8,
             "{both:?}"
+        );
+    }
+
+    #[test]
+    fn the_neimark_sacker_curve_of_the_torus_pair_and_its_codimension_two_points() {
+        // On the Bautin cycles (period 2 pi) the pair's multipliers are
+        // e^(2 pi (beta1 + 0.1)) e^(+-2 pi sqrt(beta2 - 1.5)): the NS curve is
+        // beta1 = -0.1 with kappa = cos(2 pi sqrt(1.5 - beta2)), a 1:1 resonance at
+        // beta2 = 1.5 beyond which kappa = cosh(2 pi sqrt(beta2 - 1.5)) (neutral saddle
+        // cycles), and where the small cycles fold (beta2 = 2 sqrt 0.1) a
+        // fold-Neimark-Sacker point. The origin has the pair's Hopf point (H1) at
+        // beta1 = -0.1 and Bautin's (H2) at 0.
+        let problem = WithTorusPair::new(bautin(), -0.1, [-1.5, 1.0]);
+        let equilibria = Equilibria::new(&problem, "beta1")
+            .bounds(-0.5, 0.5)
+            .run()
+            .unwrap();
+        let cycles = FromPoint::new(&problem, &equilibria, "H2")
+            .bounds(-0.5, 0.5)
+            .max_steps(200)
+            .cycles()
+            .unwrap();
+        let ns = cycles.special_point("NS1").unwrap();
+        assert!((ns.parameter + 0.1).abs() < 1e-8, "{}", ns.parameter);
+        let curve = FromPoint::new(&problem, &cycles, "NS1")
+            .bounds(-1.0, 0.5)
+            .bounds2(0.3, 2.0)
+            .direction(Direction::Both)
+            .curve("beta2")
+            .unwrap();
+        assert_eq!(
+            curve.kind,
+            Some(crate::branch::BranchKind::CycleNeimarkSackers)
+        );
+        assert!(curve.points.len() > 10);
+        let tau = 2.0 * std::f64::consts::PI;
+        for (point, (beta1, beta2)) in curve
+            .points
+            .iter()
+            .zip(parameters(&curve, ["beta1", "beta2"]))
+        {
+            let kappa = point.derived.get("kappa").unwrap();
+            let b = beta2 - 1.5;
+            let expected = if b < 0.0 {
+                (tau * (-b).sqrt()).cos()
+            } else {
+                (tau * b.sqrt()).cosh()
+            };
+            assert!((beta1 + 0.1).abs() < 1e-8, "beta1 {beta1} at beta2 {beta2}");
+            assert!(
+                (kappa - expected).abs() < 1e-7 * expected.abs().max(1.0),
+                "kappa {kappa} vs {expected}"
+            );
+        }
+        let at = |kind: SpecialKind| {
+            let s = curve
+                .special_points
+                .iter()
+                .find(|s| s.kind == kind)
+                .unwrap_or_else(|| panic!("no {kind}: {:?}", curve.special_points));
+            let both = s.parameters.as_ref().unwrap();
+            (both.get("beta1").unwrap(), both.get("beta2").unwrap())
+        };
+        let (b1, b2) = at(SpecialKind::R1);
+        assert!(
+            (b1 + 0.1).abs() < 1e-8 && (b2 - 1.5).abs() < 1e-7,
+            "R1 at {b1}, {b2}"
+        );
+        let (b1, b2) = at(SpecialKind::LPNS);
+        assert!(
+            (b1 + 0.1).abs() < 1e-8 && (b2 - 2.0 * 0.1f64.sqrt()).abs() < 1e-7,
+            "LPNS at {b1}, {b2}"
         );
     }
 }
