@@ -7,7 +7,9 @@
 //! equations, the phase condition against the predicted orbit, the curve's one or two
 //! bordered equations and the arclength condition, in the inner product of a cycle
 //! family with the period weight and the parameter weight on both parameters (and on
-//! `kappa`). The mesh is the start cycle's, fixed along the curve. Every point records its
+//! `kappa`). The mesh is adapted to the cycle every `adapt_every` steps as for a cycle
+//! family (the null vectors, not all node values, are then computed again on the new
+//! mesh). Every point records its
 //! cycle as a cycle family does (extremes, L2 norm, multipliers, profile every k-th point,
 //! and `kappa` on a Neimark-Sacker curve); `stable` and `unstable` refer to the multipliers
 //! other than the trivial one and the critical ones (`+1` at a fold, `-1` at a period
@@ -43,6 +45,7 @@ use super::bordered::{Bordered, CycleBifurcation, Samples};
 use super::collocation::{Border, Discretisation, Time};
 use super::ends::{has_no_amplitude, passes_through_zero_amplitude};
 use super::floquet::Multipliers;
+use super::mesh::{adapted_mesh, interpolate};
 use super::trace::{
     cycle_quantities, cycle_quantity_names, profile, EVENT_MULTIPLIER_TOLERANCE, MULTIPLIER_TRUST,
 };
@@ -139,10 +142,12 @@ pub fn continue_cycle_bifurcation_curve(
     Ok(assemble(&mut curve, run))
 }
 
-/// A corrected point of the curve with its unit tangent, null vectors and multipliers.
+/// A corrected point of the curve with its mesh, unit tangent, null vectors and
+/// multipliers.
 #[derive(Clone, Debug)]
 pub(crate) struct CurvePoint {
     y: Vec<f64>,
+    mesh: Vec<f64>,
     tangent: Vec<f64>,
     /// Right null vectors of the singular operator (the next borders `c`).
     v: Vec<Vec<f64>>,
@@ -445,6 +450,7 @@ impl Curve<'_> {
         let multipliers = cycle_multipliers(self.problem, &p, self.free[0], &self.disc, &y);
         CurvePoint {
             y,
+            mesh: self.disc.mesh.clone(),
             tangent,
             v,
             w,
@@ -495,9 +501,51 @@ impl Curve<'_> {
         ])
     }
 
+    /// The discretisation a point was computed on.
+    fn disc_of(&self, point: &CurvePoint) -> Discretisation {
+        Discretisation {
+            n: self.disc.n,
+            mesh: point.mesh.clone(),
+            basis: self.disc.basis.clone(),
+        }
+    }
+
+    /// Adapts the mesh to the point's cycle (as a cycle family does) and carries the
+    /// point over: its unknowns and tangent interpolated, its null vectors computed again
+    /// on the new mesh (they are not all node values) and the borders set to them.
+    fn adapt(&mut self, point: &mut CurvePoint) -> Result<(), String> {
+        let nodes = self.nodes();
+        let mesh = adapted_mesh(&self.disc, &point.y)?;
+        let carry = |disc: &Discretisation, v: &[f64]| {
+            let mut out = interpolate(disc, v, &mesh);
+            out[nodes..].copy_from_slice(&v[nodes..]);
+            out
+        };
+        let y = carry(&self.disc, &point.y);
+        let mut tangent = carry(&self.disc, &point.tangent);
+        let mut disc = self.disc.clone();
+        disc.mesh = mesh.clone();
+        let phase = disc.phase_coefficients(&y);
+        let (v, w) = Bordered::null_vectors(self.kind, &mut self.eval, &disc, &y, &phase)
+            .ok_or("the bifurcation's operator is singular on the adapted mesh")?;
+        self.disc = disc;
+        self.weights = self.disc.node_weights();
+        let norm = self.dot(&tangent, &tangent).sqrt();
+        tangent.iter_mut().for_each(|t| *t /= norm);
+        self.bordered.update(&v, &w);
+        point.y = y;
+        point.tangent = tangent;
+        point.mesh = mesh;
+        point.v = v;
+        point.w = w;
+        Ok(())
+    }
+
     /// The cycle's derived quantities and, on a Neimark-Sacker curve, `kappa`.
-    fn quantities(&self, y: &[f64]) -> NamedValues {
-        let mut values = cycle_quantities(self.problem, &self.parameters_at(y), &self.disc, y);
+    fn quantities(&self, point: &CurvePoint) -> NamedValues {
+        let y = &point.y;
+        let disc = self.disc_of(point);
+        let mut values = cycle_quantities(self.problem, &self.parameters_at(y), &disc, y);
         if self.kind == CycleBifurcation::NeimarkSacker {
             values.0.push(("kappa".into(), y[self.nodes() + 3]));
         }
@@ -663,22 +711,34 @@ impl CurveSystem for Curve<'_> {
         self.nodes() + 1 + i
     }
 
-    fn accept(&mut self, point: &mut CurvePoint, _steps: usize) -> Result<(), Stop> {
+    fn accept(&mut self, point: &mut CurvePoint, steps: usize) -> Result<(), Stop> {
         self.bordered.update(&point.v, &point.w);
         let shrank = has_no_amplitude(&self.disc, &self.weights, &point.y)
             || self.previous.as_ref().is_some_and(|prev| {
                 passes_through_zero_amplitude(&self.disc, &self.weights, prev, &point.y)
             });
-        self.previous = Some(point.y.clone());
         if shrank {
             return Err(Stop::ZeroAmplitude);
         }
+        if self.cycle.adapt_every > 0 && steps % self.cycle.adapt_every == 0 {
+            self.adapt(point)
+                .map_err(|cause| Stop::MeshAdaptation { cause })?;
+        }
+        self.previous = Some(point.y.clone());
         Ok(())
     }
 
     fn restart(&mut self, start: &CurvePoint) {
+        self.disc.mesh = start.mesh.clone();
+        self.weights = self.disc.node_weights();
         self.bordered.update(&start.v, &start.w);
         self.previous = Some(start.y.clone());
+    }
+
+    fn detects_closed_curves(&self) -> bool {
+        // The unknowns are node values on a mesh that adapts: a distance between points
+        // on different meshes says nothing.
+        false
     }
 
     fn header(&self) -> Header {
@@ -723,13 +783,13 @@ impl CurveSystem for Curve<'_> {
             index,
             parameter: y[nodes + 1],
             x: y[..self.disc.n].to_vec(),
-            derived: self.quantities(y),
+            derived: self.quantities(point),
             stable: trusted && unstable == 0,
             unstable,
             parameters: Some(self.both_parameters(y)),
             period: Some(y[nodes]),
             multipliers: point.multipliers.as_ref().map_or(Vec::new(), |m| m.pairs()),
-            profile: store_profile.then(|| profile(&self.disc, y)),
+            profile: store_profile.then(|| profile(&self.disc_of(point), y)),
             trivial_multiplier_error: point.multipliers.as_ref().and_then(|m| m.trivial_error()),
             multipliers_trusted: Some(trusted),
             ..Point::default()
@@ -741,11 +801,11 @@ impl CurveSystem for Curve<'_> {
         let nodes = self.nodes();
         let m = s.point.multipliers.as_ref();
         SpecialPoint {
-            derived: self.quantities(y),
+            derived: self.quantities(&s.point),
             parameters: Some(self.both_parameters(y)),
             period: Some(y[nodes]),
             multipliers: m.map_or(Vec::new(), |m| m.pairs()),
-            profile: Some(profile(&self.disc, y)),
+            profile: Some(profile(&self.disc_of(&s.point), y)),
             trivial_multiplier_error: m.and_then(|m| m.trivial_error()),
             multipliers_trusted: Some(Self::trusted(&s.point)),
             ..SpecialPoint::new(
@@ -1078,5 +1138,73 @@ mod tests {
             (b1 + 0.1).abs() < 1e-8 && (b2 - 2.0 * 0.1f64.sqrt()).abs() < 1e-7,
             "LPNS at {b1}, {b2}"
         );
+    }
+
+    /// The Bautin normal form in the coordinates `X = x`, `Y = y + 2 x^2` (`x, y` Bautin's):
+    /// the same bifurcation set, with cycles far from circles.
+    struct Sheared(crate::api::test_problems::Bautin);
+
+    impl Problem for Sheared {
+        fn info(&self) -> &ProblemInfo {
+            &self.0 .0
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            let (u, v) = (x[0], x[1] - x[0] * x[0] * 2.0);
+            let mut g = [S::from(0.0); 2];
+            self.0.rhs(&[u, v], p, &mut g);
+            f[0] = g[0];
+            f[1] = g[1] + u * g[0] * 4.0;
+        }
+    }
+
+    #[test]
+    fn the_fold_curve_of_cycles_is_coordinate_free_on_an_adapted_mesh() {
+        let problem = Sheared(bautin());
+        let equilibria = Equilibria::new(&problem, "beta1")
+            .bounds(-0.5, 0.5)
+            .run()
+            .unwrap();
+        let cycles = FromPoint::new(&problem, &equilibria, "H1")
+            .bounds(-0.5, 0.5)
+            .max_steps(200)
+            .cycles()
+            .unwrap();
+        let curve = FromPoint::new(&problem, &cycles, "LPC1")
+            .bounds(-2.0, 0.0)
+            .bounds2(0.3, 2.0)
+            .direction(Direction::Both)
+            .curve("beta2")
+            .unwrap();
+        let points = parameters(&curve, ["beta1", "beta2"]);
+        assert!(points.len() > 10);
+        for &(beta1, beta2) in &points {
+            assert!(
+                (beta1 + beta2 * beta2 / 4.0).abs() < 1e-8,
+                "beta1 {beta1}, beta2 {beta2}"
+            );
+        }
+        // The mesh followed the cycles: the ends' meshes differ from the start's, and are
+        // not uniform.
+        let start = &cycles
+            .special_point("LPC1")
+            .unwrap()
+            .profile
+            .as_ref()
+            .unwrap()
+            .mesh;
+        for end in [curve.points.first().unwrap(), curve.points.last().unwrap()] {
+            let mesh = &end.profile.as_ref().unwrap().mesh;
+            let moved = mesh
+                .iter()
+                .zip(start)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(moved > 1e-5, "{moved}");
+            let widths: Vec<f64> = mesh.windows(2).map(|w| w[1] - w[0]).collect();
+            let (lo, hi) = widths.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &w| {
+                (lo.min(w), hi.max(w))
+            });
+            assert!(hi > 1.1 * lo, "mesh widths from {lo} to {hi}");
+        }
     }
 }
