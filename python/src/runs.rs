@@ -206,7 +206,9 @@ fn interrupted<'py>(py: Python<'py>, signal: PyErr, partial: Option<Bound<'py, P
 
 /// Continues a branch of equilibria of `source` (a `Model`) in `param`, or, with
 /// `at="LABEL"`, starts from a special point of `source` (a `Branch`): the fold or Hopf
-/// curve in `param` and `param2`, the other branch at a branch point, or with `cycles=True`
+/// curve of equilibria, or the fold (from an LPC or a GH), period-doubling or
+/// Neimark-Sacker curve of cycles, in `param` and `param2`, the other branch at a branch
+/// point, or with `cycles=True`
 /// the periodic orbits born at a Hopf point (or the doubled ones at a period doubling).
 /// The keyword arguments are the options of `bifurcar continue`.
 #[pyfunction]
@@ -360,7 +362,7 @@ struct Start<'b> {
 }
 
 impl Start<'_> {
-    /// The run that the point's kind and the keywords ask for: the fold or Hopf curve
+    /// The run that the point's kind and the keywords ask for: a curve in two parameters
     /// with `param2`, the cycles with `cycles`, branch switching at a BP.
     fn run(
         self,
@@ -395,20 +397,35 @@ impl Start<'_> {
             (kind, true, None) => Err(input(format!(
                 "cycles start at a Hopf point (H) or a period doubling (PD); {label} is a {kind}"
             ))),
-            (SpecialKind::LP | SpecialKind::H, false, Some(p2)) => {
-                self.curve(py, &model, kind, p2, bounds2)
-            }
+            (
+                SpecialKind::LP
+                | SpecialKind::H
+                | SpecialKind::LPC
+                | SpecialKind::PD
+                | SpecialKind::NS
+                | SpecialKind::GH,
+                false,
+                Some(p2),
+            ) => self.curve(py, &model, kind, p2, bounds2, cycle),
             (SpecialKind::BP, false, None) => self.switch(py, &model),
-            (kind @ (SpecialKind::LP | SpecialKind::H), false, None) => Err(input(format!(
+            (
+                kind @ (SpecialKind::LP
+                | SpecialKind::H
+                | SpecialKind::LPC
+                | SpecialKind::PD
+                | SpecialKind::NS),
+                false,
+                None,
+            ) => Err(input(format!(
                 "{label} is a {kind}: give param2=NAME to continue it in two parameters{}",
-                if kind == SpecialKind::H {
-                    ", or cycles=True for the periodic orbits"
-                } else {
-                    ""
+                match kind {
+                    SpecialKind::H => ", or cycles=True for the periodic orbits",
+                    SpecialKind::PD => ", or cycles=True for the period-doubled orbits",
+                    _ => "",
                 }
             ))),
             (kind, false, _) => Err(input(format!(
-                "cannot start from {label}, a {kind}: fold (LP) and Hopf (H) curves need param2, branch switching needs a BP, cycles need an H with cycles=True"
+                "cannot start from {label}, a {kind}: curves in two parameters start at an LP, H, LPC, PD, NS or GH with param2, branch switching needs a BP, cycles need an H or a PD with cycles=True"
             ))),
         }
     }
@@ -420,7 +437,9 @@ impl Start<'_> {
         with_steps!(from, self.steps)
     }
 
-    /// The fold curve (from an LP) or Hopf curve (from an H) in `param` and `param2`.
+    /// The fold curve (from an LP) or Hopf curve (from an H) of equilibria, or the fold
+    /// (LPC, or from a GH), period-doubling (PD) or Neimark-Sacker (NS) curve of cycles,
+    /// in `param` and `param2`.
     fn curve(
         &self,
         py: Python<'_>,
@@ -428,6 +447,7 @@ impl Start<'_> {
         kind: SpecialKind,
         param2: &str,
         (min2, max2): (Option<f64>, Option<f64>),
+        cycle: CycleOptions,
     ) -> PyResult<Branch> {
         let steps = &self.steps;
         check_finite(&[
@@ -437,18 +457,27 @@ impl Start<'_> {
             ("max2", max2),
             ("ds", steps.ds),
         ])?;
+        let curve = match kind {
+            SpecialKind::H => "Hopf",
+            SpecialKind::LPC | SpecialKind::GH => "fold of cycles",
+            SpecialKind::PD => "period-doubling",
+            SpecialKind::NS => "Neimark-Sacker",
+            _ => "fold",
+        };
         let what = format!(
-            "cannot start the {} curve of '{}' at {} in ({}, {param2})",
-            if kind == SpecialKind::H {
-                "Hopf"
-            } else {
-                "fold"
-            },
+            "cannot start the {curve} curve of '{}' at {} in ({}, {param2})",
             model.info().name,
             self.label,
             self.param
         );
-        let mut run = self.builder(model);
+        let keeps_mesh = matches!(kind, SpecialKind::LPC | SpecialKind::PD | SpecialKind::NS);
+        if keeps_mesh && (cycle.ntst.is_some() || cycle.ncol.is_some()) {
+            return Err(input(format!(
+                "ntst/ncol: the {curve} curve keeps the mesh of the cycle at {}",
+                self.label
+            )));
+        }
+        let mut run = with_cycle_options(self.builder(model), &cycle);
         if let Some(min2) = min2 {
             run = run.min2(min2);
         }
@@ -486,27 +515,32 @@ impl Start<'_> {
             "cannot start the cycles of '{}' at {label}",
             model.info().name
         );
-        let mut run = self.builder(model);
-        if let Some(ntst) = options.ntst {
-            run = run.ntst(ntst);
-        }
-        if let Some(ncol) = options.ncol {
-            run = run.ncol(ncol);
-        }
-        if let Some(max_period) = options.max_period {
-            run = run.max_period(max_period);
-        }
-        if let Some(k) = options.profile_every {
-            run = run.profile_every(k);
-        }
-        if let Some(weight) = options.period_weight {
-            run = run.period_weight(weight);
-        }
-        if let Some(weight) = options.parameter_weight {
-            run = run.parameter_weight(weight);
-        }
+        let run = with_cycle_options(self.builder(model), &options);
         run_branch(py, model, &what, move || run.cycles())
     }
+}
+
+/// `run` with the cycle options given.
+fn with_cycle_options<'m>(mut run: FromPoint<'m>, options: &CycleOptions) -> FromPoint<'m> {
+    if let Some(ntst) = options.ntst {
+        run = run.ntst(ntst);
+    }
+    if let Some(ncol) = options.ncol {
+        run = run.ncol(ncol);
+    }
+    if let Some(max_period) = options.max_period {
+        run = run.max_period(max_period);
+    }
+    if let Some(k) = options.profile_every {
+        run = run.profile_every(k);
+    }
+    if let Some(weight) = options.period_weight {
+        run = run.period_weight(weight);
+    }
+    if let Some(weight) = options.parameter_weight {
+        run = run.parameter_weight(weight);
+    }
+    run
 }
 
 /// One branch per value of parameter `member` (as `bifurcar continue --family

@@ -149,3 +149,27 @@ def test_family_equals_the_cli_family(cli, tmp_path):
     for value, br in zip(values, branches):
         assert br.parameters["k"] == value
         assert_same_branch(br, tmp_path / "f" / f"duffing-sigma-k={value}.json", tmp_path)
+
+
+def test_fold_curve_of_cycles_equals_the_cli(cli, tmp_path):
+    cli(
+        "continue", "bautin", "--param", "beta1", "--set", "beta2=1", "--max", "0.5",
+        "--out", "b.json",
+    )
+    cli(
+        "continue", "b.json", "--from", "H1", "--cycles", "--param", "beta1", "--min", "-1",
+        "--max", "0.5", "--out", "c.json",
+    )
+    cli(
+        "continue", "c.json", "--from", "LPC1", "--param", "beta1", "--param2", "beta2",
+        "--min2", "0.3", "--max2", "2", "--direction", "both", "--out", "lpc.json",
+    )
+    br = bifurcar.continuation(bifurcar.problem("bautin"), "beta1", set={"beta2": 1}, max=0.5)
+    cycles = bifurcar.continuation(br, "beta1", at="H1", cycles=True, min=-1, max=0.5)
+    curve = bifurcar.continuation(
+        cycles, "beta1", at="LPC1", param2="beta2", min2=0.3, max2=2, direction="both"
+    )
+    assert curve.continuation_parameters == ["beta1", "beta2"]
+    # The Bautin fold of cycles: beta1 = -beta2^2 / 4.
+    assert np.abs(curve["beta1"] + curve["beta2"] ** 2 / 4).max() < 1e-8
+    assert_same_branch(curve, tmp_path / "lpc.json", tmp_path)
