@@ -871,6 +871,25 @@ mod tests {
         }
     }
 
+    /// The cycle family from the Hopf point `hopf` of the equilibria of `problem` in
+    /// `param` within `bounds` (at most 200 steps).
+    fn family(
+        problem: &dyn crate::problem::DynProblem,
+        param: &str,
+        (min, max): (f64, f64),
+        hopf: &str,
+    ) -> Branch {
+        let equilibria = Equilibria::new(problem, param)
+            .bounds(min, max)
+            .run()
+            .unwrap();
+        FromPoint::new(problem, &equilibria, hopf)
+            .bounds(min, max)
+            .max_steps(200)
+            .cycles()
+            .unwrap()
+    }
+
     /// Both parameters of every point of a codim-2 branch.
     fn parameters(curve: &Branch, names: [&str; 2]) -> Vec<(f64, f64)> {
         curve
@@ -886,15 +905,7 @@ mod tests {
     #[test]
     fn the_bautin_fold_curve_of_cycles_is_beta1_equal_to_minus_beta2_squared_over_4() {
         let problem = bautin();
-        let equilibria = Equilibria::new(&problem, "beta1")
-            .bounds(-0.5, 0.5)
-            .run()
-            .unwrap();
-        let cycles = FromPoint::new(&problem, &equilibria, "H1")
-            .bounds(-0.5, 0.5)
-            .max_steps(200)
-            .cycles()
-            .unwrap();
+        let cycles = family(&problem, "beta1", (-0.5, 0.5), "H1");
         let lpc = cycles.special_point("LPC1").unwrap();
         assert!((lpc.parameter + 0.25).abs() < 1e-8, "{}", lpc.parameter);
         let curve = FromPoint::new(&problem, &cycles, "LPC1")
@@ -980,14 +991,7 @@ mod tests {
     #[test]
     fn the_period_doubling_curve_of_the_twisted_bundle_is_a_equal_to_mu_plus_sqrt_mu() {
         let problem = twisted();
-        let equilibria = Equilibria::new(&problem, "mu")
-            .bounds(-0.05, 0.1)
-            .run()
-            .unwrap();
-        let cycles = FromPoint::new(&problem, &equilibria, "H1")
-            .bounds(-0.05, 0.1)
-            .cycles()
-            .unwrap();
+        let cycles = family(&problem, "mu", (-0.05, 0.1), "H1");
         assert_eq!(cycles.special_points_of(SpecialKind::PD).count(), 1);
         let curve = FromPoint::new(&problem, &cycles, "PD1")
             .bounds(0.01, 0.3)
@@ -1013,15 +1017,7 @@ mod tests {
         // On the fold curve beta1 = -beta2^2 / 4 the pair is critical at beta1 = -0.1. The
         // origin has a Hopf point of the pair there (H1) and Bautin's at beta1 = 0 (H2).
         let problem = WithTorusPair::new(bautin(), -0.1, [-0.09, 0.0]);
-        let equilibria = Equilibria::new(&problem, "beta1")
-            .bounds(-0.5, 0.5)
-            .run()
-            .unwrap();
-        let cycles = FromPoint::new(&problem, &equilibria, "H2")
-            .bounds(-0.5, 0.5)
-            .max_steps(200)
-            .cycles()
-            .unwrap();
+        let cycles = family(&problem, "beta1", (-0.5, 0.5), "H2");
         let curve = FromPoint::new(&problem, &cycles, "LPC1")
             .bounds(-2.0, 0.0)
             .bounds2(0.3, 2.0)
@@ -1043,14 +1039,7 @@ mod tests {
     fn a_flip_neimark_sacker_point_on_the_period_doubling_curve_where_the_torus_pair_is_critical() {
         // On the curve a = mu + sqrt(mu) the pair is critical at mu = 0.1.
         let problem = WithTorusPair::new(twisted(), 0.1, [-0.09, 0.0]);
-        let equilibria = Equilibria::new(&problem, "mu")
-            .bounds(-0.05, 0.09)
-            .run()
-            .unwrap();
-        let cycles = FromPoint::new(&problem, &equilibria, "H1")
-            .bounds(-0.05, 0.09)
-            .cycles()
-            .unwrap();
+        let cycles = family(&problem, "mu", (-0.05, 0.09), "H1");
         let curve = FromPoint::new(&problem, &cycles, "PD1")
             .bounds(0.01, 0.3)
             .bounds2(0.0, 1.0)
@@ -1078,15 +1067,7 @@ mod tests {
         // fold-Neimark-Sacker point. The origin has the pair's Hopf point (H1) at
         // beta1 = -0.1 and Bautin's (H2) at 0.
         let problem = WithTorusPair::new(bautin(), -0.1, [-1.5, 1.0]);
-        let equilibria = Equilibria::new(&problem, "beta1")
-            .bounds(-0.5, 0.5)
-            .run()
-            .unwrap();
-        let cycles = FromPoint::new(&problem, &equilibria, "H2")
-            .bounds(-0.5, 0.5)
-            .max_steps(200)
-            .cycles()
-            .unwrap();
+        let cycles = family(&problem, "beta1", (-0.5, 0.5), "H2");
         let ns = cycles.special_point("NS1").unwrap();
         assert!((ns.parameter + 0.1).abs() < 1e-8, "{}", ns.parameter);
         let curve = FromPoint::new(&problem, &cycles, "NS1")
@@ -1160,15 +1141,7 @@ mod tests {
     #[test]
     fn the_fold_curve_of_cycles_is_coordinate_free_on_an_adapted_mesh() {
         let problem = Sheared(bautin());
-        let equilibria = Equilibria::new(&problem, "beta1")
-            .bounds(-0.5, 0.5)
-            .run()
-            .unwrap();
-        let cycles = FromPoint::new(&problem, &equilibria, "H1")
-            .bounds(-0.5, 0.5)
-            .max_steps(200)
-            .cycles()
-            .unwrap();
+        let cycles = family(&problem, "beta1", (-0.5, 0.5), "H1");
         let curve = FromPoint::new(&problem, &cycles, "LPC1")
             .bounds(-2.0, 0.0)
             .bounds2(0.3, 2.0)
