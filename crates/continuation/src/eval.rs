@@ -4,9 +4,9 @@
 //! the forcing period `T(lambda)` with its derivative. Buffers are allocated once, so
 //! evaluations do not allocate.
 
-use num_dual::{Dual64, HyperDual64, HyperHyperDual64};
+use num_dual::{Derivative, Dual64, HyperDual64, HyperHyperDual64};
 
-use crate::problem::DynProblem;
+use crate::problem::{DualJacobian, DynProblem, JACOBIAN_DIRECTIONS};
 use crate::sparsity::{Colouring, Pattern};
 
 /// Evaluates a problem at fixed parameters with one of them free.
@@ -25,6 +25,9 @@ pub struct Evaluator<'a, P: ?Sized> {
     hhd_x: Vec<HyperHyperDual64>,
     hhd_p: Vec<HyperHyperDual64>,
     hhd_f: Vec<HyperHyperDual64>,
+    jd_x: Vec<DualJacobian>,
+    jd_p: Vec<DualJacobian>,
+    jd_f: Vec<DualJacobian>,
 }
 
 impl<'a, P: DynProblem + ?Sized> Evaluator<'a, P> {
@@ -48,6 +51,9 @@ impl<'a, P: DynProblem + ?Sized> Evaluator<'a, P> {
             hhd_x: vec![HyperHyperDual64::from(0.0); n],
             hhd_p: vec![HyperHyperDual64::from(0.0); np],
             hhd_f: vec![HyperHyperDual64::from(0.0); n],
+            jd_x: vec![DualJacobian::from(0.0); n],
+            jd_p: params.iter().map(|&v| DualJacobian::from(v)).collect(),
+            jd_f: vec![DualJacobian::from(0.0); n],
         }
     }
 
@@ -130,32 +136,42 @@ impl<'a, P: DynProblem + ?Sized> Evaluator<'a, P> {
     /// `f(x, t, p)` into `f` and its `n + 2` derivative columns into `jac` (column `j` at
     /// `jac[j * ld .. j * ld + n]`): `f_x` (columns `0..n`), `f_lambda` (column `n`) and
     /// `f_t` (column `n + 1`).
+    ///
+    /// The columns are computed [`JACOBIAN_DIRECTIONS`] at a time, each block by one
+    /// evaluation with [`DualJacobian`] numbers.
     pub fn jacobian_at(&mut self, y: &[f64], t: f64, f: &mut [f64], jac: &mut [f64], ld: usize) {
         let n = self.n;
-        for (d, &v) in self.dual_x.iter_mut().zip(&y[..n]) {
-            *d = Dual64::from(v);
-        }
-        self.dual_p[self.free] = Dual64::from(y[n]);
-        for j in 0..n + 2 {
-            let mut time = Dual64::from(t);
-            match j {
-                j if j < n => self.dual_x[j].eps = 1.0,
-                j if j == n => self.dual_p[self.free].eps = 1.0,
-                _ => time.eps = 1.0,
+        let seeded = |value: f64, column: usize, first: usize| {
+            let number = DualJacobian::from(value);
+            if (first..first + JACOBIAN_DIRECTIONS).contains(&column) {
+                number.derivative(column - first)
+            } else {
+                number
             }
+        };
+        for first in (0..n + 2).step_by(JACOBIAN_DIRECTIONS) {
+            for (k, (d, &v)) in self.jd_x.iter_mut().zip(&y[..n]).enumerate() {
+                *d = seeded(v, k, first);
+            }
+            self.jd_p[self.free] = seeded(y[n], n, first);
+            let time = seeded(t, n + 1, first);
             self.problem
-                .rhs_at_dual(&self.dual_x, time, &self.dual_p, &mut self.dual_f);
-            match j {
-                j if j < n => self.dual_x[j].eps = 0.0,
-                j if j == n => self.dual_p[self.free].eps = 0.0,
-                _ => {}
-            }
-            let col = &mut jac[j * ld..j * ld + n];
-            for (c, d) in col.iter_mut().zip(&self.dual_f) {
-                *c = d.eps;
+                .rhs_at_dual_jacobian(&self.jd_x, time, &self.jd_p, &mut self.jd_f);
+            let last = (first + JACOBIAN_DIRECTIONS).min(n + 2);
+            for (r, d) in self.jd_f.iter().enumerate() {
+                let Derivative(Some(eps)) = d.eps else {
+                    for j in first..last {
+                        jac[j * ld + r] = 0.0;
+                    }
+                    continue;
+                };
+                for j in first..last {
+                    jac[j * ld + r] = eps[j - first];
+                }
             }
         }
-        for (fi, d) in f[..n].iter_mut().zip(&self.dual_f) {
+        self.jd_p[self.free] = DualJacobian::from(y[n]);
+        for (fi, d) in f[..n].iter_mut().zip(&self.jd_f) {
             *fi = d.re;
         }
     }
@@ -293,6 +309,65 @@ mod tests {
             derived: vec![],
             start: vec![0.0, 0.0],
         })
+    }
+
+    /// `f_i = a x_i x_(i+1) + (i + 1) sin(t x_i)`, cyclic in `i`, nine components: the
+    /// `n + 2 = 11` columns of `jacobian_at` take two blocks of directions.
+    struct Ring(ProblemInfo);
+    impl Problem for Ring {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            self.rhs_at(x, S::from(0.0), p, f);
+        }
+        fn rhs_at<S: Scalar>(&self, x: &[S], t: S, p: &[S], f: &mut [S]) {
+            let n = x.len();
+            for i in 0..n {
+                f[i] = p[0] * x[i] * x[(i + 1) % n] + (t * x[i]).sin() * (i + 1) as f64;
+            }
+        }
+    }
+
+    #[test]
+    fn the_forced_jacobian_in_blocks_of_directions_is_exact() {
+        let n = 9;
+        let problem = Ring(ProblemInfo {
+            name: "ring".into(),
+            description: String::new(),
+            variables: (0..n).map(|i| format!("x{i}")).collect(),
+            parameters: vec![Parameter::new("a", 0.7, "")],
+            derived: vec![],
+            start: vec![0.0; n],
+        });
+        let mut e = Evaluator::new(&problem, &[0.7], 0);
+        let mut y: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
+        let a = 1.3;
+        y.push(a);
+        let t = 0.9;
+        let mut f = vec![0.0; n];
+        let mut jac = vec![f64::NAN; n * (n + 2)];
+        e.jacobian_at(&y, t, &mut f, &mut jac, n);
+        for i in 0..n {
+            let (xi, xn) = (y[i], y[(i + 1) % n]);
+            let k = (i + 1) as f64;
+            assert!((f[i] - (a * xi * xn + k * (t * xi).sin())).abs() < 1e-15);
+            for c in 0..n {
+                let mut want = 0.0;
+                if c == i {
+                    want += a * xn + k * t * (t * xi).cos();
+                }
+                if c == (i + 1) % n {
+                    want += a * xi;
+                }
+                assert!((jac[c * n + i] - want).abs() < 1e-14, "({i}, {c})");
+            }
+            assert!((jac[n * n + i] - xi * xn).abs() < 1e-15, "f_a of {i}");
+            assert!(
+                (jac[(n + 1) * n + i] - k * xi * (t * xi).cos()).abs() < 1e-14,
+                "f_t of {i}"
+            );
+        }
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //! second and third directional derivatives for normal forms). [`DynProblem`] is the
 //! object-safe view of the same problem that the engine and the command line use.
 
-use num_dual::{Dual, Dual64, DualNum, HyperDual64, HyperHyperDual64};
+use num_dual::{Dual, Dual64, DualNum, DualSVec64, HyperDual64, HyperHyperDual64};
 
 use crate::sparsity::Pattern;
 
@@ -14,6 +14,14 @@ use crate::sparsity::Pattern;
 /// (direction `u_k` seeded at nesting level `k`) gives every mixed partial in `t`, up to
 /// the fifth derivative `D^5 f[u1, ..., u5]` (for normal forms of order five).
 pub type Dual5 = Dual<Dual<Dual<Dual<Dual64>>>>;
+
+/// Directions a [`DualJacobian`] number carries.
+pub const JACOBIAN_DIRECTIONS: usize = 8;
+
+/// A dual number with [`JACOBIAN_DIRECTIONS`] derivative directions: one evaluation gives
+/// that many columns of a Jacobian (the constants' derivative parts stay empty, so
+/// arithmetic on them costs what `f64` does).
+pub type DualJacobian = DualSVec64<JACOBIAN_DIRECTIONS>;
 
 /// A number type a right-hand side can be evaluated with: `f64` or a num-dual dual number.
 ///
@@ -179,6 +187,15 @@ pub trait DynProblem: Send + Sync {
     fn rhs_at_f64(&self, x: &[f64], t: f64, p: &[f64], f: &mut [f64]);
     /// `f(x, t, p)` with first-order dual numbers (a derivative in `x`, `t` or `p`).
     fn rhs_at_dual(&self, x: &[Dual64], t: Dual64, p: &[Dual64], f: &mut [Dual64]);
+    /// `f(x, t, p)` with [`DualJacobian`] numbers (up to [`JACOBIAN_DIRECTIONS`]
+    /// derivatives in `x`, `t` or `p` at once).
+    fn rhs_at_dual_jacobian(
+        &self,
+        x: &[DualJacobian],
+        t: DualJacobian,
+        p: &[DualJacobian],
+        f: &mut [DualJacobian],
+    );
     /// The forcing period `T(p)`, `None` for an autonomous system.
     fn forcing_period_f64(&self, p: &[f64]) -> Option<f64>;
     /// `T(p)` with first-order dual numbers (its derivative in a parameter).
@@ -229,6 +246,15 @@ impl<P: Problem> DynProblem for P {
     }
     #[inline]
     fn rhs_at_dual(&self, x: &[Dual64], t: Dual64, p: &[Dual64], f: &mut [Dual64]) {
+        self.rhs_at(x, t, p, f)
+    }
+    fn rhs_at_dual_jacobian(
+        &self,
+        x: &[DualJacobian],
+        t: DualJacobian,
+        p: &[DualJacobian],
+        f: &mut [DualJacobian],
+    ) {
         self.rhs_at(x, t, p, f)
     }
     fn forcing_period_f64(&self, p: &[f64]) -> Option<f64> {

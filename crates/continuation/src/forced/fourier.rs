@@ -131,9 +131,12 @@ impl Aft {
 /// `theta`, with its first and second derivatives in `theta`.
 pub(super) fn value_at(c: &[f64], n: usize, harmonics: usize, i: usize, theta: f64) -> [f64; 3] {
     let mut value = [c[i], 0.0, 0.0];
+    // cos(k theta), sin(k theta) by the angle-addition recurrence: one sin_cos a call.
+    let (sin1, cos1) = theta.sin_cos();
+    let (mut sin, mut cos) = (0.0, 1.0);
     for k in 1..=harmonics {
         let kf = k as f64;
-        let (sin, cos) = (kf * theta).sin_cos();
+        (sin, cos) = (sin * cos1 + cos * sin1, cos * cos1 - sin * sin1);
         let (a, b) = (c[cosine_block(k) * n + i], c[sine_block(k) * n + i]);
         value[0] += a * cos + b * sin;
         value[1] += kf * (b * cos - a * sin);

@@ -124,12 +124,11 @@ impl Galerkin {
             *r = -*r;
             *c = -*c;
         }
+        self.add_time_derivative(&mut residual, z, nu);
         for k in 1..=h {
             let kf = k as f64;
             for i in 0..n {
                 let (ai, bi) = (cosine_block(k) * n + i, sine_block(k) * n + i);
-                residual[ai] += kf * nu * z[bi];
-                residual[bi] -= kf * nu * z[ai];
                 column[ai] += kf * nu_slope * z[bi];
                 column[bi] -= kf * nu_slope * z[ai];
                 matrix[(ai, bi)] += kf * nu;
@@ -152,6 +151,52 @@ impl Galerkin {
             matrix,
             period,
         })
+    }
+
+    /// The residual alone at `z = (c, lambda)` (no Jacobian: the right-hand side is
+    /// evaluated in `f64`) and the response period; `None` as for
+    /// [`linearise`](Self::linearise).
+    pub fn residual<P: DynProblem + ?Sized>(
+        &mut self,
+        eval: &mut Evaluator<P>,
+        z: &[f64],
+    ) -> Option<(Vec<f64>, f64)> {
+        let (n, samples) = (self.aft.n, self.aft.samples);
+        let m = self.aft.coefficients();
+        let lambda = z[m];
+        let (period, _) = self.period(eval, lambda)?;
+        self.aft.synthesise(&z[..m], &mut self.states);
+        let mut y = vec![0.0; n + 1];
+        y[n] = lambda;
+        for j in 0..samples {
+            y[..n].copy_from_slice(&self.states[j * n..(j + 1) * n]);
+            let t = period * j as f64 / samples as f64;
+            eval.residual_at(&y, t, &mut self.values[j * n..(j + 1) * n]);
+        }
+        let mut residual = vec![0.0; m];
+        for i in 0..n {
+            self.aft.transform(|j| self.values[j * n + i]);
+            self.aft.project(i, &mut residual);
+        }
+        residual.iter_mut().for_each(|r| *r = -*r);
+        self.add_time_derivative(&mut residual, z, 2.0 * PI / period);
+        residual
+            .iter()
+            .all(|v| v.is_finite())
+            .then_some((residual, period))
+    }
+
+    /// Adds `D(nu) c` to `residual`: `(k nu b_k, -k nu a_k)` on harmonic `k`.
+    fn add_time_derivative(&self, residual: &mut [f64], z: &[f64], nu: f64) {
+        let n = self.aft.n;
+        for k in 1..=self.aft.harmonics {
+            let kf = k as f64;
+            for i in 0..n {
+                let (ai, bi) = (cosine_block(k) * n + i, sine_block(k) * n + i);
+                residual[ai] += kf * nu * z[bi];
+                residual[bi] -= kf * nu * z[ai];
+            }
+        }
     }
 
     /// Subtracts from `matrix` the projections `P_p[J_rc phi_q]` of the last transformed
@@ -227,6 +272,26 @@ mod tests {
             derived: vec![],
             start: vec![0.0, 0.0],
         })
+    }
+
+    /// The residual alone (evaluated in `f64`) equals the linearisation's residual.
+    #[test]
+    fn the_residual_alone_is_the_linearisations() {
+        let problem = duffing();
+        for subharmonic in [1, 3] {
+            let mut eval = Evaluator::new(&problem, &[0.9], 0);
+            let mut g = Galerkin::new(2, 4, subharmonic);
+            let mut z: Vec<f64> = (0..g.unknowns())
+                .map(|k| 0.2 * (k as f64 * 0.7).sin())
+                .collect();
+            z[g.unknowns() - 1] = 0.85;
+            let full = g.linearise(&mut eval, &z).unwrap();
+            let (alone, period) = g.residual(&mut eval, &z).unwrap();
+            assert_eq!(period, full.period);
+            for (a, b) in alone.iter().zip(&full.residual) {
+                assert!((a - b).abs() < 1e-14, "K {subharmonic}: {a} vs {b}");
+            }
+        }
     }
 
     /// The assembled Jacobian against central differences of the residual, for the

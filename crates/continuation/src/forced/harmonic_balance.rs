@@ -14,7 +14,7 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{DMatrix, DVector, Dyn};
+use nalgebra::{DMatrix, DVector, Dyn, LU};
 
 use crate::branch::{Branch, BranchKind, NamedValues, Point, Profile, SpecialKind, SpecialPoint};
 use crate::corrector::max_norm;
@@ -39,6 +39,22 @@ const PEAK_SAMPLES_PER_HARMONIC: usize = 16;
 
 /// Newton iterations refining an extreme of the series.
 const PEAK_REFINEMENTS: usize = 6;
+
+/// Where the parameter's share of the tangent is below this (relative to the tangent's
+/// norm) the multipliers come from the dense Hill spectrum: the bordered solve with the
+/// Hill matrix divides by that share ([`Balance::analyse`]).
+const FOLD_SLOPE: f64 = 1e-3;
+
+/// A chord iteration must shrink the correction at least by this factor, or full
+/// Newton takes over ([`Balance::chord_newton`]).
+const CHORD_CONTRACTION: f64 = 0.25;
+
+/// Chord iterations the step control counts as one Newton iteration. Its thresholds are
+/// tuned to Newton's quadratic convergence, which a predictor error within them needs
+/// two or three iterations for and the chord iterations (linear, at a rate `O(ds)`)
+/// about twice as many; a chord iteration costs the residual alone, a small share of a
+/// Newton iteration's Jacobian and factorisation.
+const CHORD_ITERATIONS_PER_NEWTON: usize = 2;
 
 /// Continues by harmonic balance the response of the forced problem of `eval` (checked
 /// by [`super::continue_forced`]) whose forcing period at the start is `period`, from the
@@ -92,12 +108,18 @@ pub(super) fn continue_harmonic_balance<P: DynProblem + ?Sized>(
     }
     z[galerkin.unknowns() - 1] = lambda;
     let weights = arclength_weights(n, options.harmonics);
+    let peak_phases = PhaseTable::new(
+        PEAK_SAMPLES_PER_HARMONIC * options.harmonics.max(1),
+        options.harmonics,
+    );
     let mut balance = Balance {
         eval,
         galerkin,
         weights,
         settings,
         forced,
+        chord: None,
+        peak_phases,
     };
     let start = balance.start(z, matches!(initial, Initial::Orbit(_)))?;
     let run = trace(&mut balance, start, settings);
@@ -114,13 +136,33 @@ fn arclength_weights(n: usize, harmonics: usize) -> Vec<f64> {
 }
 
 /// A computed response: the coefficients and the parameter, the unit tangent, the
-/// response period and the multipliers.
+/// response period, the multipliers and the basis of the Hill matrix's central
+/// invariant subspace they came from (the next point's start; `None` where the dense
+/// spectrum gave them).
 #[derive(Clone, Debug)]
 pub(super) struct Series {
     z: Vec<f64>,
     tangent: Vec<f64>,
     period: f64,
     multipliers: Option<Multipliers>,
+    central: Option<DMatrix<f64>>,
+}
+
+/// What the converged Jacobian gives a response: its unit tangent, its multipliers, the
+/// central subspace of [`Series`] and the factorised bordered Jacobian.
+struct Analysis {
+    tangent: Vec<f64>,
+    multipliers: Option<Multipliers>,
+    central: Option<DMatrix<f64>>,
+    factors: LU<f64, Dyn, Dyn>,
+}
+
+/// The factorised bordered Jacobian at a computed response `at`: the chord matrix of
+/// the Newton iterations of the step from `at` (its border is the previous tangent, not
+/// this response's: a chord matrix need not be exact, and the residual is).
+struct Chord {
+    at: Vec<f64>,
+    factors: LU<f64, Dyn, Dyn>,
 }
 
 /// A located special point: its kind, the response there and the test function's
@@ -138,6 +180,8 @@ struct Balance<'a, P: ?Sized> {
     weights: Vec<f64>,
     settings: &'a Settings,
     forced: &'a ForcedSettings,
+    chord: Option<Chord>,
+    peak_phases: PhaseTable,
 }
 
 /// A row bordering the harmonic-balance equations: its coefficients and right-hand side.
@@ -209,24 +253,111 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
         None
     }
 
+    /// Chord Newton from `z` on the harmonic-balance equations and the row `second`,
+    /// with the fixed factorised matrix `factors`: the residual alone is evaluated at
+    /// each iterate. The converged unknowns and the iterations taken; `None` where a
+    /// correction is not below [`CHORD_CONTRACTION`] times the previous one (the chord
+    /// matrix is too far from the Jacobian: full Newton takes over) or the iterations
+    /// run out.
+    fn chord_newton(
+        &mut self,
+        mut z: Vec<f64>,
+        second: &dyn Fn(&[f64]) -> Row,
+        factors: &LU<f64, Dyn, Dyn>,
+    ) -> Option<(Vec<f64>, usize)> {
+        let mut last_step: Option<f64> = None;
+        let iterations = self.settings.max_newton_iterations;
+        let mut rhs = DVector::zeros(z.len());
+        for iteration in 0..=iterations {
+            let (residual, _) = self.galerkin.residual(&mut self.eval, &z)?;
+            let (_, row_rhs) = second(&z);
+            if let Some(size) = last_step {
+                let small = size <= self.settings.tolerance * (1.0 + max_norm(&z));
+                let worst = max_norm(&residual).max(row_rhs.abs());
+                if small && worst <= self.settings.residual_tolerance {
+                    return Some((z, iteration));
+                }
+            }
+            if iteration == iterations {
+                break;
+            }
+            for (r, v) in rhs.iter_mut().zip(&residual) {
+                *r = -v;
+            }
+            rhs[z.len() - 1] = row_rhs;
+            if !factors.solve_mut(&mut rhs) {
+                return None;
+            }
+            let size = max_norm(rhs.as_slice());
+            if !size.is_finite() || last_step.is_some_and(|last| size > CHORD_CONTRACTION * last) {
+                return None;
+            }
+            for (a, d) in z.iter_mut().zip(rhs.iter()) {
+                *a += d;
+            }
+            last_step = Some(size);
+        }
+        None
+    }
+
     /// The unit tangent at a converged point with the linearisation `lin` there, the
     /// Jacobian bordered by `along` (right-hand side 1 in that row), and the multipliers
-    /// from the Hill matrix.
-    fn analyse(&self, lin: Linearised, along: &[f64]) -> Option<(Vec<f64>, Option<Multipliers>)> {
+    /// from the Hill matrix, by subspace iteration from `start` where it is accepted
+    /// ([`hill::central_multipliers`]). The iteration's solves with the Hill matrix use
+    /// the bordered factorisation of the tangent: with `M [t; t_l] = e` and `M [x; x_l] =
+    /// [b; 0]`, `R_c (x - (x_l / t_l) t) = b`; near a fold (`t_l` small beside `|t|`,
+    /// where `R_c` is nearly singular) the dense spectrum is used instead.
+    fn analyse(
+        &self,
+        lin: Linearised,
+        along: &[f64],
+        start: Option<&DMatrix<f64>>,
+    ) -> Option<Analysis> {
         let m = self.lambda_index();
-        let hill = -lin.matrix.view((0, 0), (m, m)).clone_owned();
-        let multipliers = hill::multipliers(&hill, self.galerkin.aft.n, lin.period);
-        let mut rhs = DVector::zeros(m + 1);
-        rhs[m] = 1.0;
-        let mut tangent = Self::solve(lin.matrix, along, rhs)?;
-        let norm = self.dot(&tangent, &tangent).sqrt();
+        let mut bordered = lin.matrix.clone();
+        for (c, v) in along.iter().enumerate() {
+            bordered[(m, c)] = *v;
+        }
+        let lu = bordered.lu();
+        let mut tangent = DVector::zeros(m + 1);
+        tangent[m] = 1.0;
+        if !lu.solve_mut(&mut tangent) || tangent.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let norm = self.dot(tangent.as_slice(), tangent.as_slice()).sqrt();
         if !(norm.is_finite() && norm > 0.0) {
             return None;
         }
-        for t in &mut tangent {
-            *t /= norm;
-        }
-        Some((tangent, multipliers))
+        let slope = tangent[m];
+        let away_from_fold = slope.abs() >= FOLD_SLOPE * norm;
+        let mut rhs = DVector::zeros(m + 1);
+        let solve = |x: &mut [f64]| {
+            if !away_from_fold {
+                return false;
+            }
+            // H = -R_c: solve R_c y = -x.
+            for (r, v) in rhs.iter_mut().zip(x.iter()) {
+                *r = -v;
+            }
+            rhs[m] = 0.0;
+            if !lu.solve_mut(&mut rhs) {
+                return false;
+            }
+            let ratio = rhs[m] / slope;
+            for ((v, r), t) in x.iter_mut().zip(rhs.iter()).zip(tangent.iter()) {
+                *v = r - ratio * t;
+            }
+            x.iter().all(|v| v.is_finite())
+        };
+        let jacobian = lin.matrix.view((0, 0), (m, m));
+        let (multipliers, central) =
+            hill::central_multipliers(jacobian, self.galerkin.aft.n, lin.period, start, solve);
+        Some(Analysis {
+            tangent: tangent.iter().map(|t| t / norm).collect(),
+            multipliers,
+            central,
+            factors: lu,
+        })
     }
 
     /// The first response: the transformed first orbit `z0` corrected at its parameter,
@@ -264,8 +395,13 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
             });
         };
         let period = lin.period;
-        let (mut tangent, multipliers) = self
-            .analyse(lin, &along)
+        let Analysis {
+            mut tangent,
+            multipliers,
+            central,
+            ..
+        } = self
+            .analyse(lin, &along, None)
             .ok_or(ContinuationError::SingularStart)?;
         if tangent[li] < 0.0 {
             tangent.iter_mut().for_each(|t| *t = -*t);
@@ -275,6 +411,7 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
             tangent,
             period,
             multipliers,
+            central,
         })
     }
 
@@ -287,7 +424,7 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
         let mut shape: Vec<f64> = self.weights.iter().zip(z0).map(|(w, c)| w * c).collect();
         shape[li] = 0.0;
         let lin = self.galerkin.linearise(&mut self.eval, z0)?;
-        let (direction, _) = self.analyse(lin, &shape)?;
+        let direction = self.analyse(lin, &shape, None)?.tangent;
         let normal: Vec<f64> = self
             .weights
             .iter()
@@ -328,16 +465,36 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
                 .sum();
             (along.clone(), ds - value)
         };
-        let (z, lin, iterations) =
-            self.newton(guess, &arclength, self.settings.max_newton_iterations)?;
+        let chord = self.chord.take().filter(|c| c.at == from.z);
+        let by_chord = chord
+            .as_ref()
+            .and_then(|c| self.chord_newton(guess.clone(), &arclength, &c.factors));
+        self.chord = chord;
+        let (z, lin, iterations) = match by_chord {
+            Some((z, iterations)) => {
+                let lin = self.galerkin.linearise(&mut self.eval, &z)?;
+                (z, lin, iterations.div_ceil(CHORD_ITERATIONS_PER_NEWTON))
+            }
+            None => self.newton(guess, &arclength, self.settings.max_newton_iterations)?,
+        };
         let period = lin.period;
-        let (tangent, multipliers) = self.analyse(lin, &along)?;
+        let Analysis {
+            tangent,
+            multipliers,
+            central,
+            factors,
+        } = self.analyse(lin, &along, from.central.as_ref())?;
+        self.chord = Some(Chord {
+            at: z.clone(),
+            factors,
+        });
         Some((
             Series {
                 z,
                 tangent,
                 period,
                 multipliers,
+                central,
             },
             iterations,
         ))
@@ -352,11 +509,11 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
     /// The largest absolute value of component `i` along the response: the extremes of
     /// a fine sampling refined by Newton on the derivative of the series.
     fn peak(&self, s: &Series, i: usize) -> f64 {
-        let count = PEAK_SAMPLES_PER_HARMONIC * self.galerkin.aft.harmonics.max(1);
-        let phases = (0..count).map(|j| 2.0 * PI * j as f64 / count as f64);
+        let table = &self.peak_phases;
         let (mut max, mut min) = ((0.0, f64::NEG_INFINITY), (0.0, f64::INFINITY));
-        for theta in phases {
-            let x = self.value(s, i, theta)[0];
+        for j in 0..table.count {
+            let x = table.value(&s.z, self.galerkin.aft.n, i, j);
+            let theta = table.phase(j);
             if x > max.1 {
                 max = (theta, x);
             }
@@ -449,6 +606,48 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
         } else {
             0.0
         }
+    }
+}
+
+/// `cos(k theta_j)` and `sin(k theta_j)` on equally spaced phases `theta_j = 2 pi j /
+/// count`, `k = 1..=H`: a series sampled there costs no trigonometric function.
+struct PhaseTable {
+    count: usize,
+    harmonics: usize,
+    cos_sin: Vec<(f64, f64)>,
+}
+
+impl PhaseTable {
+    /// The table of `count` phases for `harmonics` harmonics.
+    fn new(count: usize, harmonics: usize) -> Self {
+        let cos_sin = (0..count)
+            .flat_map(|j| {
+                (1..=harmonics).map(move |k| {
+                    let (sin, cos) = (2.0 * PI * (j * k) as f64 / count as f64).sin_cos();
+                    (cos, sin)
+                })
+            })
+            .collect();
+        PhaseTable {
+            count,
+            harmonics,
+            cos_sin,
+        }
+    }
+
+    /// Phase `j`.
+    fn phase(&self, j: usize) -> f64 {
+        2.0 * PI * j as f64 / self.count as f64
+    }
+
+    /// Component `i` of the series `c` (`n` components) at phase `j`.
+    fn value(&self, c: &[f64], n: usize, i: usize, j: usize) -> f64 {
+        let row = &self.cos_sin[j * self.harmonics..(j + 1) * self.harmonics];
+        let mut x = c[i];
+        for (k, (cos, sin)) in (1..).zip(row) {
+            x += c[cosine_block(k) * n + i] * cos + c[sine_block(k) * n + i] * sin;
+        }
+        x
     }
 }
 
