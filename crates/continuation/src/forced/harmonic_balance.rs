@@ -330,22 +330,22 @@ impl<P: DynProblem + ?Sized> Balance<'_, P> {
         }
         let slope = tangent[m];
         let away_from_fold = slope.abs() >= FOLD_SLOPE * norm;
-        let mut rhs = DVector::zeros(m + 1);
-        let solve = |x: &mut [f64]| {
+        let mut rhs = DMatrix::zeros(m + 1, self.galerkin.aft.n);
+        let solve = |x: &mut DMatrix<f64>| {
             if !away_from_fold {
                 return false;
             }
-            // H = -R_c: solve R_c y = -x.
-            for (r, v) in rhs.iter_mut().zip(x.iter()) {
-                *r = -v;
-            }
-            rhs[m] = 0.0;
+            // H = -R_c: solve R_c y = -x, every column at once.
+            rhs.view_mut((0, 0), (m, x.ncols())).copy_from(&(-&*x));
+            rhs.row_mut(m).fill(0.0);
             if !lu.solve_mut(&mut rhs) {
                 return false;
             }
-            let ratio = rhs[m] / slope;
-            for ((v, r), t) in x.iter_mut().zip(rhs.iter()).zip(tangent.iter()) {
-                *v = r - ratio * t;
+            for (mut column, solved) in x.column_iter_mut().zip(rhs.column_iter()) {
+                let ratio = solved[m] / slope;
+                for ((v, r), t) in column.iter_mut().zip(solved.iter()).zip(tangent.iter()) {
+                    *v = r - ratio * t;
+                }
             }
             x.iter().all(|v| v.is_finite())
         };

@@ -62,15 +62,15 @@ pub(super) fn multipliers(hill: &DMatrix<f64>, n: usize, period: f64) -> Option<
 /// The multipliers of [`multipliers`] and a basis of the central invariant subspace of
 /// the Hill matrix `-jacobian` (`m x m`, `m = n (2 H + 1)`), by shift-invert subspace
 /// iteration from `start` (the previous point's basis, or the constant harmonic's
-/// coordinates); `solve` overwrites `x` by `(-jacobian)^-1 x` and returns `false` when it
-/// cannot. Where the subspace is not accepted (see the module's note) the dense
+/// coordinates); `solve` overwrites the columns of `x` by `(-jacobian)^-1 x` and returns
+/// `false` when it cannot. Where the subspace is not accepted (see the module's note) the dense
 /// spectrum of the Hill matrix gives the multipliers, and the basis is `None`.
 pub(super) fn central_multipliers(
     jacobian: DMatrixView<'_, f64>,
     n: usize,
     period: f64,
     start: Option<&DMatrix<f64>>,
-    solve: impl FnMut(&mut [f64]) -> bool,
+    solve: impl FnMut(&mut DMatrix<f64>) -> bool,
 ) -> (Option<Multipliers>, Option<DMatrix<f64>>) {
     if let Some((multipliers, basis)) = subspace(jacobian, n, period, start, solve) {
         return (Some(multipliers), Some(basis));
@@ -86,7 +86,7 @@ fn subspace(
     n: usize,
     period: f64,
     start: Option<&DMatrix<f64>>,
-    mut solve: impl FnMut(&mut [f64]) -> bool,
+    mut solve: impl FnMut(&mut DMatrix<f64>) -> bool,
 ) -> Option<(Multipliers, DMatrix<f64>)> {
     let m = jacobian.nrows();
     if n == 0 || m < n {
@@ -99,10 +99,8 @@ fn subspace(
     orthonormalise(&mut basis)?;
     let scale = jacobian.norm();
     for _ in 0..SUBSPACE_ITERATIONS {
-        for mut column in basis.column_iter_mut() {
-            if !solve(column.as_mut_slice()) {
-                return None;
-            }
+        if !solve(&mut basis) {
+            return None;
         }
         orthonormalise(&mut basis)?;
         // H V = -J V and the Rayleigh quotient B = V^T H V.
@@ -303,8 +301,6 @@ mod tests {
 mod subspace_tests {
     use std::f64::consts::PI;
 
-    use nalgebra::DVector;
-
     use super::*;
     use crate::eval::Evaluator;
     use crate::forced::galerkin::Galerkin;
@@ -363,12 +359,7 @@ mod subspace_tests {
             let (jacobian, period) = jacobian(w, 6);
             let dense = multipliers(&(-&jacobian), 2, period).unwrap();
             let lu = (-&jacobian).lu();
-            let solve = |x: &mut [f64]| {
-                let mut b = DVector::from_column_slice(x);
-                let ok = lu.solve_mut(&mut b);
-                x.copy_from_slice(b.as_slice());
-                ok
-            };
+            let solve = |x: &mut DMatrix<f64>| lu.solve_mut(x);
             let (got, basis) =
                 central_multipliers(jacobian.as_view(), 2, period, previous.as_ref(), solve);
             let got = got.unwrap();
