@@ -299,6 +299,9 @@ pub enum BranchKind {
     /// cycle with multipliers `e^(+-i theta)`, `kappa = cos theta` among its derived
     /// quantities (`|kappa| > 1`: a neutral saddle cycle, real multipliers `mu`, `1/mu`).
     CycleNeimarkSackers,
+    /// Homoclinic orbits to a saddle in two parameters: every point the saddle (`x`, its
+    /// eigenvalues) and the orbit on a truncated interval (its profile every k-th point).
+    Homoclinic,
 }
 
 /// A branch with everything needed to plot and restart it.

@@ -328,6 +328,20 @@ pub enum ContinuationError {
         /// Distance of the closest multiplier to -1.
         distance: f64,
     },
+    /// A cycle that a homoclinic curve was asked to start from passes no saddle closely
+    /// enough.
+    #[error(
+        "the orbit's closest approach to an equilibrium is {distance:.3e}, too far for a \
+         homoclinic start (its ends must come within {bound:.3e} of a saddle): start from \
+         a cycle of longer period"
+    )]
+    NoSaddleNear {
+        /// The closest approach (max-norm) to the equilibrium nearest the orbit's slowest
+        /// point (infinite when there is none).
+        distance: f64,
+        /// The distance the ends of the truncated orbit must come within.
+        bound: f64,
+    },
     /// A stored cycle profile whose mesh, collocation degree and nodes do not fit together.
     #[error(
         "the cycle profile is inconsistent: {mesh} mesh points, {ncol} collocation points, \

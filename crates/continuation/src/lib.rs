@@ -88,9 +88,10 @@ pub use branch::{
 };
 pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use cycles::{
-    continue_cycle_bifurcation_curve, continue_cycles, continue_period_doubled,
-    fold_curve_from_generalised_hopf, CycleBifurcation, CycleBifurcationPoint, CycleSettings,
-    GeneralisedHopfPoint, HopfPoint, PeriodDoublingPoint,
+    continue_cycle_bifurcation_curve, continue_cycles, continue_homoclinic,
+    continue_period_doubled, fold_curve_from_generalised_hopf, CycleBifurcation,
+    CycleBifurcationPoint, CycleSettings, GeneralisedHopfPoint, HopfPoint, LongPeriodCycle,
+    PeriodDoublingPoint,
 };
 pub use equilibria::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;

@@ -49,6 +49,9 @@ pub enum SpecialKind {
     /// Flip-Neimark-Sacker point: a period doubling with a pair of multipliers
     /// `e^(+-i theta)`.
     PDNS,
+    /// Neutral saddle on a homoclinic curve: the leading unstable and stable eigenvalues
+    /// of the saddle add up to zero in their real parts.
+    NSS,
     /// Point where a user function vanishes.
     UZ,
     /// End point of a branch.
@@ -56,7 +59,7 @@ pub enum SpecialKind {
 }
 
 /// Every kind, in the order of [`SpecialKind`].
-pub const ALL_KINDS: [SpecialKind; 19] = [
+pub const ALL_KINDS: [SpecialKind; 20] = [
     SpecialKind::LP,
     SpecialKind::H,
     SpecialKind::BP,
@@ -74,6 +77,7 @@ pub const ALL_KINDS: [SpecialKind; 19] = [
     SpecialKind::R1,
     SpecialKind::R2,
     SpecialKind::PDNS,
+    SpecialKind::NSS,
     SpecialKind::UZ,
     SpecialKind::EP,
 ];
@@ -99,6 +103,7 @@ impl SpecialKind {
             SpecialKind::R1 => "R1",
             SpecialKind::R2 => "R2",
             SpecialKind::PDNS => "PDNS",
+            SpecialKind::NSS => "NSS",
             SpecialKind::UZ => "UZ",
             SpecialKind::EP => "EP",
         }

@@ -103,6 +103,22 @@ pub enum Stop {
         /// What ended the run.
         stopped_by: Box<Stop>,
     },
+    /// The saddle of a homoclinic curve is about to lose hyperbolicity: an eigenvalue of
+    /// `f_x` nears the imaginary axis (a saddle-node or a Hopf point of the saddle).
+    SaddleNotHyperbolic {
+        /// The smallest `|Re lambda|` relative to the largest `|lambda|` at the last point.
+        hyperbolicity: f64,
+        /// The bound it fell below.
+        bound: f64,
+    },
+    /// An end of the truncated orbit of a homoclinic curve left the saddle's
+    /// neighbourhood.
+    HomoclinicEndsLeft {
+        /// The larger distance (max-norm) of the ends from the saddle at the last point.
+        distance: f64,
+        /// The bound it exceeded.
+        bound: f64,
+    },
 }
 
 /// A state vector as `(x1, x2, ...)`, entries at rounding level of zero shown as 0.
@@ -210,6 +226,17 @@ impl fmt::Display for Stop {
                 f,
                 "the cycles approach a homoclinic orbit to the saddle {} (parameter {parameter:.10}, period {period:.6e}); then {stopped_by}",
                 coordinates(saddle)
+            ),
+            Stop::SaddleNotHyperbolic {
+                hyperbolicity,
+                bound,
+            } => write!(
+                f,
+                "the saddle loses hyperbolicity: an eigenvalue nears the imaginary axis (|Re lambda| / |lambda|max = {hyperbolicity:.3e} < {bound:e}): a saddle-node or Hopf point of the saddle ends the homoclinic curve"
+            ),
+            Stop::HomoclinicEndsLeft { distance, bound } => write!(
+                f,
+                "the orbit's ends left the saddle's neighbourhood (distance {distance:.3e} > {bound:.3e})"
             ),
         }
     }

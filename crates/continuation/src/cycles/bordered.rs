@@ -136,7 +136,8 @@ pub(crate) struct Triplets {
 }
 
 impl Triplets {
-    fn new(dim: usize) -> Self {
+    /// An empty matrix of dimension `dim`.
+    pub fn new(dim: usize) -> Self {
         Triplets {
             dim,
             keys: Vec::new(),
@@ -144,7 +145,8 @@ impl Triplets {
         }
     }
 
-    fn push(&mut self, row: usize, col: usize, value: f64) {
+    /// Adds `value` at `(row, col)`.
+    pub fn push(&mut self, row: usize, col: usize, value: f64) {
         self.keys.push((col, row));
         self.values.push(value);
     }
@@ -200,7 +202,7 @@ pub(crate) struct SparseSolver {
 
 impl SparseSolver {
     /// Factors `matrix`; `false` when the analysis or a pivot fails.
-    fn factor(&mut self, matrix: Triplets) -> bool {
+    pub fn factor(&mut self, matrix: Triplets) -> bool {
         let same = self
             .analysed
             .as_ref()
@@ -227,7 +229,8 @@ impl SparseSolver {
         lu.factor(&structure.col_ptr, &structure.row_idx, &self.values)
     }
 
-    fn solve(&mut self, b: &mut [f64]) -> bool {
+    /// Solves with the last factorisation in place; `false` when it fails.
+    pub fn solve(&mut self, b: &mut [f64]) -> bool {
         self.analysed.as_mut().is_some_and(|(_, lu)| lu.solve(b))
     }
 

@@ -6,7 +6,8 @@
 //! points, `|D_{j+1} - D_j| / ((h_j + h_{j+1}) / 2)`; the local error of the interval
 //! is about `h_j^{m+1} |u^{(m+1)}|`, so the mesh equidistributes the monitor integral
 //! `integral |u^{(m+1)}(t)|^{1/(m+1)} dt` (the monitor of an interval is the mean of the
-//! estimates at its two ends, the orbit being periodic). The solution and the tangent are
+//! estimates at its two ends, the orbit being periodic; an orbit that is not periodic has
+//! one estimate at its first and its last interval). The solution and the tangent are
 //! carried over by evaluating their piecewise polynomials at the new nodes.
 
 use super::collocation::Discretisation;
@@ -17,6 +18,19 @@ const MONITOR_FLOOR: f64 = 1e-3;
 
 /// The equidistributing mesh for the orbit `y` on `disc`, or an error naming the cause.
 pub fn adapted_mesh(disc: &Discretisation, y: &[f64]) -> Result<Vec<f64>, String> {
+    equidistributed(disc, y, true)
+}
+
+/// The equidistributing mesh for an orbit `y` that is not periodic (a homoclinic orbit on
+/// a truncated interval): the monitor of the first and the last interval is the estimate
+/// at their inner end alone.
+pub fn adapted_open_mesh(disc: &Discretisation, y: &[f64]) -> Result<Vec<f64>, String> {
+    equidistributed(disc, y, false)
+}
+
+/// The equidistributing mesh, the error estimate taken across `u(1)`, `u(0)` when
+/// `periodic`.
+fn equidistributed(disc: &Discretisation, y: &[f64], periodic: bool) -> Result<Vec<f64>, String> {
     let (n, m, q) = (disc.n, disc.ncol(), disc.ncol() + 1);
     let ntst = disc.ntst();
     let h: Vec<f64> = disc.mesh.windows(2).map(|w| w[1] - w[0]).collect();
@@ -47,7 +61,14 @@ pub fn adapted_mesh(disc: &Discretisation, y: &[f64]) -> Result<Vec<f64>, String
         .collect();
     let exponent = 1.0 / (m as f64 + 1.0);
     let mut monitor: Vec<f64> = (0..ntst)
-        .map(|j| (0.5 * (ends[(j + ntst - 1) % ntst] + ends[j])).powf(exponent))
+        .map(|j| {
+            let estimate = match (periodic, j) {
+                (false, 0) => ends[0],
+                (false, j) if j == ntst - 1 => ends[ntst - 2],
+                _ => 0.5 * (ends[(j + ntst - 1) % ntst] + ends[j]),
+            };
+            estimate.powf(exponent)
+        })
         .collect();
     if monitor.iter().any(|v| !v.is_finite()) {
         return Err("mesh adaptation: the error estimate is not finite".into());

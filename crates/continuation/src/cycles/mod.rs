@@ -14,6 +14,8 @@
 //! - `bordered`, `bifurcation_curve`: the fold and period-doubling curves of cycles in
 //!   two parameters (minimally augmented systems), `generalised_hopf`: the fold curve's
 //!   start at a generalised Hopf point;
+//! - `homoclinic`: homoclinic orbits to a saddle in two parameters, from a long-period
+//!   cycle of a family;
 //! - `ends`: where a family ends: the Hopf point it shrinks onto, the homoclinic orbit
 //!   its period grows towards;
 //! - `trace`: the pseudo-arclength loop, event location and the output branch.
@@ -31,6 +33,7 @@ mod doubling;
 mod ends;
 pub(crate) mod floquet;
 mod generalised_hopf;
+mod homoclinic;
 pub(crate) mod mesh;
 #[doc(hidden)]
 pub mod periodic_schur;
@@ -40,6 +43,7 @@ pub(crate) mod trace;
 pub use bifurcation_curve::continue_cycle_bifurcation_curve;
 pub use bordered::CycleBifurcation;
 pub use generalised_hopf::{fold_curve_from_generalised_hopf, GeneralisedHopfPoint};
+pub use homoclinic::{continue_homoclinic, LongPeriodCycle};
 pub use trace::{continue_cycles, continue_period_doubled, MULTIPLIER_TRUST};
 
 use serde::{Deserialize, Serialize};
@@ -178,26 +182,34 @@ impl CycleBifurcationPoint {
         &self,
         n: usize,
     ) -> Result<collocation::Discretisation, ContinuationError> {
-        let profile = &self.profile;
-        let ntst = profile.mesh.len().saturating_sub(1);
-        if ntst < 2
-            || !(1..=7).contains(&profile.ncol)
-            || profile.x.len() != ntst * profile.ncol + 1
-            || profile.x.iter().any(|x| x.len() != n)
-        {
-            return Err(ContinuationError::InconsistentProfile {
-                mesh: profile.mesh.len(),
-                ncol: profile.ncol,
-                nodes: profile.x.len(),
-                dim: n,
-            });
-        }
-        Ok(collocation::Discretisation {
-            n,
-            mesh: profile.mesh.clone(),
-            basis: basis::Basis::new(profile.ncol),
-        })
+        profile_discretisation(&self.profile, n)
     }
+}
+
+/// The discretisation of a stored `profile` for a system of dimension `n`, checked
+/// against it.
+pub(crate) fn profile_discretisation(
+    profile: &crate::branch::Profile,
+    n: usize,
+) -> Result<collocation::Discretisation, ContinuationError> {
+    let ntst = profile.mesh.len().saturating_sub(1);
+    if ntst < 2
+        || !(1..=7).contains(&profile.ncol)
+        || profile.x.len() != ntst * profile.ncol + 1
+        || profile.x.iter().any(|x| x.len() != n)
+    {
+        return Err(ContinuationError::InconsistentProfile {
+            mesh: profile.mesh.len(),
+            ncol: profile.ncol,
+            nodes: profile.x.len(),
+            dim: n,
+        });
+    }
+    Ok(collocation::Discretisation {
+        n,
+        mesh: profile.mesh.clone(),
+        basis: basis::Basis::new(profile.ncol),
+    })
 }
 
 #[cfg(test)]

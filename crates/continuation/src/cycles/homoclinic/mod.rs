@@ -1,0 +1,669 @@
+//! Homoclinic orbits to a saddle in two parameters, as a curve kind of the
+//! [tracer](crate::tracer) (HomCont's and MATCONT's formulation, Champneys, Kuznetsov and
+//! Sandstede 1996; Beyn 1990).
+//!
+//! The orbit is computed on a truncated interval of fixed length `2T`, time rescaled to
+//! `t in [0, 1]`: `u' = 2T f(u, p1, p2)` collocated as a cycle is
+//! ([`super::collocation`]). A point is `y = (u, x0, p1, p2)`: the node values of the
+//! orbit, the saddle and the two parameters. Its equations are the collocation equations,
+//! `f(x0, p) = 0`, the projection boundary conditions (`u(0) - x0` in the unstable
+//! subspace and `u(1) - x0` in the stable subspace of `f_x(x0)`, as orthogonality to the
+//! bases of the left stable and left unstable subspaces, see `saddle`), the integral phase
+//! condition `integral <u - u_prev, u_prev'> dt = 0` against the previous point's orbit
+//! (the truncated problem is nearly invariant under time shifts) and the pseudo-arclength
+//! condition: a one-dimensional solution set in `(p1, p2)`. The truncation error of the
+//! parameters decays like `exp(-2 mu T)` with `mu` the leading rates of the saddle.
+//!
+//! The Newton matrix is assembled as a sparse matrix and factored by faer's sparse LU as
+//! for the curves of cycle bifurcations; its entries are exact (dual numbers) except for
+//! the derivative of the subspace bases, left out (see `saddle`). The mesh is adapted to the
+//! orbit at the start (uniform before it) and then kept.
+//!
+//! Codimension-two points: the neutral saddle (`NSS`), where the saddle quantity (the
+//! leading unstable and stable eigenvalues' real parts added) vanishes, located by the
+//! tracer. The curve ends with a typed reason where the saddle loses hyperbolicity (an
+//! eigenvalue reaches the imaginary axis: a saddle-node or a Hopf point of the saddle) and
+//! where the orbit's ends leave the saddle's neighbourhood.
+
+mod saddle;
+mod start;
+
+pub use start::LongPeriodCycle;
+
+use nalgebra::DMatrix;
+
+use crate::branch::{Branch, BranchKind, NamedValues, Point, SpecialKind, SpecialPoint};
+use crate::codim2::eval2::Eval2;
+use crate::corrector::max_norm;
+use crate::error::ContinuationError;
+use crate::input::{self, RunInputs};
+use crate::problem::DynProblem;
+use crate::settings::Settings;
+use crate::termination::Stop;
+use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
+
+use super::bordered::{SparseSolver, Triplets};
+use super::collocation::Discretisation;
+use super::mesh::{adapted_open_mesh, interpolate};
+use super::trace::{cycle_quantities, cycle_quantity_names, profile};
+use super::CycleSettings;
+use saddle::Saddle;
+
+/// The curve ends where the smallest `|Re lambda|` of the saddle falls below this
+/// fraction of its largest `|lambda|`.
+pub const HYPERBOLICITY: f64 = 1e-4;
+
+/// Mesh adaptations at the start, each followed by a correction on the new mesh.
+const START_ADAPTATIONS: usize = 3;
+
+/// The curve ends where an end of the orbit lies farther from the saddle than this many
+/// times the start's distance.
+pub const ENDS_LEAVE: f64 = 100.0;
+
+/// Continues the homoclinic orbit to a saddle that the long-period cycle `start` (of a
+/// family in the parameter `free[0]`) lies near, in `free[0]` and `free[1]` (the second
+/// bounded by `bounds2`). Fails when the cycle has no saddle near it or the truncated
+/// orbit cannot be corrected.
+pub fn continue_homoclinic(
+    problem: &dyn DynProblem,
+    params: &[f64],
+    free: [usize; 2],
+    start: &LongPeriodCycle,
+    settings: &Settings,
+    cycle: &CycleSettings,
+    bounds2: (f64, f64),
+) -> Result<Branch, ContinuationError> {
+    let mut p = params.to_vec();
+    p[free[0]] = start.parameter;
+    let inputs = RunInputs {
+        params: &p,
+        free: &free,
+        state: None,
+        settings,
+        forced: false,
+    };
+    input::check(problem, &inputs)?;
+    cycle.check()?;
+    let truncated = start::truncate(problem, &p, free, start, settings, cycle)?;
+    let n = truncated.disc.n;
+    let weights = truncated.disc.node_weights();
+    let mut curve = Curve {
+        problem,
+        params: p,
+        free,
+        eval: Eval2::new(problem, params, free[0], free[1]),
+        disc: truncated.disc,
+        weights,
+        time: truncated.time,
+        settings,
+        cycle,
+        bounds2,
+        solver: SparseSolver::default(),
+        ends_bound: ENDS_LEAVE * truncated.end_distance,
+    };
+    let y0 = truncated.y;
+    let nodes = curve.nodes();
+    let p2 = nodes + n + 1;
+    let mut fixed = vec![0.0; y0.len()];
+    fixed[p2] = 1.0;
+    let value = y0[p2];
+    let reference = y0.clone();
+    let not_converged = || ContinuationError::StartNotConverged {
+        iterations: settings.max_newton_iterations,
+        residual: f64::NAN,
+    };
+    let (mut y0, _, _) = curve
+        .newton(y0, &reference, &fixed, &|y| y[p2] - value)
+        .ok_or_else(not_converged)?;
+    // The mesh adapted to the corrected orbit, which is corrected again on it.
+    for _ in 0..START_ADAPTATIONS {
+        let mesh =
+            adapted_open_mesh(&curve.disc, &y0).map_err(|_| ContinuationError::SingularStart)?;
+        let mut y = interpolate(&curve.disc, &y0, &mesh);
+        y[nodes..].copy_from_slice(&y0[nodes..]);
+        curve.disc.mesh = mesh;
+        curve.weights = curve.disc.node_weights();
+        let reference = y.clone();
+        y0 = curve
+            .newton(y, &reference, &fixed, &|y| y[p2] - value)
+            .ok_or_else(not_converged)?
+            .0;
+    }
+    let mut t0 = curve
+        .tangent(&y0, &y0, &fixed)
+        .ok_or(ContinuationError::SingularStart)?;
+    // Forward: the first parameter increases (the second where the curve is tangent to
+    // p1 = const).
+    let lead = if t0[nodes + n].abs() > 1e-8 {
+        t0[nodes + n]
+    } else {
+        t0[p2]
+    };
+    if lead < 0.0 {
+        t0.iter_mut().for_each(|t| *t = -*t);
+    }
+    let saddle = curve
+        .saddle_at(&y0)
+        .ok_or(ContinuationError::SingularStart)?;
+    let start = HomoclinicPoint {
+        y: y0,
+        tangent: t0,
+        saddle,
+    };
+    let run = trace(&mut curve, start, settings);
+    Ok(assemble(&mut curve, run))
+}
+
+/// A corrected point of the curve with its unit tangent and its saddle.
+#[derive(Clone, Debug)]
+pub(crate) struct HomoclinicPoint {
+    y: Vec<f64>,
+    tangent: Vec<f64>,
+    saddle: Saddle,
+}
+
+/// A located neutral saddle or user point on the curve.
+pub(crate) struct Special {
+    kind: SpecialKind,
+    point: HomoclinicPoint,
+    residual: f64,
+}
+
+/// The linearised equations at an iterate: the Newton matrix, the residual and the
+/// saddle.
+struct Linearised {
+    matrix: Triplets,
+    residual: Vec<f64>,
+    saddle: Saddle,
+    /// The largest collocation residual (in the flow's time), of `f(x0)`, of the
+    /// boundary conditions and of the phase condition.
+    size: f64,
+}
+
+/// The curve kind: the problem with both parameters free, the fixed mesh and time.
+struct Curve<'a> {
+    problem: &'a dyn DynProblem,
+    params: Vec<f64>,
+    free: [usize; 2],
+    eval: Eval2<'a, dyn DynProblem + 'a>,
+    disc: Discretisation,
+    weights: Vec<f64>,
+    /// The length `2T` of the truncated interval.
+    time: f64,
+    settings: &'a Settings,
+    cycle: &'a CycleSettings,
+    bounds2: (f64, f64),
+    solver: SparseSolver,
+    /// The largest distance of the orbit's ends from the saddle before the curve ends.
+    ends_bound: f64,
+}
+
+impl Curve<'_> {
+    /// Number of node unknowns `(N m + 1) n`.
+    fn nodes(&self) -> usize {
+        self.disc.nodes() * self.disc.n
+    }
+
+    /// `<a, b>`: `integral <u_a, u_b> dt + <x0_a, x0_b> + w_p (p1 p1 + p2 p2)`.
+    fn dot(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.weighted(a).iter().zip(b).map(|(x, y)| x * y).sum()
+    }
+
+    /// The coefficients of `<., t>`.
+    fn weighted(&self, t: &[f64]) -> Vec<f64> {
+        let (n, nodes) = (self.disc.n, self.nodes());
+        let mut c = t.to_vec();
+        for (k, w) in self.weights.iter().enumerate() {
+            c[k * n..(k + 1) * n].iter_mut().for_each(|x| *x *= w);
+        }
+        for x in &mut c[nodes + n..] {
+            *x *= self.cycle.parameter_weight;
+        }
+        c
+    }
+
+    /// The saddle `f_x(x0)` of the point `y`.
+    fn saddle_at(&mut self, y: &[f64]) -> Option<Saddle> {
+        let (n, nodes) = (self.disc.n, self.nodes());
+        let mut f = vec![0.0; n];
+        let mut jac = DMatrix::zeros(n, n + 2);
+        self.eval.jacobian(&y[nodes..], &mut f, &mut jac);
+        Saddle::of(&jac.columns(0, n).into_owned())
+    }
+
+    /// The equations at `y` with the phase condition against `reference` and the last row
+    /// `last` with the value `last_value`.
+    fn linearise(
+        &mut self,
+        y: &[f64],
+        reference: &[f64],
+        last: &[f64],
+        last_value: f64,
+    ) -> Option<Linearised> {
+        let disc = &self.disc;
+        let (n, m, q) = (disc.n, disc.ncol(), disc.ncol() + 1);
+        let nodes = disc.nodes() * n;
+        let dim = nodes + n + 2;
+        let (col_x0, col_p) = (nodes, nodes + n);
+        let time = self.time;
+        let mut t = Triplets::new(dim);
+        let mut residual = vec![0.0; dim];
+        let mut z = vec![0.0; n + 2];
+        let mut f = vec![0.0; n];
+        let mut jac = DMatrix::zeros(n, n + 2);
+        let mut du = vec![0.0; n];
+        let mut collocation = 0.0f64;
+        z[n] = y[col_p];
+        z[n + 1] = y[col_p + 1];
+        for j in 0..disc.ntst() {
+            let h = disc.mesh[j + 1] - disc.mesh[j];
+            for k in 0..m {
+                let s = j * m + k;
+                let values = &disc.basis.values[k * q..(k + 1) * q];
+                let derivatives = &disc.basis.derivatives[k * q..(k + 1) * q];
+                z[..n].fill(0.0);
+                du.fill(0.0);
+                for i in 0..q {
+                    for c in 0..n {
+                        let u = y[(j * m + i) * n + c];
+                        z[c] += values[i] * u;
+                        du[c] += derivatives[i] / h * u;
+                    }
+                }
+                self.eval.jacobian(&z, &mut f, &mut jac);
+                for c in 0..n {
+                    let row = s * n + c;
+                    residual[row] = du[c] - time * f[c];
+                    collocation = collocation.max(residual[row].abs());
+                    for i in 0..q {
+                        for c2 in 0..n {
+                            let mut a = -time * values[i] * jac[(c, c2)];
+                            if c2 == c {
+                                a += derivatives[i] / h;
+                            }
+                            t.push(row, (j * m + i) * n + c2, a);
+                        }
+                    }
+                    t.push(row, col_p, -time * jac[(c, n)]);
+                    t.push(row, col_p + 1, -time * jac[(c, n + 1)]);
+                }
+            }
+        }
+        // The saddle: f(x0, p) = 0.
+        let row0 = disc.ntst() * m * n;
+        self.eval.jacobian(&y[col_x0..], &mut f, &mut jac);
+        for c in 0..n {
+            residual[row0 + c] = f[c];
+            for c2 in 0..n {
+                t.push(row0 + c, col_x0 + c2, jac[(c, c2)]);
+            }
+            t.push(row0 + c, col_p, jac[(c, n)]);
+            t.push(row0 + c, col_p + 1, jac[(c, n + 1)]);
+        }
+        let saddle = Saddle::of(&jac.columns(0, n).into_owned())?;
+        // Projection boundary conditions at both ends.
+        let end = (disc.nodes() - 1) * n;
+        let mut row = row0 + n;
+        let mut boundary = 0.0f64;
+        for (basis, node) in [(&saddle.left_stable, 0), (&saddle.left_unstable, end)] {
+            for b in basis {
+                let mut value = 0.0;
+                for c in 0..n {
+                    value += b[c] * (y[node + c] - y[col_x0 + c]);
+                    t.push(row, node + c, b[c]);
+                    t.push(row, col_x0 + c, -b[c]);
+                }
+                residual[row] = value;
+                boundary = boundary.max(value.abs());
+                row += 1;
+            }
+        }
+        // The phase condition against the reference orbit, then the last row; every
+        // entry of the dense rows, zero or not, so that the structure repeats.
+        let phase = disc.phase_coefficients(reference);
+        let mut value = 0.0;
+        for i in 0..dim {
+            let a = if i < nodes { phase[i] } else { 0.0 };
+            if i < nodes {
+                value += a * (y[i] - reference[i]);
+            }
+            t.push(row, i, a);
+        }
+        residual[row] = value;
+        for (i, &a) in last.iter().enumerate() {
+            t.push(dim - 1, i, a);
+        }
+        residual[dim - 1] = last_value;
+        let size = (collocation / time.max(1.0))
+            .max(max_norm(&f))
+            .max(boundary)
+            .max(value.abs());
+        Some(Linearised {
+            matrix: t,
+            residual,
+            saddle,
+            size,
+        })
+    }
+
+    /// Newton from `y` on the curve's equations, the phase condition against `reference`
+    /// and the last row `last . dy` with the last equation's value `last_value(y)`.
+    /// Returns the point, its saddle and the iterations taken.
+    fn newton(
+        &mut self,
+        mut y: Vec<f64>,
+        reference: &[f64],
+        last: &[f64],
+        last_value: &dyn Fn(&[f64]) -> f64,
+    ) -> Option<(Vec<f64>, Saddle, usize)> {
+        let mut step = f64::INFINITY;
+        for iteration in 0..=self.settings.max_newton_iterations {
+            let system = self.linearise(&y, reference, last, last_value(&y))?;
+            let converged = step.min(step * step) <= self.settings.tolerance * (1.0 + max_norm(&y))
+                && system.size.max(last_value(&y).abs()) <= self.settings.residual_tolerance;
+            if converged {
+                return Some((y, system.saddle, iteration));
+            }
+            if iteration == self.settings.max_newton_iterations
+                || !self.solver.factor(system.matrix)
+            {
+                return None;
+            }
+            let mut d: Vec<f64> = system.residual.iter().map(|r| -r).collect();
+            if !self.solver.solve(&mut d) {
+                return None;
+            }
+            for (a, b) in y.iter_mut().zip(&d) {
+                *a += b;
+            }
+            step = max_norm(&d);
+        }
+        None
+    }
+
+    /// The unit tangent at `y` (phase condition against `reference`) with `<t, orient> =
+    /// 1` for the row `orient`.
+    fn tangent(&mut self, y: &[f64], reference: &[f64], orient: &[f64]) -> Option<Vec<f64>> {
+        let system = self.linearise(y, reference, orient, 0.0)?;
+        if !self.solver.factor(system.matrix) {
+            return None;
+        }
+        let mut t = vec![0.0; y.len()];
+        t[y.len() - 1] = 1.0;
+        if !self.solver.solve(&mut t) {
+            return None;
+        }
+        let norm = self.dot(&t, &t).sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        t.iter_mut().for_each(|x| *x /= norm);
+        Some(t)
+    }
+
+    /// The parameters at the curve point `y`.
+    fn parameters_at(&self, y: &[f64]) -> Vec<f64> {
+        let at = self.nodes() + self.disc.n;
+        let mut p = self.params.clone();
+        p[self.free[0]] = y[at];
+        p[self.free[1]] = y[at + 1];
+        p
+    }
+
+    fn both_parameters(&self, y: &[f64]) -> NamedValues {
+        let info = self.problem.info();
+        let at = self.nodes() + self.disc.n;
+        NamedValues(vec![
+            (info.parameters[self.free[0]].name.clone(), y[at]),
+            (info.parameters[self.free[1]].name.clone(), y[at + 1]),
+        ])
+    }
+
+    /// The larger distance (max-norm) of the orbit's two ends from the saddle.
+    fn end_distance(&self, y: &[f64]) -> f64 {
+        let (n, nodes) = (self.disc.n, self.nodes());
+        let x0 = &y[nodes..nodes + n];
+        [0, nodes - n]
+            .iter()
+            .map(|&k| {
+                max_norm(
+                    &y[k..k + n]
+                        .iter()
+                        .zip(x0)
+                        .map(|(u, s)| u - s)
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The orbit's derived quantities (as a cycle's), the saddle quantity and the ends'
+    /// distance from the saddle.
+    fn quantities(&self, point: &HomoclinicPoint) -> NamedValues {
+        let y = &point.y;
+        let mut values = cycle_quantities(self.problem, &self.parameters_at(y), &self.disc, y);
+        values
+            .0
+            .push(("saddle_quantity".into(), point.saddle.saddle_quantity()));
+        values.0.push(("end_distance".into(), self.end_distance(y)));
+        values
+    }
+
+    fn eigenvalues(point: &HomoclinicPoint) -> Vec<[f64; 2]> {
+        point
+            .saddle
+            .eigenvalues
+            .iter()
+            .map(|l| [l.re, l.im])
+            .collect()
+    }
+}
+
+impl CurveSystem for Curve<'_> {
+    type Point = HomoclinicPoint;
+    type Special = Special;
+
+    fn unknowns<'p>(&self, point: &'p HomoclinicPoint) -> &'p [f64] {
+        &point.y
+    }
+
+    fn unknowns_mut<'p>(&self, point: &'p mut HomoclinicPoint) -> &'p mut [f64] {
+        &mut point.y
+    }
+
+    fn state<'p>(&self, point: &'p HomoclinicPoint) -> &'p [f64] {
+        &point.y[..self.nodes() + self.disc.n]
+    }
+
+    fn step(
+        &mut self,
+        from: &HomoclinicPoint,
+        ds: f64,
+        _detail: Detail,
+    ) -> Option<(HomoclinicPoint, usize)> {
+        let y: Vec<f64> = from
+            .y
+            .iter()
+            .zip(&from.tangent)
+            .map(|(a, t)| a + ds * t)
+            .collect();
+        let arclength = self.weighted(&from.tangent);
+        let prev = from.y.clone();
+        let residual = {
+            let arclength = arclength.clone();
+            move |y: &[f64]| -> f64 {
+                arclength
+                    .iter()
+                    .zip(y.iter().zip(&prev))
+                    .map(|(c, (a, b))| c * (a - b))
+                    .sum::<f64>()
+                    - ds
+            }
+        };
+        let (y, saddle, iterations) = self.newton(y, &from.y, &arclength, &residual)?;
+        let tangent = self.tangent(&y, &from.y, &arclength)?;
+        Some((HomoclinicPoint { y, tangent, saddle }, iterations.max(1)))
+    }
+
+    fn tangent_cosine(&self, a: &HomoclinicPoint, b: &HomoclinicPoint) -> f64 {
+        self.dot(&a.tangent, &b.tangent)
+    }
+
+    fn distance(&self, a: &HomoclinicPoint, b: &HomoclinicPoint) -> f64 {
+        let d: Vec<f64> = a.y.iter().zip(&b.y).map(|(x, y)| y - x).collect();
+        self.dot(&d, &d).sqrt()
+    }
+
+    fn reversed(&self, point: &HomoclinicPoint) -> HomoclinicPoint {
+        HomoclinicPoint {
+            tangent: point.tangent.iter().map(|t| -t).collect(),
+            ..point.clone()
+        }
+    }
+
+    fn limits(&self) -> Vec<Limit> {
+        let at = self.nodes() + self.disc.n;
+        vec![
+            Limit {
+                component: at,
+                min: self.settings.param_min,
+                max: self.settings.param_max,
+                stop: |bound| Stop::ParameterBound {
+                    bound,
+                    first_of_two: true,
+                },
+            },
+            Limit {
+                component: at + 1,
+                min: self.bounds2.0,
+                max: self.bounds2.1,
+                stop: |bound| Stop::SecondParameterBound { bound },
+            },
+        ]
+    }
+
+    fn test_count(&self) -> usize {
+        1
+    }
+
+    fn test_value(&self, _test: usize, point: &HomoclinicPoint) -> Option<f64> {
+        Some(point.saddle.saddle_quantity())
+    }
+
+    fn special(&mut self, crossing: Crossing<HomoclinicPoint>) -> Option<Special> {
+        if !crossing.located {
+            return None;
+        }
+        let residual = crossing.point.saddle.saddle_quantity().abs();
+        Some(Special {
+            kind: SpecialKind::NSS,
+            point: crossing.point,
+            residual,
+        })
+    }
+
+    fn special_kind(&self, special: &Special) -> SpecialKind {
+        special.kind
+    }
+
+    fn user_special(&mut self, point: HomoclinicPoint, residual: f64) -> Special {
+        Special {
+            kind: SpecialKind::UZ,
+            point,
+            residual,
+        }
+    }
+
+    fn parameter_component(&self, i: usize) -> usize {
+        self.nodes() + self.disc.n + i
+    }
+
+    fn accept(&mut self, point: &mut HomoclinicPoint, _steps: usize) -> Result<(), Stop> {
+        let hyperbolicity = point.saddle.hyperbolicity();
+        if hyperbolicity < HYPERBOLICITY {
+            return Err(Stop::SaddleNotHyperbolic {
+                hyperbolicity,
+                bound: HYPERBOLICITY,
+            });
+        }
+        let distance = self.end_distance(&point.y);
+        if distance > self.ends_bound {
+            return Err(Stop::HomoclinicEndsLeft {
+                distance,
+                bound: self.ends_bound,
+            });
+        }
+        Ok(())
+    }
+
+    fn detects_closed_curves(&self) -> bool {
+        false
+    }
+
+    fn header(&self) -> Header {
+        let mut settings = self.settings.to_json();
+        settings["cycles"] = self.cycle.to_json();
+        settings["truncation_time"] = serde_json::json!(self.time);
+        let finite = |v: f64| {
+            if v.is_finite() {
+                serde_json::json!(v)
+            } else {
+                serde_json::Value::Null
+            }
+        };
+        settings["param2_min"] = finite(self.bounds2.0);
+        settings["param2_max"] = finite(self.bounds2.1);
+        let mut names = cycle_quantity_names(self.problem.info());
+        names.push("saddle_quantity".into());
+        names.push("end_distance".into());
+        let mut header = Header::new(
+            self.problem.info(),
+            &self.params,
+            &self.free,
+            names,
+            settings,
+        );
+        header.kind = Some(BranchKind::Homoclinic);
+        header
+    }
+
+    fn record(&mut self, point: &HomoclinicPoint, index: usize, last: bool) -> Point {
+        let y = &point.y;
+        let (n, nodes) = (self.disc.n, self.nodes());
+        let unstable = point.saddle.left_unstable.len();
+        let store_profile = index % self.cycle.profile_every == 0 || last;
+        Point {
+            index,
+            parameter: y[nodes + n],
+            x: y[nodes..nodes + n].to_vec(),
+            derived: self.quantities(point),
+            stable: false,
+            unstable,
+            eigenvalues: Self::eigenvalues(point),
+            parameters: Some(self.both_parameters(y)),
+            profile: store_profile.then(|| profile(&self.disc, y)),
+            ..Point::default()
+        }
+    }
+
+    fn record_special(&mut self, s: &Special, index: usize, label: String) -> SpecialPoint {
+        let y = &s.point.y;
+        let (n, nodes) = (self.disc.n, self.nodes());
+        SpecialPoint {
+            derived: self.quantities(&s.point),
+            parameters: Some(self.both_parameters(y)),
+            eigenvalues: Self::eigenvalues(&s.point),
+            profile: Some(profile(&self.disc, y)),
+            ..SpecialPoint::new(
+                s.kind,
+                label,
+                index,
+                (y[nodes + n], y[nodes..nodes + n].to_vec()),
+                s.residual,
+            )
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,167 @@
+//! The saddle of a homoclinic orbit: its eigenvalues, the bases of its left invariant
+//! subspaces that the projection boundary conditions use, and the saddle quantity.
+//!
+//! The spectral projector `P_s` onto the stable subspace `E^s` along the unstable one
+//! `E^u` of `A = f_x(x0)` is `(I - sign(A)) / 2`, with the matrix sign function computed
+//! by Newton's iteration `X <- (c X + (c X)^(-1)) / 2` (determinant scaling `c`), which
+//! converges quadratically for a hyperbolic `A`. A vector `v` lies in `E^u` exactly when
+//! `P_s v = 0`, that is when it is orthogonal to the row space of `P_s`: the left stable
+//! subspace, whose orthonormal basis is read off the singular value decomposition of
+//! `P_s`. Likewise for `E^s` with `P_u = I - P_s`.
+//!
+//! The bases are recomputed from `A` at every Newton iterate instead of being continued
+//! as solutions of Riccati equations (HomCont, MATCONT): the boundary conditions
+//! `Q^T (x(0) - x0) = 0` depend on the subspace only, not on the basis chosen for it
+//! (another orthonormal basis `Q R` gives the same equations multiplied by the invertible
+//! `R^T`), so no orientation along the curve is needed, and the subspace of a hyperbolic
+//! saddle is smooth in `(x0, p)`. The Jacobian leaves out the derivative of the bases,
+//! a term of the size of `|x(0) - x0|` (the small distance of the orbit's ends from the
+//! saddle), so Newton converges linearly with that small contraction factor, to the exact
+//! solution of the boundary conditions.
+
+use nalgebra::{Complex, DMatrix};
+
+use crate::linalg::eigenvalues;
+
+/// Newton iterations allowed for the matrix sign function.
+const SIGN_ITERATIONS: usize = 100;
+
+/// The sign iteration has converged when a step changes `X` by less than this relative
+/// to `|X|` (Frobenius norms).
+const SIGN_TOLERANCE: f64 = 1e-13;
+
+/// The saddle at one point of the curve.
+#[derive(Clone, Debug)]
+pub(crate) struct Saddle {
+    /// Eigenvalues of `f_x(x0)`, by decreasing real part.
+    pub eigenvalues: Vec<Complex<f64>>,
+    /// Orthonormal basis (rows) of the left stable subspace: `x(0) - x0` in `E^u`.
+    pub left_stable: Vec<Vec<f64>>,
+    /// Orthonormal basis (rows) of the left unstable subspace: `x(1) - x0` in `E^s`.
+    pub left_unstable: Vec<Vec<f64>>,
+}
+
+impl Saddle {
+    /// The saddle with Jacobian `a`; `None` when `a` is not hyperbolic with eigenvalues of
+    /// both signs of the real part, or the sign iteration fails.
+    pub fn of(a: &DMatrix<f64>) -> Option<Saddle> {
+        let n = a.nrows();
+        let eigenvalues = eigenvalues(a.as_slice(), n).ok()?;
+        let unstable = eigenvalues.iter().filter(|l| l.re > 0.0).count();
+        let stable = eigenvalues.iter().filter(|l| l.re < 0.0).count();
+        if unstable == 0 || stable == 0 || unstable + stable != n {
+            return None;
+        }
+        let sign = sign(a)?;
+        let identity = DMatrix::<f64>::identity(n, n);
+        let p_stable = (&identity - &sign) * 0.5;
+        let p_unstable = (&identity + &sign) * 0.5;
+        Some(Saddle {
+            left_stable: row_basis(&p_stable, stable)?,
+            left_unstable: row_basis(&p_unstable, unstable)?,
+            eigenvalues,
+        })
+    }
+
+    /// The saddle quantity: the real parts of the leading unstable and the leading stable
+    /// eigenvalue (those nearest the imaginary axis) added; zero at a neutral saddle.
+    pub fn saddle_quantity(&self) -> f64 {
+        let unstable = self
+            .eigenvalues
+            .iter()
+            .filter(|l| l.re > 0.0)
+            .map(|l| l.re)
+            .fold(f64::INFINITY, f64::min);
+        let stable = self
+            .eigenvalues
+            .iter()
+            .filter(|l| l.re < 0.0)
+            .map(|l| l.re)
+            .fold(f64::NEG_INFINITY, f64::max);
+        unstable + stable
+    }
+
+    /// The smallest `|Re lambda|` relative to the largest `|lambda|`: how far the saddle
+    /// is from losing hyperbolicity.
+    pub fn hyperbolicity(&self) -> f64 {
+        let smallest = self
+            .eigenvalues
+            .iter()
+            .map(|l| l.re.abs())
+            .fold(f64::INFINITY, f64::min);
+        let largest = self
+            .eigenvalues
+            .iter()
+            .map(|l| l.norm())
+            .fold(0.0, f64::max);
+        smallest / largest.max(f64::MIN_POSITIVE)
+    }
+}
+
+/// `sign(a)` by the scaled Newton iteration; `None` when it does not converge.
+fn sign(a: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = a.nrows();
+    let mut x = a.clone();
+    for _ in 0..SIGN_ITERATIONS {
+        let inverse = x.clone().try_inverse()?;
+        let det = x.determinant().abs();
+        let c = if det.is_finite() && det > 0.0 {
+            det.powf(-1.0 / n as f64)
+        } else {
+            1.0
+        };
+        let next = (&x * c + inverse / c) * 0.5;
+        let change = (&next - &x).norm();
+        x = next;
+        if !change.is_finite() {
+            return None;
+        }
+        if change <= SIGN_TOLERANCE * x.norm() {
+            return Some(x);
+        }
+    }
+    None
+}
+
+/// An orthonormal basis (as rows) of the row space of the projector `p` of rank `rank`:
+/// the right singular vectors of its `rank` largest singular values.
+fn row_basis(p: &DMatrix<f64>, rank: usize) -> Option<Vec<Vec<f64>>> {
+    let svd = p.clone().svd(false, true);
+    let v_t = svd.v_t?;
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
+    Some(
+        order[..rank]
+            .iter()
+            .map(|&i| v_t.row(i).iter().copied().collect())
+            .collect(),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bases_annihilate_the_other_subspace_and_the_saddle_quantity_is_the_leading_sum() {
+        // A = V diag(2, -0.5, -3) V^(-1) with a non-orthogonal V: E^u = span v1,
+        // E^s = span(v2, v3).
+        let v = DMatrix::from_row_slice(3, 3, &[1.0, 1.0, 0.0, 0.5, 1.0, 1.0, 0.0, 0.3, 1.0]);
+        let d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![2.0, -0.5, -3.0]));
+        let a = &v * d * v.clone().try_inverse().unwrap();
+        let saddle = Saddle::of(&a).unwrap();
+        assert_eq!(saddle.left_stable.len(), 2);
+        assert_eq!(saddle.left_unstable.len(), 1);
+        let dot = |q: &[f64], k: usize| (0..3).map(|i| q[i] * v[(i, k)]).sum::<f64>();
+        for q in &saddle.left_stable {
+            assert!(dot(q, 0).abs() < 1e-12, "{q:?}");
+        }
+        for q in &saddle.left_unstable {
+            assert!(dot(q, 1).abs() < 1e-12 && dot(q, 2).abs() < 1e-12, "{q:?}");
+        }
+        assert!((saddle.saddle_quantity() - 1.5).abs() < 1e-12);
+        assert!((saddle.hyperbolicity() - 0.5 / 3.0).abs() < 1e-12);
+        // A node is no saddle.
+        assert!(Saddle::of(&DMatrix::from_diagonal_element(3, 3, -1.0)).is_none());
+    }
+}
