@@ -54,6 +54,11 @@ pub struct Args {
     /// Continue the periodic orbits born at a Hopf point (`--from H1`).
     #[arg(long)]
     pub cycles: bool,
+    /// Continue the homoclinic orbit to a saddle that a long-period cycle of a cycle
+    /// branch lies near, in `--param` and `--param2` (`--from N`, a point index, `last`,
+    /// or a label).
+    #[arg(long)]
+    pub homoclinic: bool,
     /// Continue the periodic response of a forced problem x' = f(x, t, p), period fixed
     /// by the forcing, from a time integration of the attracting response (or, with
     /// `--from`, from the leading-order response of a slow-flow point).

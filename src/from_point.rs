@@ -6,9 +6,10 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use continuation::branch::{ModelSource, NamedValues};
+use continuation::branch::{ModelSource, NamedValues, Profile};
 use continuation::{
-    Branch, DynProblem, FromPoint, ProblemInfo, Settings, SpecialKind, SpecialPoint,
+    Branch, DynProblem, FromPoint, LongPeriodCycle, ProblemInfo, Settings, SpecialKind,
+    SpecialPoint,
 };
 use nalgebra::DMatrix;
 use num_dual::Dual64;
@@ -109,6 +110,122 @@ pub fn load(path: &Path, label: &str, model: &Option<String>, param: &str) -> Re
     from.parameter_index(param)?;
     verify(&from, path)?;
     Ok(from)
+}
+
+/// A cycle of a cycle branch file that a homoclinic curve starts from
+/// (`--from N|last|LABEL --homoclinic`).
+pub struct LoadedCycle {
+    /// The problem of the branch file.
+    pub problem: Box<dyn DynProblem>,
+    /// The branch file the cycle comes from.
+    pub source: Branch,
+    /// The cycle as messages name it: `point 12` or its label.
+    pub name: String,
+    /// Every parameter value at the cycle, in the problem's order.
+    pub params: Vec<f64>,
+    /// The cycle's profile and period (its parameter is that of `--param`).
+    pub cycle: LongPeriodCycle,
+    /// The model text the run carries.
+    pub model: Option<ModelSource>,
+}
+
+/// Reads the cycle branch file and its point `from` (a point index, `last`, or a special
+/// point's label), which must be a cycle with its profile stored; `param` is the first
+/// continuation parameter of the run from it.
+pub fn load_cycle(
+    path: &Path,
+    from: &str,
+    model: &Option<String>,
+    param: &str,
+) -> Result<LoadedCycle> {
+    if !path.exists() {
+        bail!(
+            "--from {from} --homoclinic needs a cycle branch file (JSON) as the first argument; there is no file {}",
+            path.display()
+        );
+    }
+    let source = crate::branch_file::read(path)?;
+    let shown = path.display();
+    let count = source.points.len();
+    type Fields<'b> = (
+        String,
+        f64,
+        Option<&'b NamedValues>,
+        Option<f64>,
+        Option<&'b Profile>,
+    );
+    let fields: Fields = if from == "last" || from.parse::<usize>().is_ok() {
+        let index = if from == "last" {
+            count
+                .checked_sub(1)
+                .with_context(|| format!("{shown}: the branch has no points"))?
+        } else {
+            from.parse::<usize>().expect("checked above")
+        };
+        let p = source.points.get(index).with_context(|| {
+            format!(
+                "{shown}: point index {index} is out of range: the branch has {count} points (0 to {})",
+                count.saturating_sub(1)
+            )
+        })?;
+        (
+            format!("point {index}"),
+            p.parameter,
+            p.parameters.as_ref(),
+            p.period,
+            p.profile.as_ref(),
+        )
+    } else {
+        let s = source
+            .special_points
+            .iter()
+            .find(|s| s.label == from)
+            .with_context(|| {
+                format!("{shown}: no point '{from}': --from takes a point index (0 to {}), last, or a special point's label", count.saturating_sub(1))
+            })?;
+        (
+            s.label.clone(),
+            s.parameter,
+            s.parameters.as_ref(),
+            s.period,
+            s.profile.as_ref(),
+        )
+    };
+    let (name, parameter, own, period, profile) = fields;
+    let Some(period) = period else {
+        bail!("{shown}: {name} is no cycle (it has no period): --homoclinic starts from a long-period cycle of a cycle branch");
+    };
+    let Some(profile) = profile.cloned() else {
+        bail!(
+            "{shown}: {name} has no stored orbit profile: a cycle branch stores it at every k-th point (--profile-every), at special points and at both ends; start from one of those, e.g. --from last"
+        );
+    };
+    let own = own.cloned();
+    let (problem, model) = self::problem(path, &source, model)?;
+    let info = problem.info();
+    if info.variables != source.variables {
+        bail!(
+            "{shown}: the branch has variables [{}], problem '{}' has [{}]",
+            source.variables.join(", "),
+            info.name,
+            info.variables.join(", ")
+        );
+    }
+    let params = point_parameters(path, info, &source, own.as_ref(), parameter)?;
+    let first = crate::assign::parameter_index(info, param)?;
+    let cycle = LongPeriodCycle {
+        profile,
+        period,
+        parameter: params[first],
+    };
+    Ok(LoadedCycle {
+        problem,
+        source,
+        name,
+        params,
+        cycle,
+        model,
+    })
 }
 
 /// Every parameter of `info` at a point of the branch file `source`: the defaults, then the

@@ -33,6 +33,7 @@ pub fn run(args: &Args) -> Result<()> {
     for (flag, given) in [
         ("--param2", args.param2.is_some()),
         ("--cycles", args.cycles),
+        ("--homoclinic", args.homoclinic),
         ("--model", args.model.is_some()),
     ] {
         if given {

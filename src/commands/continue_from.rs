@@ -2,7 +2,8 @@
 //! branch file. The kind of point and the options choose the run: a fold or Hopf curve of
 //! equilibria or a fold or period-doubling curve of cycles in two parameters
 //! (`--param2`), the second branch at a branch point (`BP`), or the family of periodic
-//! orbits born at a Hopf point or a period doubling (`--cycles`).
+//! orbits born at a Hopf point or a period doubling (`--cycles`); from a long-period
+//! cycle (`--from N|last|LABEL --homoclinic --param2`), the homoclinic orbit it lies near.
 
 use std::path::Path;
 
@@ -10,7 +11,7 @@ use anyhow::{bail, Result};
 use continuation::{Branch, SpecialKind};
 
 use crate::continue_options::Args;
-use crate::from_point::{load, LoadedPoint};
+use crate::from_point::{load, load_cycle, LoadedPoint};
 use crate::output::Destination;
 
 /// Loads the branch file and the point, runs what the options ask for, writes the result.
@@ -20,15 +21,25 @@ pub fn run(args: &Args) -> Result<()> {
         bail!("--set and --start cannot be combined with --from: the special point fixes the parameters and the state");
     }
     let path = Path::new(&args.problem);
-    let from = load(path, label, &args.model, &args.param)?;
     let stage = format!("continuing from {label} in {}", args.param);
-    let (mut branch, suffix) =
-        crate::progress::counting_points(&stage, || run_from(&from, label, args))?;
-    branch.model = from.model.clone();
+    let (branch, suffix, problem) = if args.homoclinic {
+        let from = load_cycle(path, label, &args.model, &args.param)?;
+        let mut branch = crate::progress::counting_points(&stage, || {
+            super::continue_homoclinic::run(&from, args)
+        })?;
+        branch.model = from.model.clone();
+        (branch, "homoclinic".to_owned(), from.source.problem)
+    } else {
+        let from = load(path, label, &args.model, &args.param)?;
+        let (mut branch, suffix) =
+            crate::progress::counting_points(&stage, || run_from(&from, label, args))?;
+        branch.model = from.model.clone();
+        (branch, suffix, from.source.problem)
+    };
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| from.source.problem.clone());
+        .unwrap_or(problem);
     let out = args
         .out
         .clone()

@@ -6,6 +6,7 @@ pub mod continue_cycles;
 pub mod continue_family;
 pub mod continue_forced;
 pub mod continue_from;
+pub mod continue_homoclinic;
 pub mod continue_slow_flow;
 pub mod continue_switch;
 pub mod explore;

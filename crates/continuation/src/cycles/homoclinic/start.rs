@@ -31,7 +31,7 @@ pub struct LongPeriodCycle {
     pub profile: Profile,
     /// Its period.
     pub period: f64,
-    /// The family's continuation parameter's value.
+    /// The value of the curve's first continuation parameter at the cycle.
     pub parameter: f64,
 }
 
