@@ -52,6 +52,9 @@ pub enum SpecialKind {
     /// Neutral saddle on a homoclinic curve: the leading unstable and stable eigenvalues
     /// of the saddle add up to zero in their real parts.
     NSS,
+    /// Saddle-node homoclinic point: a real eigenvalue of the saddle of a homoclinic curve
+    /// passes through zero; the curve of homoclinic orbits to a saddle ends there.
+    SNH,
     /// Point where a user function vanishes.
     UZ,
     /// End point of a branch.
@@ -59,7 +62,7 @@ pub enum SpecialKind {
 }
 
 /// Every kind, in the order of [`SpecialKind`].
-pub const ALL_KINDS: [SpecialKind; 20] = [
+pub const ALL_KINDS: [SpecialKind; 21] = [
     SpecialKind::LP,
     SpecialKind::H,
     SpecialKind::BP,
@@ -78,6 +81,7 @@ pub const ALL_KINDS: [SpecialKind; 20] = [
     SpecialKind::R2,
     SpecialKind::PDNS,
     SpecialKind::NSS,
+    SpecialKind::SNH,
     SpecialKind::UZ,
     SpecialKind::EP,
 ];
@@ -104,6 +108,7 @@ impl SpecialKind {
             SpecialKind::R2 => "R2",
             SpecialKind::PDNS => "PDNS",
             SpecialKind::NSS => "NSS",
+            SpecialKind::SNH => "SNH",
             SpecialKind::UZ => "UZ",
             SpecialKind::EP => "EP",
         }

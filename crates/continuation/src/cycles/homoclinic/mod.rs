@@ -21,9 +21,11 @@
 //!
 //! Codimension-two points: the neutral saddle (`NSS`), where the saddle quantity (the
 //! leading unstable and stable eigenvalues' real parts added) vanishes, located by the
-//! tracer. The curve ends with a typed reason where the saddle loses hyperbolicity (an
-//! eigenvalue reaches the imaginary axis: a saddle-node or a Hopf point of the saddle) and
-//! where the orbit's ends leave the saddle's neighbourhood.
+//! tracer, and the saddle-node homoclinic point (`SNH`), where `det f_x(x0)` changes sign
+//! (a real eigenvalue through zero), located and the curve's end. The curve also ends
+//! with a typed reason where the saddle nears non-hyperbolicity otherwise (a complex
+//! pair nears the imaginary axis: a Hopf point of the saddle; a step across it is
+//! refused) and where the orbit's ends leave the saddle's neighbourhood.
 
 mod saddle;
 mod start;
@@ -52,6 +54,11 @@ use saddle::Saddle;
 /// The curve ends where the smallest `|Re lambda|` of the saddle falls below this
 /// fraction of its largest `|lambda|`.
 pub const HYPERBOLICITY: f64 = 1e-4;
+
+/// The codimension-two points of the curve, in the order of its test functions: the
+/// neutral saddle (the saddle quantity) and the saddle-node homoclinic point (`det
+/// f_x(x0)`).
+const TESTS: [SpecialKind; 2] = [SpecialKind::NSS, SpecialKind::SNH];
 
 /// Mesh adaptations at the start, each followed by a correction on the new mesh.
 const START_ADAPTATIONS: usize = 3;
@@ -501,6 +508,13 @@ impl CurveSystem for Curve<'_> {
             }
         };
         let (y, saddle, iterations) = self.newton(y, &from.y, &arclength, &residual)?;
+        // A complex pair across the imaginary axis changes the boundary conditions with
+        // no test function changing sign: such a step is refused (the curve then ends at
+        // the hyperbolicity bound).
+        let same_determinant_sign = saddle.determinant() * from.saddle.determinant() > 0.0;
+        if saddle.split() != from.saddle.split() && same_determinant_sign {
+            return None;
+        }
         let tangent = self.tangent(&y, &from.y, &arclength)?;
         Some((HomoclinicPoint { y, tangent, saddle }, iterations.max(1)))
     }
@@ -543,22 +557,40 @@ impl CurveSystem for Curve<'_> {
     }
 
     fn test_count(&self) -> usize {
-        1
+        TESTS.len()
     }
 
-    fn test_value(&self, _test: usize, point: &HomoclinicPoint) -> Option<f64> {
-        Some(point.saddle.saddle_quantity())
+    fn test_value(&self, test: usize, point: &HomoclinicPoint) -> Option<f64> {
+        Some(match TESTS[test] {
+            SpecialKind::NSS => point.saddle.saddle_quantity(),
+            _ => point.saddle.determinant(),
+        })
     }
 
     fn special(&mut self, crossing: Crossing<HomoclinicPoint>) -> Option<Special> {
-        if !crossing.located {
+        let kind = TESTS[crossing.test];
+        // A neutral saddle is reported where it is located; the curve ends at a
+        // saddle-node homoclinic point even where it is not.
+        if !crossing.located && kind == SpecialKind::NSS {
             return None;
         }
-        let residual = crossing.point.saddle.saddle_quantity().abs();
+        let residual = self.test_value(crossing.test, &crossing.point)?.abs();
         Some(Special {
-            kind: SpecialKind::NSS,
+            kind,
             point: crossing.point,
             residual,
+        })
+    }
+
+    fn ends_curve(&self, special: &Special) -> Option<(Stop, HomoclinicPoint)> {
+        (special.kind == SpecialKind::SNH).then(|| {
+            (
+                Stop::SaddleNotHyperbolic {
+                    hyperbolicity: special.point.saddle.hyperbolicity(),
+                    bound: HYPERBOLICITY,
+                },
+                special.point.clone(),
+            )
         })
     }
 

@@ -81,6 +81,20 @@ impl Saddle {
         unstable + stable
     }
 
+    /// The product of the eigenvalues, `det f_x(x0)`: it changes sign where a real
+    /// eigenvalue passes through zero.
+    pub fn determinant(&self) -> f64 {
+        self.eigenvalues
+            .iter()
+            .fold(nalgebra::Complex::new(1.0, 0.0), |p, l| p * l)
+            .re
+    }
+
+    /// The numbers of stable and unstable eigenvalues.
+    pub fn split(&self) -> (usize, usize) {
+        (self.left_stable.len(), self.left_unstable.len())
+    }
+
     /// The smallest `|Re lambda|` relative to the largest `|lambda|`: how far the saddle
     /// is from losing hyperbolicity.
     pub fn hyperbolicity(&self) -> f64 {

@@ -153,3 +153,49 @@ fn the_homoclinic_curve_of_the_loop_is_a_equal_to_b_squared_with_a_neutral_saddl
         "{stops:?}"
     );
 }
+
+#[test]
+fn the_loop_curve_ends_at_the_saddle_node_homoclinic_point_where_z1_loses_its_stability() {
+    // At b = 0.2 the origin's eigenvalue 0.2 - b of z1 passes through zero.
+    let problem = problem();
+    let start = long_period_cycle(&problem);
+    let settings = Settings {
+        param_min: 0.0,
+        param_max: 1.0,
+        direction: Direction::Backward,
+        max_steps: 200,
+        ..Settings::default()
+    };
+    let cycle = CycleSettings {
+        ntst: 40,
+        ..CycleSettings::default()
+    };
+    let params = [start.parameter, 0.5];
+    let curve = continue_homoclinic(
+        &problem,
+        &params,
+        [0, 1],
+        &start,
+        &settings,
+        &cycle,
+        (0.0, 0.9),
+    )
+    .unwrap();
+    let stops: Vec<&Stop> = curve.termination.ends.iter().map(|e| &e.stop).collect();
+    assert!(
+        matches!(stops[..], [Stop::SaddleNotHyperbolic { .. }]),
+        "{stops:?}"
+    );
+    let snh: Vec<_> = curve
+        .special_points
+        .iter()
+        .filter(|s| s.kind == SpecialKind::SNH)
+        .collect();
+    assert_eq!(snh.len(), 1, "{:?}", curve.special_points);
+    let at = snh[0].parameters.as_ref().unwrap();
+    let b = at.get("b").unwrap();
+    assert!((b - 0.2).abs() < 1e-8, "{at:?}");
+    assert!((at.get("a").unwrap() - b * b).abs() < 1e-9, "{at:?}");
+    let last = curve.points.last().unwrap().parameters.as_ref().unwrap();
+    assert!((last.get("b").unwrap() - b).abs() < 1e-12, "{last:?}");
+}
