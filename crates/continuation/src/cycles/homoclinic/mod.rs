@@ -11,10 +11,11 @@
 //! bases of the left stable and left unstable subspaces, see `saddle`), the integral phase
 //! condition `integral <u - u_prev, u_prev'> dt = 0` against the previous point's orbit
 //! (the truncated problem is nearly invariant under time shifts) and the pseudo-arclength
-//! condition: a one-dimensional solution set in `(p1, p2)`. The truncation error of the
+//! condition: a one-dimensional solution set in `(p1, p2)`. The start (`start`) cuts a
+//! long-period cycle of a family near the saddle. The truncation error of the
 //! parameters decays like `exp(-2 mu T)` with `mu` the leading rates of the saddle.
 //!
-//! The Newton matrix is assembled as a sparse matrix and factored by faer's sparse LU as
+//! The Newton matrix (`equations`) is assembled as a sparse matrix and factored by faer's sparse LU as
 //! for the curves of cycle bifurcations; its entries are exact (dual numbers) except for
 //! the derivative of the subspace bases, left out (see `saddle`). The mesh is adapted to the
 //! orbit at the start (uniform before it) and then kept.
@@ -27,6 +28,7 @@
 //! pair nears the imaginary axis: a Hopf point of the saddle; a step across it is
 //! refused) and where the orbit's ends leave the saddle's neighbourhood.
 
+mod equations;
 mod saddle;
 mod start;
 
@@ -44,7 +46,7 @@ use crate::settings::Settings;
 use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
 
-use super::bordered::{SparseSolver, Triplets};
+use super::bordered::SparseSolver;
 use super::collocation::Discretisation;
 use super::mesh::{adapted_open_mesh, interpolate};
 use super::trace::{cycle_quantities, cycle_quantity_names, profile};
@@ -176,17 +178,6 @@ pub(crate) struct Special {
     residual: f64,
 }
 
-/// The linearised equations at an iterate: the Newton matrix, the residual and the
-/// saddle.
-struct Linearised {
-    matrix: Triplets,
-    residual: Vec<f64>,
-    saddle: Saddle,
-    /// The largest collocation residual (in the flow's time), of `f(x0)`, of the
-    /// boundary conditions and of the phase condition.
-    size: f64,
-}
-
 /// The curve kind: the problem with both parameters free, the fixed mesh and time.
 struct Curve<'a> {
     problem: &'a dyn DynProblem,
@@ -238,121 +229,6 @@ impl Curve<'_> {
         Saddle::of(&jac.columns(0, n).into_owned())
     }
 
-    /// The equations at `y` with the phase condition against `reference` and the last row
-    /// `last` with the value `last_value`.
-    fn linearise(
-        &mut self,
-        y: &[f64],
-        reference: &[f64],
-        last: &[f64],
-        last_value: f64,
-    ) -> Option<Linearised> {
-        let disc = &self.disc;
-        let (n, m, q) = (disc.n, disc.ncol(), disc.ncol() + 1);
-        let nodes = disc.nodes() * n;
-        let dim = nodes + n + 2;
-        let (col_x0, col_p) = (nodes, nodes + n);
-        let time = self.time;
-        let mut t = Triplets::new(dim);
-        let mut residual = vec![0.0; dim];
-        let mut z = vec![0.0; n + 2];
-        let mut f = vec![0.0; n];
-        let mut jac = DMatrix::zeros(n, n + 2);
-        let mut du = vec![0.0; n];
-        let mut collocation = 0.0f64;
-        z[n] = y[col_p];
-        z[n + 1] = y[col_p + 1];
-        for j in 0..disc.ntst() {
-            let h = disc.mesh[j + 1] - disc.mesh[j];
-            for k in 0..m {
-                let s = j * m + k;
-                let values = &disc.basis.values[k * q..(k + 1) * q];
-                let derivatives = &disc.basis.derivatives[k * q..(k + 1) * q];
-                z[..n].fill(0.0);
-                du.fill(0.0);
-                for i in 0..q {
-                    for c in 0..n {
-                        let u = y[(j * m + i) * n + c];
-                        z[c] += values[i] * u;
-                        du[c] += derivatives[i] / h * u;
-                    }
-                }
-                self.eval.jacobian(&z, &mut f, &mut jac);
-                for c in 0..n {
-                    let row = s * n + c;
-                    residual[row] = du[c] - time * f[c];
-                    collocation = collocation.max(residual[row].abs());
-                    for i in 0..q {
-                        for c2 in 0..n {
-                            let mut a = -time * values[i] * jac[(c, c2)];
-                            if c2 == c {
-                                a += derivatives[i] / h;
-                            }
-                            t.push(row, (j * m + i) * n + c2, a);
-                        }
-                    }
-                    t.push(row, col_p, -time * jac[(c, n)]);
-                    t.push(row, col_p + 1, -time * jac[(c, n + 1)]);
-                }
-            }
-        }
-        // The saddle: f(x0, p) = 0.
-        let row0 = disc.ntst() * m * n;
-        self.eval.jacobian(&y[col_x0..], &mut f, &mut jac);
-        for c in 0..n {
-            residual[row0 + c] = f[c];
-            for c2 in 0..n {
-                t.push(row0 + c, col_x0 + c2, jac[(c, c2)]);
-            }
-            t.push(row0 + c, col_p, jac[(c, n)]);
-            t.push(row0 + c, col_p + 1, jac[(c, n + 1)]);
-        }
-        let saddle = Saddle::of(&jac.columns(0, n).into_owned())?;
-        // Projection boundary conditions at both ends.
-        let end = (disc.nodes() - 1) * n;
-        let mut row = row0 + n;
-        let mut boundary = 0.0f64;
-        for (basis, node) in [(&saddle.left_stable, 0), (&saddle.left_unstable, end)] {
-            for b in basis {
-                let mut value = 0.0;
-                for c in 0..n {
-                    value += b[c] * (y[node + c] - y[col_x0 + c]);
-                    t.push(row, node + c, b[c]);
-                    t.push(row, col_x0 + c, -b[c]);
-                }
-                residual[row] = value;
-                boundary = boundary.max(value.abs());
-                row += 1;
-            }
-        }
-        // The phase condition against the reference orbit, then the last row; every
-        // entry of the dense rows, zero or not, so that the structure repeats.
-        let phase = disc.phase_coefficients(reference);
-        let mut value = 0.0;
-        for i in 0..dim {
-            let a = if i < nodes { phase[i] } else { 0.0 };
-            if i < nodes {
-                value += a * (y[i] - reference[i]);
-            }
-            t.push(row, i, a);
-        }
-        residual[row] = value;
-        for (i, &a) in last.iter().enumerate() {
-            t.push(dim - 1, i, a);
-        }
-        residual[dim - 1] = last_value;
-        let size = (collocation / time.max(1.0))
-            .max(max_norm(&f))
-            .max(boundary)
-            .max(value.abs());
-        Some(Linearised {
-            matrix: t,
-            residual,
-            saddle,
-            size,
-        })
-    }
-
     /// Newton from `y` on the curve's equations, the phase condition against `reference`
     /// and the last row `last . dy` with the last equation's value `last_value(y)`.
     /// Returns the point, its saddle and the iterations taken.
@@ -365,7 +241,15 @@ impl Curve<'_> {
     ) -> Option<(Vec<f64>, Saddle, usize)> {
         let mut step = f64::INFINITY;
         for iteration in 0..=self.settings.max_newton_iterations {
-            let system = self.linearise(&y, reference, last, last_value(&y))?;
+            let system = equations::linearise(
+                &mut self.eval,
+                &self.disc,
+                self.time,
+                &y,
+                reference,
+                last,
+                last_value(&y),
+            )?;
             let converged = step.min(step * step) <= self.settings.tolerance * (1.0 + max_norm(&y))
                 && system.size.max(last_value(&y).abs()) <= self.settings.residual_tolerance;
             if converged {
@@ -391,7 +275,15 @@ impl Curve<'_> {
     /// The unit tangent at `y` (phase condition against `reference`) with `<t, orient> =
     /// 1` for the row `orient`.
     fn tangent(&mut self, y: &[f64], reference: &[f64], orient: &[f64]) -> Option<Vec<f64>> {
-        let system = self.linearise(y, reference, orient, 0.0)?;
+        let system = equations::linearise(
+            &mut self.eval,
+            &self.disc,
+            self.time,
+            y,
+            reference,
+            orient,
+            0.0,
+        )?;
         if !self.solver.factor(system.matrix) {
             return None;
         }
