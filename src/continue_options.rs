@@ -19,7 +19,8 @@ use crate::numbers::shown;
     bifurcar continue output/cusp-mu.json --from LP1 --param mu --param2 lambda\n  \
     bifurcar continue output/pitchfork-mu.json --from BP1 --param mu\n  \
     bifurcar continue output/brusselator-B.json --from H1 --cycles --param B\n  \
-    bifurcar continue output/bautin-beta1-H1-cycles.json --from LPC1 --param beta1 --param2 beta2 --min2 0.1\n\n\
+    bifurcar continue output/bautin-beta1-H1-cycles.json --from LPC1 --param beta1 --param2 beta2 --min2 0.1\n  \
+    bifurcar continue output/lorenz-cycles.json --from last --homoclinic --param rho --param2 beta\n\n\
     The periodic response of a forced problem (a model file with [forcing]), from a time \
     integration of the attracting response:\n  \
     bifurcar continue problems/models/duffing-forced.toml --forced --param Omega --min 0.8 --max 1.3 --direction both\n  \
@@ -33,7 +34,8 @@ pub struct Args {
     /// Start from this special point of the branch file (`LP1`, `H2`, `BP1`, ...): a fold
     /// or Hopf curve with `--param2` (from `LPC1` or `PD1` of a cycle branch: the curve of
     /// folds or period doublings of cycles), the other branch at a `BP`, cycles with
-    /// `--cycles`;
+    /// `--cycles`; with `--homoclinic`, a point index, `last` or a label of a cycle branch
+    /// (a long-period cycle with its stored profile);
     /// with `--forced`, a special point or point index of a slow-flow branch (`duffing`,
     /// the half-car slow flows) starts the response of its equations of motion
     /// (`duffing-eom`, `halfcar-eom-*`).
