@@ -49,6 +49,12 @@ pub enum SpecialKind {
     /// Flip-Neimark-Sacker point: a period doubling with a pair of multipliers
     /// `e^(+-i theta)`.
     PDNS,
+    /// Neutral saddle on a homoclinic curve: the leading unstable and stable eigenvalues
+    /// of the saddle add up to zero in their real parts.
+    NSS,
+    /// Saddle-node homoclinic point: a real eigenvalue of the saddle of a homoclinic curve
+    /// passes through zero; the curve of homoclinic orbits to a saddle ends there.
+    SNH,
     /// Point where a user function vanishes.
     UZ,
     /// End point of a branch.
@@ -56,7 +62,7 @@ pub enum SpecialKind {
 }
 
 /// Every kind, in the order of [`SpecialKind`].
-pub const ALL_KINDS: [SpecialKind; 19] = [
+pub const ALL_KINDS: [SpecialKind; 21] = [
     SpecialKind::LP,
     SpecialKind::H,
     SpecialKind::BP,
@@ -74,6 +80,8 @@ pub const ALL_KINDS: [SpecialKind; 19] = [
     SpecialKind::R1,
     SpecialKind::R2,
     SpecialKind::PDNS,
+    SpecialKind::NSS,
+    SpecialKind::SNH,
     SpecialKind::UZ,
     SpecialKind::EP,
 ];
@@ -99,6 +107,8 @@ impl SpecialKind {
             SpecialKind::R1 => "R1",
             SpecialKind::R2 => "R2",
             SpecialKind::PDNS => "PDNS",
+            SpecialKind::NSS => "NSS",
+            SpecialKind::SNH => "SNH",
             SpecialKind::UZ => "UZ",
             SpecialKind::EP => "EP",
         }
