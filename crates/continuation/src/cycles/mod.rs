@@ -37,6 +37,7 @@ mod homoclinic;
 pub(crate) mod mesh;
 #[doc(hidden)]
 pub mod periodic_schur;
+mod sparse_system;
 mod start;
 pub(crate) mod trace;
 

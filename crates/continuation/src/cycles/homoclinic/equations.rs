@@ -9,8 +9,8 @@ use crate::codim2::eval2::Eval2;
 use crate::corrector::max_norm;
 use crate::problem::DynProblem;
 
-use super::super::bordered::Triplets;
 use super::super::collocation::Discretisation;
+use super::super::sparse_system::Triplets;
 use super::saddle::Saddle;
 
 /// The linearised equations at an iterate: the Newton matrix, the residual and the

@@ -46,9 +46,9 @@ use crate::settings::Settings;
 use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
 
-use super::bordered::SparseSolver;
 use super::collocation::Discretisation;
 use super::mesh::{adapted_open_mesh, interpolate};
+use super::sparse_system::SparseSolver;
 use super::trace::{cycle_quantities, cycle_quantity_names, profile};
 use super::CycleSettings;
 use saddle::Saddle;
