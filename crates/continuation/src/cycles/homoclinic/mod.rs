@@ -18,7 +18,10 @@
 //! The Newton matrix (`equations`) is assembled as a sparse matrix and factored by faer's sparse LU as
 //! for the curves of cycle bifurcations; its entries are exact (dual numbers) except for
 //! the derivative of the subspace bases, left out (see `saddle`). The mesh is adapted to the
-//! orbit at the start (uniform before it) and then kept.
+//! orbit at the start (uniform before it) and then every `adapt_every` steps of the cycle
+//! settings, as a cycle family's is: far along a curve the orbit changes its shape, and
+//! on a mesh kept from the start the half car's curve was off by 1.4 in `sigma1` with 20
+//! intervals.
 //!
 //! Codimension-two points: the neutral saddle (`NSS`), where the saddle quantity (the
 //! leading unstable and stable eigenvalues' real parts added) vanishes, located by the
@@ -156,6 +159,7 @@ pub fn continue_homoclinic(
         .ok_or(ContinuationError::SingularStart)?;
     let start = HomoclinicPoint {
         y: y0,
+        mesh: curve.disc.mesh.clone(),
         tangent: t0,
         saddle,
     };
@@ -167,6 +171,8 @@ pub fn continue_homoclinic(
 #[derive(Clone, Debug)]
 pub(crate) struct HomoclinicPoint {
     y: Vec<f64>,
+    /// The mesh the orbit's node values are on.
+    mesh: Vec<f64>,
     tangent: Vec<f64>,
     saddle: Saddle,
 }
@@ -218,6 +224,35 @@ impl Curve<'_> {
             *x *= self.cycle.parameter_weight;
         }
         c
+    }
+
+    /// The discretisation of `point`'s orbit (its own mesh).
+    fn disc_of(&self, point: &HomoclinicPoint) -> Discretisation {
+        Discretisation {
+            n: self.disc.n,
+            mesh: point.mesh.clone(),
+            basis: self.disc.basis.clone(),
+        }
+    }
+
+    /// Adapts the mesh to `point`'s orbit and carries the orbit and the unit tangent over
+    /// (the saddle and the parameters are not node values and stay).
+    fn adapt(&mut self, point: &mut HomoclinicPoint) -> Result<(), String> {
+        let nodes = self.nodes();
+        let mesh = adapted_open_mesh(&self.disc, &point.y)?;
+        let carry = |v: &[f64]| {
+            let mut w = interpolate(&self.disc, v, &mesh);
+            w[nodes..].copy_from_slice(&v[nodes..]);
+            w
+        };
+        point.y = carry(&point.y);
+        point.tangent = carry(&point.tangent);
+        self.disc.mesh = mesh.clone();
+        point.mesh = mesh;
+        self.weights = self.disc.node_weights();
+        let norm = self.dot(&point.tangent, &point.tangent).sqrt();
+        point.tangent.iter_mut().for_each(|t| *t /= norm);
+        Ok(())
     }
 
     /// The saddle `f_x(x0)` of the point `y`.
@@ -300,6 +335,22 @@ impl Curve<'_> {
         Some(t)
     }
 
+    /// The unit secant from `from` to `y`: the direction of the next predictor. The
+    /// Newton matrix leaves out the derivative of the subspace bases (see `saddle`), so its
+    /// null vector is off the curve's tangent by an angle that does not shrink with the step
+    /// (0.17 rad on the half car's curve where the orbit's ends lie 1.5e-3 from the
+    /// saddle, where every step then failed the angle test); the secant of two corrected
+    /// points has only the curve's own turning in it.
+    fn secant(&self, from: &HomoclinicPoint, y: &[f64]) -> Option<Vec<f64>> {
+        let mut t: Vec<f64> = y.iter().zip(&from.y).map(|(a, b)| a - b).collect();
+        let norm = self.dot(&t, &t).sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        t.iter_mut().for_each(|x| *x /= norm);
+        Some(t)
+    }
+
     /// The parameters at the curve point `y`.
     fn parameters_at(&self, y: &[f64]) -> Vec<f64> {
         let at = self.nodes() + self.disc.n;
@@ -340,7 +391,8 @@ impl Curve<'_> {
     /// distance from the saddle.
     fn quantities(&self, point: &HomoclinicPoint) -> NamedValues {
         let y = &point.y;
-        let mut values = cycle_quantities(self.problem, &self.parameters_at(y), &self.disc, y);
+        let disc = self.disc_of(point);
+        let mut values = cycle_quantities(self.problem, &self.parameters_at(y), &disc, y);
         values
             .0
             .push(("saddle_quantity".into(), point.saddle.saddle_quantity()));
@@ -407,8 +459,17 @@ impl CurveSystem for Curve<'_> {
         if saddle.split() != from.saddle.split() && same_determinant_sign {
             return None;
         }
-        let tangent = self.tangent(&y, &from.y, &arclength)?;
-        Some((HomoclinicPoint { y, tangent, saddle }, iterations.max(1)))
+        let tangent = self.secant(from, &y)?;
+        let mesh = self.disc.mesh.clone();
+        Some((
+            HomoclinicPoint {
+                y,
+                mesh,
+                tangent,
+                saddle,
+            },
+            iterations.max(1),
+        ))
     }
 
     fn tangent_cosine(&self, a: &HomoclinicPoint, b: &HomoclinicPoint) -> f64 {
@@ -502,7 +563,7 @@ impl CurveSystem for Curve<'_> {
         self.nodes() + self.disc.n + i
     }
 
-    fn accept(&mut self, point: &mut HomoclinicPoint, _steps: usize) -> Result<(), Stop> {
+    fn accept(&mut self, point: &mut HomoclinicPoint, steps: usize) -> Result<(), Stop> {
         let hyperbolicity = point.saddle.hyperbolicity();
         if hyperbolicity < HYPERBOLICITY {
             return Err(Stop::SaddleNotHyperbolic {
@@ -517,7 +578,16 @@ impl CurveSystem for Curve<'_> {
                 bound: self.ends_bound,
             });
         }
+        if self.cycle.adapt_every > 0 && steps % self.cycle.adapt_every == 0 {
+            self.adapt(point)
+                .map_err(|cause| Stop::MeshAdaptation { cause })?;
+        }
         Ok(())
+    }
+
+    fn restart(&mut self, start: &HomoclinicPoint) {
+        self.disc.mesh = start.mesh.clone();
+        self.weights = self.disc.node_weights();
     }
 
     fn detects_closed_curves(&self) -> bool {
@@ -565,7 +635,7 @@ impl CurveSystem for Curve<'_> {
             unstable,
             eigenvalues: Self::eigenvalues(point),
             parameters: Some(self.both_parameters(y)),
-            profile: store_profile.then(|| profile(&self.disc, y)),
+            profile: store_profile.then(|| profile(&self.disc_of(point), y)),
             ..Point::default()
         }
     }
@@ -577,7 +647,7 @@ impl CurveSystem for Curve<'_> {
             derived: self.quantities(&s.point),
             parameters: Some(self.both_parameters(y)),
             eigenvalues: Self::eigenvalues(&s.point),
-            profile: Some(profile(&self.disc, y)),
+            profile: Some(profile(&self.disc_of(&s.point), y)),
             ..SpecialPoint::new(
                 s.kind,
                 label,
