@@ -120,6 +120,8 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
             .is_file());
     }
 
+    homoclinic_plane_agrees(&dir, figures);
+
     let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
     let check = report
         .split("(relative difference ")
@@ -143,12 +145,73 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
         "-58.39",
         "Local maxima of a1",
         "### Equations of motion of `halfcar-1to3-primary-sigma1` in sigma1",
+        "### The homoclinic orbit of `halfcar-1to3-primary-sigma1` in (sigma1, F)",
         "torus (Neimark-Sacker) point",
         "**How large eps may be.**",
     ] {
         assert!(report.contains(needle), "REPORT.md lacks '{needle}'");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The homoclinic orbit that ends the 1:3 primary cycle family, continued in (sigma1, F),
+/// against three other computations that `summary.json` records: the family's own end at
+/// F = 1, a second family traced from the Hopf curve at F = 2 (its period-30 end lies where
+/// the homoclinic curve passes), and the fold curve of equilibria where the homoclinic
+/// curve's saddle becomes a saddle-node; the Bogdanov-Takens point that both the Hopf and
+/// the fold curve locate is the same point; the neutral saddles move by less than 1e-6 when
+/// the mesh is halved.
+fn homoclinic_plane_agrees(dir: &std::path::Path, figures: &[serde_json::Value]) {
+    let run = &figures[1]["runs"][0];
+    assert_eq!(run["problem"], "halfcar-1to3-primary");
+    let planes = run["planes"].as_array().unwrap();
+    assert_eq!(planes.len(), 1, "{planes:?}");
+    let plane = &planes[0];
+    let diff = |key: &str| plane[key]["difference"].as_f64().unwrap().abs();
+    assert!(diff("family_end") < 1e-8, "{plane}");
+    assert!(diff("second_family") < 1e-6, "{plane}");
+    assert!(diff("saddle_node") < 1e-6, "{plane}");
+    let curves = plane["curves"].as_array().unwrap();
+    let located = |kind: &str, label: &str| -> (f64, f64) {
+        let curve = curves.iter().find(|c| c["kind"] == kind).unwrap();
+        let p = curve["located"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["label"] == label)
+            .unwrap_or_else(|| panic!("no {label} on the {kind} curve: {curve}"));
+        (p["first"].as_f64().unwrap(), p["second"].as_f64().unwrap())
+    };
+    let (hopf, fold) = (located("Hopf", "BT1"), located("fold", "BT1"));
+    assert!(
+        (hopf.0 - fold.0).abs() < 1e-8 && (hopf.1 - fold.1).abs() < 1e-8,
+        "{hopf:?} {fold:?}"
+    );
+    // Both neutral saddle-foci (near the BT point and near the end) are located on both
+    // meshes, within 1e-6 of each other.
+    let mesh = plane["mesh_check"].as_array().unwrap();
+    assert_eq!(mesh.len(), 2, "{plane}");
+    for m in mesh {
+        let d = |a: &str, b: &str| (m[a].as_f64().unwrap() - m[b].as_f64().unwrap()).abs();
+        assert!(
+            d("first", "coarse_first") < 1e-6 && d("second", "coarse_second") < 1e-6,
+            "{m}"
+        );
+    }
+    for c in curves {
+        let branch = continuation::Branch::read(&dir.join(c["file"].as_str().unwrap())).unwrap();
+        assert_eq!(branch.points.len(), c["points"].as_u64().unwrap() as usize);
+    }
+    let homoclinic = continuation::Branch::read(
+        &dir.join("halfcar-1to3-primary-sigma1-curve2-H1-homoclinic-F.json"),
+    )
+    .unwrap();
+    assert_eq!(homoclinic.kind, Some(continuation::BranchKind::Homoclinic));
+    for ext in ["svg", "png"] {
+        assert!(dir
+            .join(format!("halfcar-1to3-primary-sigma1-F-plane.{ext}"))
+            .is_file());
+    }
 }
 
 /// The equations of motion themselves (`halfcar-eom-*`) in `summary.json` and their branch

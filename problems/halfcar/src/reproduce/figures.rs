@@ -1,8 +1,8 @@
 //! The figures as panels ([`plot::Panel`]): for each thesis figure the computed curves of
 //! its runs (stable solid, unstable dashed, each curve in its own colour, special points
 //! other than neutral saddles marked) over the equations of motion's responses from them
-//! (black), with enlarged panels of the isolas; and for each run with cycles, the cycle
-//! families.
+//! (black), with enlarged panels of the isolas; for each run with cycles, the cycle
+//! families; and for each run with a homoclinic curve, its plane.
 
 use continuation::{Branch, Point, SpecialKind};
 use plot::{Marker, Panel, PlotError, Series};
@@ -11,6 +11,7 @@ use super::cycles::CycleFamily;
 use super::full_model::FullModel;
 use super::search::Curve;
 use super::thesis::FigureSpec;
+use super::two_parameter::{self, TwoParameter};
 use super::RunResult;
 
 pub use plot::{Figure, FORMATS};
@@ -382,6 +383,198 @@ pub fn cycle_figure(
     Some(Figure {
         stem,
         panels: vec![amplitude, period, orbits],
+        columns: 3,
+    })
+}
+
+/// Orbits drawn in the phase-plane panel of a homoclinic curve.
+const HOMOCLINIC_ORBITS: usize = 5;
+
+/// The `(first, second)` parameter pairs of a plane curve's points.
+fn plane_points(branch: &Branch) -> Vec<(f64, f64)> {
+    branch
+        .points
+        .iter()
+        .map(|p| {
+            let second = p
+                .parameters
+                .as_ref()
+                .and_then(|v| v.get(two_parameter::SECOND))
+                .unwrap_or(f64::NAN);
+            (p.parameter, second)
+        })
+        .collect()
+}
+
+/// The Hopf curve as lines: solid where the critical eigenvalues are `+-i omega`, dashed
+/// where they are a real pair `+-lambda` (the neutral saddles past a Bogdanov-Takens
+/// point, which the same equations continue).
+fn hopf_series(curve: &two_parameter::PlaneCurve, color: usize) -> Vec<Series> {
+    let mut lines: Vec<Series> = Vec::new();
+    let xy = plane_points(&curve.branch);
+    for (p, &xy) in curve.branch.points.iter().zip(&xy) {
+        let dashed = two_parameter::critical_frequency(&p.eigenvalues).is_none();
+        match lines.last_mut() {
+            Some(line) if line.dashed == dashed => line.points.push(xy),
+            last => {
+                let joint = last.and_then(|l| l.points.last().copied());
+                lines.push(Series {
+                    points: joint.into_iter().chain([xy]).collect(),
+                    dashed,
+                    color,
+                    ..Default::default()
+                });
+            }
+        }
+    }
+    if let Some(first) = lines.iter_mut().find(|l| !l.dashed) {
+        first.label = format!("Hopf curve from {}", curve.from);
+    }
+    if let Some(first) = lines.iter_mut().find(|l| l.dashed) {
+        first.label = "neutral saddles (same curve)".into();
+    }
+    lines
+}
+
+/// The figure `<stem>` of a run's planes (`None` without any): (a) the fold, Hopf and
+/// homoclinic curves in the plane of `free` and `F` with their codimension-two points,
+/// (b) the saddle quantity along the homoclinic curves, (c) orbits of the homoclinic
+/// curves in the (p1, q1) plane.
+pub fn plane_figure(stem: String, free: &str, planes: &[TwoParameter]) -> Option<Figure> {
+    if planes.is_empty() {
+        return None;
+    }
+    let second = two_parameter::SECOND;
+    let mut plane = Panel {
+        title: format!("(a) curves in ({free}, {second})"),
+        x_label: free.into(),
+        y_label: second.into(),
+        ..Default::default()
+    };
+    let mut quantity = Panel {
+        title: "(b) saddle quantity along the homoclinic curve".into(),
+        x_label: second.into(),
+        y_label: "saddle quantity".into(),
+        ..Default::default()
+    };
+    let mut orbits = Panel {
+        title: "(c) homoclinic orbits in the (p1, q1) plane".into(),
+        x_label: "p1".into(),
+        y_label: "q1".into(),
+        ..Default::default()
+    };
+    for (k, two) in planes.iter().enumerate() {
+        let curves: [(&str, Option<&two_parameter::PlaneCurve>, usize); 2] = [
+            ("homoclinic", Some(&two.homoclinic), 1),
+            ("Hopf", two.hopf.as_ref(), 2),
+        ];
+        let folds = two.folds.iter().map(|c| ("fold", Some(c), 3));
+        for (name, curve, color) in curves.into_iter().chain(folds) {
+            let Some(curve) = curve else { continue };
+            if name == "Hopf" {
+                plane.series.extend(hopf_series(curve, color + 3 * k));
+            } else {
+                plane.series.push(Series {
+                    label: format!("{name} curve from {}", curve.from),
+                    points: plane_points(&curve.branch),
+                    dashed: false,
+                    color: color + 3 * k,
+                });
+            }
+            for sp in &curve.branch.special_points {
+                if sp.kind == SpecialKind::UZ {
+                    continue;
+                }
+                let Some(y) = sp.parameters.as_ref().and_then(|v| v.get(second)) else {
+                    continue;
+                };
+                // A point both curves locate (a Bogdanov-Takens point) is marked once.
+                let label = sp.label.clone();
+                if plane
+                    .markers
+                    .iter()
+                    .any(|m| m.label == label && (m.x - sp.parameter).abs() < 1e-6)
+                {
+                    continue;
+                }
+                plane.markers.push(Marker {
+                    x: sp.parameter,
+                    y,
+                    label,
+                });
+            }
+        }
+        let h = &two.homoclinic.branch;
+        quantity.series.push(Series {
+            label: format!("from {}", two.homoclinic.from),
+            points: h
+                .points
+                .iter()
+                .filter_map(|p| {
+                    let second = p.parameters.as_ref()?.get(second)?;
+                    Some((second, p.derived.get("saddle_quantity")?))
+                })
+                .collect(),
+            dashed: false,
+            color: 1 + 3 * k,
+        });
+        for sp in h
+            .special_points
+            .iter()
+            .filter(|s| s.kind == SpecialKind::NSS)
+        {
+            if let Some(y) = sp.parameters.as_ref().and_then(|v| v.get(second)) {
+                quantity.markers.push(Marker {
+                    x: y,
+                    y: 0.0,
+                    label: sp.label.clone(),
+                });
+            }
+        }
+        let stored: Vec<&Point> = h.points.iter().filter(|p| p.profile.is_some()).collect();
+        let second_at = |p: &Point| {
+            p.parameters
+                .as_ref()
+                .and_then(|v| v.get(second))
+                .unwrap_or(f64::NAN)
+        };
+        let (lo, hi) = stored
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(second_at(p)), hi.max(second_at(p)))
+            });
+        // Nearest to equally spaced values of the second parameter (the curve may crowd
+        // many look-alike points where its steps are small).
+        let mut picks: Vec<usize> = Vec::new();
+        for j in 0..HOMOCLINIC_ORBITS {
+            let target = lo + (hi - lo) * j as f64 / (HOMOCLINIC_ORBITS - 1) as f64;
+            let best = (0..stored.len()).min_by(|&a, &b| {
+                (second_at(stored[a]) - target)
+                    .abs()
+                    .total_cmp(&(second_at(stored[b]) - target).abs())
+            });
+            if let Some(best) = best.filter(|b| !picks.contains(b)) {
+                picks.push(best);
+            }
+        }
+        for (j, &k) in picks.iter().enumerate() {
+            let p = stored[k];
+            let profile = p.profile.as_ref().expect("filtered on stored profiles");
+            orbits.series.push(Series {
+                label: format!(
+                    "{free} = {:.4}, {second} = {:.4}",
+                    p.parameter,
+                    second_at(p)
+                ),
+                points: profile.x.iter().map(|x| (x[0], x[1])).collect(),
+                dashed: false,
+                color: 2 + j,
+            });
+        }
+    }
+    Some(Figure {
+        stem,
+        panels: vec![plane, quantity, orbits],
         columns: 3,
     })
 }

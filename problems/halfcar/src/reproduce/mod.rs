@@ -3,7 +3,9 @@
 //! found by [`continuation::explore`] ([`search`]), the limit cycles from its Hopf points
 //! with their checks ([`cycles`]), the periodic responses of the equations of motion
 //! themselves at small eps and their convergence to the slow flows ([`full_model`]), the
-//! figures as panels ([`figures`]) and the report
+//! homoclinic orbit that ends a cycle family with the fold and Hopf curves in the plane of
+//! the run's parameter and `F` ([`two_parameter`]), the figures as panels ([`figures`]) and
+//! the report
 //! ([`report`]), all next to the values the thesis prints ([`thesis`]), which are reference
 //! data only.
 //!
@@ -29,6 +31,8 @@ pub mod full_model_report;
 pub mod report;
 pub mod search;
 pub mod thesis;
+pub mod two_parameter;
+pub mod two_parameter_report;
 
 use continuation::explore::{ExploreOptions, ExploreStats};
 use continuation::{Branch, ContinuationError};
@@ -38,6 +42,7 @@ pub use figures::Figure;
 pub use full_model::FullModel;
 pub use search::{Curve, SeedDensity};
 use thesis::{FigureSpec, RunSpec};
+pub use two_parameter::TwoParameter;
 
 /// Why the reproduction failed.
 #[derive(Debug)]
@@ -111,6 +116,9 @@ pub struct RunResult {
     pub cycle_failures: Vec<CycleFailure>,
     /// The equations of motion's responses of the curves.
     pub full_model: FullModel,
+    /// The homoclinic curves of the families that end at one, with the fold and Hopf curves
+    /// in the plane of the run's parameter and `F`.
+    pub planes: Vec<TwoParameter>,
 }
 
 /// The result of [`reproduce`].
@@ -133,13 +141,18 @@ pub struct Reproduction {
 
 impl Reproduction {
     /// Every branch to write, with its file name: the curves of each run, its cycle
-    /// families, then the equations of motion's responses drawn.
+    /// families, the equations of motion's responses drawn, then the curves of its planes.
     pub fn branch_files(&self) -> impl Iterator<Item = (&str, &Branch)> {
         self.runs.iter().flatten().flat_map(|run| {
             let curves = run.curves.iter().map(|c| (c.file.as_str(), &c.branch));
             let cycles = run.cycles.iter().map(|f| (f.file.as_str(), &f.branch));
             let responses = run.full_model.drawn().map(|(file, r)| (file, &r.branch));
-            curves.chain(cycles).chain(responses)
+            let planes = run
+                .planes
+                .iter()
+                .flat_map(TwoParameter::curves)
+                .map(|c| (c.file.as_str(), &c.branch));
+            curves.chain(cycles).chain(responses).chain(planes)
         })
     }
 
@@ -157,6 +170,11 @@ impl Reproduction {
 /// Stem of the cycle figure of a run.
 fn cycle_figure_stem(spec: &RunSpec) -> String {
     format!("{}-cycles", spec.id)
+}
+
+/// Stem of the figure of a run's planes.
+fn plane_figure_stem(spec: &RunSpec) -> String {
+    format!("{}-{}-plane", spec.id, two_parameter::SECOND)
 }
 
 /// `text` with `section` inserted before the first line starting with `heading` (at the end
@@ -196,9 +214,13 @@ pub fn reproduce_with_progress(
             let found = search::search(spec, density)?;
             let (families, failures) = cycles::trace_families(spec, &found.curves)?;
             let full_model = full_model::trace_responses(spec, &found.curves)?;
+            let planes = two_parameter::trace_planes(spec, &found.curves, &families)?;
             if let Some(f) =
                 figures::cycle_figure(cycle_figure_stem(spec), spec.free, &found.curves, &families)
             {
+                cycle_figures.push(f);
+            }
+            if let Some(f) = figures::plane_figure(plane_figure_stem(spec), spec.free, &planes) {
                 cycle_figures.push(f);
             }
             fig_runs.push(RunResult {
@@ -210,6 +232,7 @@ pub fn reproduce_with_progress(
                 cycles: families,
                 cycle_failures: failures,
                 full_model,
+                planes,
             });
             done += 1;
             progress(stage, done, total);

@@ -13,6 +13,7 @@ use super::figures::{curve_name, derived, Figure};
 use super::full_model_report;
 use super::search::{Curve, SeedDensity, GUESS_BOX};
 use super::thesis::{Amplitude, FigureSpec, Printed, PrintedKind, RunSpec};
+use super::two_parameter_report;
 use super::RunResult;
 
 /// Schema name of `summary.json`.
@@ -706,6 +707,12 @@ pub fn report(
                 &run.cycles,
                 &files_of(figures, &stem),
             );
+            two_parameter_report::section(
+                &mut w.sections,
+                spec,
+                &run.planes,
+                &files_of(figures, &super::plane_figure_stem(spec)),
+            );
             full_model_report::section(&mut w.sections, spec, &run.full_model);
         }
     }
@@ -849,6 +856,7 @@ pub fn summary_json(figs: &[FigureSpec], runs: &[Vec<RunResult>]) -> serde_json:
                 "curves": curves,
                 "cycle_families": cycles,
                 "equations_of_motion": full_model_report::summary(spec, &run.full_model),
+                "planes": two_parameter_report::summary(&run.planes),
             }));
         }
         figures.push(serde_json::json!({ "figure": fig.id, "runs": run_list }));
