@@ -235,8 +235,8 @@ impl Curve<'_> {
         }
     }
 
-    /// Adapts the mesh to `point`'s orbit and carries the orbit and the unit tangent over
-    /// (the saddle and the parameters are not node values and stay).
+    /// Adapts the mesh to `point`'s orbit, carries the orbit and the unit tangent over (the
+    /// saddle and the parameters are not node values) and corrects the orbit on the new mesh.
     fn adapt(&mut self, point: &mut HomoclinicPoint) -> Result<(), String> {
         let nodes = self.nodes();
         let mesh = adapted_open_mesh(&self.disc, &point.y)?;
@@ -245,13 +245,27 @@ impl Curve<'_> {
             w[nodes..].copy_from_slice(&v[nodes..]);
             w
         };
-        point.y = carry(&point.y);
+        let interpolated = carry(&point.y);
         point.tangent = carry(&point.tangent);
         self.disc.mesh = mesh.clone();
         point.mesh = mesh;
         self.weights = self.disc.node_weights();
         let norm = self.dot(&point.tangent, &point.tangent).sqrt();
         point.tangent.iter_mut().for_each(|t| *t /= norm);
+        // Corrected on the new mesh with the second parameter fixed, so that the next
+        // secant holds no interpolation error (a secant from an interpolated point turned a
+        // coarse-mesh curve back on itself).
+        let p2 = nodes + self.disc.n + 1;
+        let mut fixed = vec![0.0; interpolated.len()];
+        fixed[p2] = 1.0;
+        let value = interpolated[p2];
+        let (y, saddle, _) = self
+            .newton(interpolated.clone(), &interpolated, &fixed, &|y| {
+                y[p2] - value
+            })
+            .ok_or("Newton failed on the adapted mesh")?;
+        point.y = y;
+        point.saddle = saddle;
         Ok(())
     }
 
