@@ -142,3 +142,81 @@ fn the_lorenz_homoclinic_curve_passes_through_rho_13_926557_at_beta_8_3() {
         "{err}"
     );
 }
+
+/// `--from BT1 --homoclinic` on a fold curve file of the Bogdanov-Takens normal form
+/// (`bogdanov-takens`, `s = -1`): the homoclinic curve emanating from BT, read at
+/// `beta2 = -0.05`, lies at `beta1 / beta2^2 = -6/25` to the order-`beta2` correction
+/// measured in the engine's test (`-0.2386`); a BT point near no homoclinic orbit on the
+/// allowed side (`--min2 0`: the Hopf curve leaves BT towards `beta2 < 0`) is a clear error
+/// naming each offset tried.
+#[test]
+fn the_homoclinic_curve_from_a_bogdanov_takens_point_is_beta1_minus_6_25_beta2_squared() {
+    let equilibria = run(
+        &[
+            "bogdanov-takens",
+            "--param",
+            "beta1",
+            "--set",
+            "beta1=0",
+            "--start",
+            "x=-1",
+            "--min",
+            "-1",
+            "--max",
+            "1",
+            "--direction",
+            "both",
+        ],
+        "bt-eq.json",
+    );
+    let fold = run(
+        &[
+            equilibria.to_str().unwrap(),
+            "--from",
+            "LP1",
+            "--param",
+            "beta1",
+            "--param2",
+            "beta2",
+            "--direction",
+            "both",
+            "--min2",
+            "-1",
+            "--max2",
+            "1",
+        ],
+        "bt-fold.json",
+    );
+    let from_bt = [
+        fold.to_str().unwrap(),
+        "--from",
+        "BT1",
+        "--homoclinic",
+        "--param",
+        "beta1",
+        "--param2",
+        "beta2",
+        "--direction",
+        "both",
+    ];
+    let mut args = from_bt.to_vec();
+    args.extend_from_slice(&["--min2", "-0.2", "--max2", "0", "--at", "beta2=-0.05"]);
+    let curve = Branch::read(&run(&args, "bt-homoclinic.json")).unwrap();
+    assert_eq!(curve.kind, Some(BranchKind::Homoclinic));
+    let uz = curve
+        .special_points
+        .iter()
+        .find(|s| s.kind == SpecialKind::UZ)
+        .expect("the curve crosses beta2 = -0.05");
+    let ratio = uz.parameter / 0.05f64.powi(2);
+    assert!((ratio + 0.2386).abs() < 1e-3, "beta1 / beta2^2 = {ratio}");
+
+    let mut args = from_bt.to_vec();
+    args.extend_from_slice(&["--min2", "0", "--max2", "1"]);
+    let err = failure(&args);
+    assert!(
+        err.contains("no homoclinic orbit was reached from the Bogdanov-Takens point")
+            && err.contains("no Hopf point on the equilibria"),
+        "{err}"
+    );
+}

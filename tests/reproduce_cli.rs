@@ -158,7 +158,8 @@ fn reproduce_writes_figures_branches_and_report_with_the_isola() {
 /// against three other computations that `summary.json` records: the family's own end at
 /// F = 1, a second family traced from the Hopf curve at F = 2 (its period-30 end lies where
 /// the homoclinic curve passes), and the fold curve of equilibria where the homoclinic
-/// curve's saddle becomes a saddle-node; the Bogdanov-Takens point that both the Hopf and
+/// curve's saddle becomes a saddle-node; the curve started from the Bogdanov-Takens point
+/// passes F = 2 where the curve from the family does; the BT point that both the Hopf and
 /// the fold curve locate is the same point; the neutral saddles move by less than 1e-6 when
 /// the mesh is halved.
 fn homoclinic_plane_agrees(dir: &std::path::Path, figures: &[serde_json::Value]) {
@@ -171,6 +172,9 @@ fn homoclinic_plane_agrees(dir: &std::path::Path, figures: &[serde_json::Value])
     assert!(diff("family_end") < 1e-8, "{plane}");
     assert!(diff("second_family") < 1e-6, "{plane}");
     assert!(diff("saddle_node") < 1e-6, "{plane}");
+    // The curve started from the BT point (another truncation interval) passes F = 2 at
+    // the same sigma1.
+    assert!(diff("two_starts") < 1e-8, "{plane}");
     let curves = plane["curves"].as_array().unwrap();
     let located = |kind: &str, label: &str| -> (f64, f64) {
         let curve = curves.iter().find(|c| c["kind"] == kind).unwrap();

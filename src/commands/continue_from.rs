@@ -3,7 +3,9 @@
 //! equilibria or a fold or period-doubling curve of cycles in two parameters
 //! (`--param2`), the second branch at a branch point (`BP`), or the family of periodic
 //! orbits born at a Hopf point or a period doubling (`--cycles`); from a long-period
-//! cycle (`--from N|last|LABEL --homoclinic --param2`), the homoclinic orbit it lies near.
+//! cycle (`--from N|last|LABEL --homoclinic --param2`), the homoclinic orbit it lies near,
+//! and from a Bogdanov-Takens point (`--from BT1 --homoclinic --param2`), the homoclinic
+//! curve that emanates from it.
 
 use std::path::Path;
 
@@ -22,7 +24,14 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let path = Path::new(&args.problem);
     let stage = format!("continuing from {label} in {}", args.param);
-    let (branch, suffix, problem) = if args.homoclinic {
+    let (branch, suffix, problem) = if args.homoclinic && is_bogdanov_takens(path, label) {
+        let from = load(path, label, &args.model, &args.param)?;
+        let mut branch = crate::progress::counting_points(&stage, || {
+            super::continue_homoclinic::run_from_bogdanov_takens(&from, args)
+        })?;
+        branch.model = from.model.clone();
+        (branch, "homoclinic".to_owned(), from.source.problem)
+    } else if args.homoclinic {
         let from = load_cycle(path, label, &args.model, &args.param)?;
         let mut branch = crate::progress::counting_points(&stage, || {
             super::continue_homoclinic::run(&from, args)
@@ -45,6 +54,16 @@ pub fn run(args: &Args) -> Result<()> {
         .clone()
         .unwrap_or_else(|| format!("output/{stem}-{label}-{suffix}.json"));
     crate::summary::write_and_summarise(&branch, &Destination::parse(&out, "--out")?)
+}
+
+/// Whether `label` names a Bogdanov-Takens point of the branch file `path` (a file that
+/// cannot be read is left to the cycle start, which names the problem).
+fn is_bogdanov_takens(path: &Path, label: &str) -> bool {
+    crate::branch_file::read(path).is_ok_and(|b| {
+        b.special_points
+            .iter()
+            .any(|s| s.label == label && s.kind == SpecialKind::BT)
+    })
 }
 
 /// The run `--from LABEL` asks for by the point's kind and the options, with the suffix of

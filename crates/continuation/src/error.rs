@@ -342,6 +342,16 @@ pub enum ContinuationError {
         /// The distance the ends of the truncated orbit must come within.
         bound: f64,
     },
+    /// No offset of the second parameter from a Bogdanov-Takens point gave a Hopf point
+    /// whose cycles approach a homoclinic orbit.
+    #[error(
+        "no homoclinic orbit was reached from the Bogdanov-Takens point through the cycles of \
+         a nearby Hopf point: {tried}"
+    )]
+    NoHomoclinicNearBogdanovTakens {
+        /// Each offset tried and why it failed.
+        tried: String,
+    },
     /// A stored cycle profile whose mesh, collocation degree and nodes do not fit together.
     #[error(
         "the cycle profile is inconsistent: {mesh} mesh points, {ncol} collocation points, \

@@ -89,9 +89,9 @@ pub use branch::{
 pub use codim2::{continue_fold_curve, continue_hopf_curve};
 pub use cycles::{
     continue_cycle_bifurcation_curve, continue_cycles, continue_homoclinic,
-    continue_period_doubled, fold_curve_from_generalised_hopf, CycleBifurcation,
-    CycleBifurcationPoint, CycleSettings, GeneralisedHopfPoint, HopfPoint, LongPeriodCycle,
-    PeriodDoublingPoint,
+    continue_homoclinic_from_bogdanov_takens, continue_period_doubled,
+    fold_curve_from_generalised_hopf, CycleBifurcation, CycleBifurcationPoint, CycleSettings,
+    GeneralisedHopfPoint, HopfPoint, LongPeriodCycle, PeriodDoublingPoint,
 };
 pub use equilibria::{continue_branch, continue_branch_from};
 pub use error::ContinuationError;

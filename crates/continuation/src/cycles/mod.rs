@@ -44,7 +44,9 @@ pub(crate) mod trace;
 pub use bifurcation_curve::continue_cycle_bifurcation_curve;
 pub use bordered::CycleBifurcation;
 pub use generalised_hopf::{fold_curve_from_generalised_hopf, GeneralisedHopfPoint};
-pub use homoclinic::{continue_homoclinic, LongPeriodCycle};
+pub use homoclinic::{
+    continue_homoclinic, continue_homoclinic_from_bogdanov_takens, LongPeriodCycle,
+};
 pub use trace::{continue_cycles, continue_period_doubled, MULTIPLIER_TRUST};
 
 use serde::{Deserialize, Serialize};

@@ -464,8 +464,9 @@ pub fn plane_figure(stem: String, free: &str, planes: &[TwoParameter]) -> Option
         ..Default::default()
     };
     for (k, two) in planes.iter().enumerate() {
-        let curves: [(&str, Option<&two_parameter::PlaneCurve>, usize); 2] = [
+        let curves: [(&str, Option<&two_parameter::PlaneCurve>, usize); 3] = [
             ("homoclinic", Some(&two.homoclinic), 1),
+            ("homoclinic", two.from_bogdanov_takens.as_ref(), 4),
             ("Hopf", two.hopf.as_ref(), 2),
         ];
         let folds = two.folds.iter().map(|c| ("fold", Some(c), 3));

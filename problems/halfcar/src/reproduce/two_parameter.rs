@@ -17,8 +17,9 @@ use std::time::Instant;
 use continuation::cycles::{CycleSettings, HopfPoint, LongPeriodCycle};
 use continuation::termination::Stop;
 use continuation::{
-    continue_cycles, continue_fold_curve, continue_homoclinic, continue_hopf_curve, Branch,
-    Direction, DynProblem, ParameterValue, Settings, SpecialKind, SpecialPoint,
+    continue_cycles, continue_fold_curve, continue_homoclinic,
+    continue_homoclinic_from_bogdanov_takens, continue_hopf_curve, Branch, Direction, DynProblem,
+    ParameterValue, Settings, SpecialKind, SpecialPoint,
 };
 
 use super::cycles::{CycleFamily, MAX_PERIOD, NTST};
@@ -77,12 +78,18 @@ pub struct TwoParameter {
     pub saddle_node: Option<SaddleNodeCheck>,
     /// The same curve on [`HOMOCLINIC_CHECK_NTST`] intervals.
     pub coarse: Option<Branch>,
+    /// The homoclinic curve from the Bogdanov-Takens point of the fold curves (another
+    /// start, so another truncation interval).
+    pub from_bogdanov_takens: Option<PlaneCurve>,
+    /// Both homoclinic curves at [`CHECK_SECOND`]: `(from the family, from BT)`.
+    pub two_starts: Option<(f64, f64)>,
 }
 
 impl TwoParameter {
     /// The curves to write and draw: the homoclinic curve, the Hopf curve, the fold curves.
     pub fn curves(&self) -> impl Iterator<Item = &PlaneCurve> {
         std::iter::once(&self.homoclinic)
+            .chain(self.from_bogdanov_takens.iter())
             .chain(self.hopf.iter())
             .chain(self.folds.iter())
     }
@@ -259,7 +266,7 @@ fn plane_of(
             free[1],
             &hopf_point.x,
             omega,
-            &plane_settings(spec, CURVE_STEPS, vec![check]),
+            &plane_settings(spec, CURVE_STEPS, vec![check.clone()]),
             SECOND_RANGE,
         )
         .ok()
@@ -340,6 +347,49 @@ fn plane_of(
             smallest_eigenvalue: smallest,
         })
     });
+    let started = Instant::now();
+    let from_bogdanov_takens = folds.iter().find_map(|fold| {
+        let bt = fold
+            .branch
+            .special_points
+            .iter()
+            .find(|s| s.kind == SpecialKind::BT)?;
+        let mut p = base.to_vec();
+        for (k, name) in free.iter().zip([spec.free, SECOND]) {
+            p[*k] = bt.parameters.as_ref()?.get(name)?;
+        }
+        let settings = plane_settings(spec, HOMOCLINIC_STEPS, vec![check.clone()]);
+        // The family's period bound is the engine's, relative to the Hopf period (near BT
+        // the Hopf period is long, and the run's bound would end the family too early).
+        let mesh = CycleSettings {
+            ntst: HOMOCLINIC_NTST,
+            max_period: f64::INFINITY,
+            ..cycle_settings()
+        };
+        let branch = continue_homoclinic_from_bogdanov_takens(
+            problem,
+            &p,
+            free,
+            &bt.x,
+            &settings,
+            &mesh,
+            SECOND_RANGE,
+        )
+        .ok()?;
+        Some(PlaneCurve {
+            from: bt.label.clone(),
+            file: fold
+                .file
+                .replace("-fold-F.json", &format!("-{}-homoclinic-F.json", bt.label)),
+            branch,
+            seconds: started.elapsed().as_secs_f64(),
+        })
+    });
+    let two_starts = from_bogdanov_takens.as_ref().and_then(|bt| {
+        let a = at_second(&homoclinic.branch, CHECK_SECOND, f64::NAN)?;
+        let b = at_second(&bt.branch, CHECK_SECOND, a.parameter)?;
+        Some((a.parameter, b.parameter))
+    });
     Some(TwoParameter {
         family: f,
         second_value,
@@ -350,6 +400,8 @@ fn plane_of(
         second_family,
         saddle_node,
         coarse,
+        from_bogdanov_takens,
+        two_starts,
     })
 }
 

@@ -101,6 +101,9 @@ pub fn section(out: &mut String, spec: &RunSpec, planes: &[TwoParameter], files:
     );
     for plane in planes {
         curve_row(out, "homoclinic", &plane.homoclinic);
+        if let Some(h) = &plane.from_bogdanov_takens {
+            curve_row(out, "homoclinic", h);
+        }
         if let Some(h) = &plane.hopf {
             curve_row(out, "Hopf", h);
         }
@@ -193,6 +196,20 @@ pub fn section(out: &mut String, spec: &RunSpec, planes: &[TwoParameter], files:
                 s.homoclinic - s.fold
             );
         }
+        if let (Some(bt), Some((a, b))) = (&plane.from_bogdanov_takens, plane.two_starts) {
+            let _ = writeln!(
+                out,
+                "- from {} (through the cycles of a Hopf point at {SECOND} = {:.6}, a \
+                 truncation interval 2T = {:.4} instead of {:.4}), the homoclinic curve passes \
+                 {free} = {b:.10} at {SECOND} = {CHECK_SECOND}, the curve from the family \
+                 {a:.10} (difference {:.1e}).",
+                bt.from,
+                start_second(&bt.branch),
+                truncation(&bt.branch),
+                truncation(&plane.homoclinic.branch),
+                b - a
+            );
+        }
         for (label, fine, coarse) in mesh_pairs(plane) {
             let _ = writeln!(
                 out,
@@ -266,6 +283,29 @@ pub fn section(out: &mut String, spec: &RunSpec, planes: &[TwoParameter], files:
     );
 }
 
+/// The truncation interval `2T` a homoclinic branch records.
+fn truncation(branch: &Branch) -> f64 {
+    branch.settings["truncation_time"]
+        .as_f64()
+        .unwrap_or(f64::NAN)
+}
+
+/// The second parameter at the start of a homoclinic curve traced both ways: the point
+/// where the backward run ends and the forward run begins.
+fn start_second(branch: &Branch) -> f64 {
+    let backward = branch
+        .termination
+        .ends
+        .iter()
+        .find(|e| e.side == continuation::termination::Side::Backward)
+        .map_or(0, |e| e.steps);
+    branch
+        .points
+        .get(backward)
+        .and_then(|p| p.parameters.as_ref()?.get(SECOND))
+        .unwrap_or(f64::NAN)
+}
+
 /// A located point's label with its `(first, second)` parameters on the fine and on the
 /// coarse mesh.
 type MeshPair = (String, (f64, f64), (f64, f64));
@@ -299,7 +339,11 @@ fn mesh_pairs(plane: &TwoParameter) -> Vec<MeshPair> {
 
 /// The kind of plane curve `c` of `plane`, for tables.
 fn kind_name(c: &PlaneCurve, plane: &TwoParameter) -> &'static str {
-    if std::ptr::eq(c, &plane.homoclinic) {
+    let from_bt = plane
+        .from_bogdanov_takens
+        .as_ref()
+        .is_some_and(|h| std::ptr::eq(c, h));
+    if std::ptr::eq(c, &plane.homoclinic) || from_bt {
         "homoclinic"
     } else if plane.hopf.as_ref().is_some_and(|h| std::ptr::eq(c, h)) {
         "Hopf"
@@ -390,6 +434,11 @@ pub fn summary(planes: &[TwoParameter]) -> serde_json::Value {
                     "difference": s.homoclinic - s.fold,
                 })),
                 "mesh_check": mesh,
+                "two_starts": plane.two_starts.map(|(a, b)| serde_json::json!({
+                    "from_family": a,
+                    "from_bogdanov_takens": b,
+                    "difference": b - a,
+                })),
                 "coarse_ntst": HOMOCLINIC_CHECK_NTST,
             })
         })

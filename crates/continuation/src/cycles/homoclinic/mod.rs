@@ -31,10 +31,12 @@
 //! pair nears the imaginary axis: a Hopf point of the saddle; a step across it is
 //! refused) and where the orbit's ends leave the saddle's neighbourhood.
 
+mod bogdanov_takens;
 mod equations;
 mod saddle;
 mod start;
 
+pub use bogdanov_takens::continue_homoclinic_from_bogdanov_takens;
 pub use start::LongPeriodCycle;
 
 use nalgebra::DMatrix;

@@ -199,3 +199,86 @@ fn the_loop_curve_ends_at_the_saddle_node_homoclinic_point_where_z1_loses_its_st
     let last = curve.points.last().unwrap().parameters.as_ref().unwrap();
     assert!((last.get("b").unwrap() - b).abs() < 1e-12, "{last:?}");
 }
+
+/// Bogdanov-Takens normal form `x' = y, y' = beta1 + beta2 x + x^2 - x y` (Kuznetsov,
+/// Elements, section 8.4, `s = -1`): the BT point at `beta = 0`, `x = 0`; the Hopf curve
+/// `beta1 = 0, beta2 < 0`; the homoclinic curve `beta1 = -(6/25) beta2^2 + o(beta2^2)`.
+struct BogdanovTakens(ProblemInfo);
+
+impl Problem for BogdanovTakens {
+    fn info(&self) -> &ProblemInfo {
+        &self.0
+    }
+    fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+        let (u, v) = (x[0], x[1]);
+        f[0] = v;
+        f[1] = p[0] + p[1] * u + u * u - u * v;
+    }
+}
+
+/// From the BT point (reached through the cycles of a nearby Hopf point) the homoclinic
+/// curve is `beta1 / beta2^2 -> -6/25` as `beta2 -> 0-`: measured at four values of `beta2`
+/// halving towards BT, the difference from -6/25 halves with them (order 1: the next term is
+/// `beta2^3`).
+#[test]
+fn the_homoclinic_curve_from_a_bogdanov_takens_point_follows_beta1_minus_6_25_beta2_squared() {
+    let problem = BogdanovTakens(
+        ProblemInfo::builder("bogdanov-takens")
+            .variable("x", 0.0)
+            .variable("y", 0.0)
+            .parameter("beta1", 0.0, "")
+            .parameter("beta2", 0.0, "")
+            .build()
+            .unwrap(),
+    );
+    let values = [-0.1, -0.05, -0.025, -0.0125];
+    let settings = Settings {
+        param_min: -1.0,
+        param_max: 1.0,
+        direction: Direction::Both,
+        max_steps: 300,
+        at: values
+            .iter()
+            .map(|&value| crate::settings::ParameterValue {
+                parameter: "beta2".into(),
+                value,
+            })
+            .collect(),
+        ..Settings::default()
+    };
+    let cycle = CycleSettings {
+        ntst: 40,
+        ..CycleSettings::default()
+    };
+    let curve = super::continue_homoclinic_from_bogdanov_takens(
+        &problem,
+        &[0.0, 0.0],
+        [0, 1],
+        &[0.0, 0.0],
+        &settings,
+        &cycle,
+        (-0.2, 0.0),
+    )
+    .unwrap();
+    let differences: Vec<f64> = values
+        .iter()
+        .map(|&b2| {
+            let sp = curve
+                .special_points
+                .iter()
+                .find(|s| {
+                    s.kind == SpecialKind::UZ
+                        && s.parameters.as_ref().unwrap().get("beta2") == Some(b2)
+                })
+                .unwrap_or_else(|| {
+                    panic!("no point at beta2 = {b2}: {}", curve.termination.reason)
+                });
+            sp.parameter / (b2 * b2) + 6.0 / 25.0
+        })
+        .collect();
+    for w in differences.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!((0.9..=1.1).contains(&order), "{differences:?}");
+    }
+    assert!(differences[3].abs() < 1e-3, "{differences:?}");
+}
