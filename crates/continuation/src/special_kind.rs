@@ -50,8 +50,14 @@ pub enum SpecialKind {
     /// `e^(+-i theta)`.
     PDNS,
     /// Neutral saddle on a homoclinic curve: the leading unstable and stable eigenvalues
-    /// of the saddle add up to zero in their real parts.
+    /// of the saddle, both real, add up to zero.
     NSS,
+    /// Neutral saddle-focus on a homoclinic curve: the saddle quantity is zero and one of
+    /// the leading eigenvalues (stable or unstable) is a complex pair.
+    NSF,
+    /// Neutral bi-focus on a homoclinic curve: the saddle quantity is zero and both
+    /// leading eigenvalues are complex pairs.
+    NFF,
     /// Saddle-node homoclinic point: a real eigenvalue of the saddle of a homoclinic curve
     /// passes through zero; the curve of homoclinic orbits to a saddle ends there.
     SNH,
@@ -62,7 +68,7 @@ pub enum SpecialKind {
 }
 
 /// Every kind, in the order of [`SpecialKind`].
-pub const ALL_KINDS: [SpecialKind; 21] = [
+pub const ALL_KINDS: [SpecialKind; 23] = [
     SpecialKind::LP,
     SpecialKind::H,
     SpecialKind::BP,
@@ -81,12 +87,20 @@ pub const ALL_KINDS: [SpecialKind; 21] = [
     SpecialKind::R2,
     SpecialKind::PDNS,
     SpecialKind::NSS,
+    SpecialKind::NSF,
+    SpecialKind::NFF,
     SpecialKind::SNH,
     SpecialKind::UZ,
     SpecialKind::EP,
 ];
 
 impl SpecialKind {
+    /// Whether this is a zero of a homoclinic curve's saddle quantity: `NSS`, `NSF` or
+    /// `NFF`.
+    pub fn is_neutral_saddle(self) -> bool {
+        matches!(self, SpecialKind::NSS | SpecialKind::NSF | SpecialKind::NFF)
+    }
+
     /// The code used in labels and files (`LP`, `H`, ...).
     pub fn code(self) -> &'static str {
         match self {
@@ -108,6 +122,8 @@ impl SpecialKind {
             SpecialKind::R2 => "R2",
             SpecialKind::PDNS => "PDNS",
             SpecialKind::NSS => "NSS",
+            SpecialKind::NSF => "NSF",
+            SpecialKind::NFF => "NFF",
             SpecialKind::SNH => "SNH",
             SpecialKind::UZ => "UZ",
             SpecialKind::EP => "EP",

@@ -5,9 +5,7 @@
 
 use continuation::cycles::CycleSettings;
 use continuation::termination::Stop;
-use continuation::{
-    continue_homoclinic, Direction, DynProblem, LongPeriodCycle, Settings, SpecialKind,
-};
+use continuation::{continue_homoclinic, Direction, DynProblem, LongPeriodCycle, Settings};
 use halfcar::reproduce::search::{problem_of, search, SeedDensity};
 use halfcar::reproduce::{cycles, thesis};
 
@@ -58,7 +56,7 @@ fn the_far_neutral_saddle_focus_is_mesh_independent_with_the_adapted_mesh() {
         let sp = curve
             .special_points
             .iter()
-            .find(|s| s.kind == SpecialKind::NSS)
+            .find(|s| s.kind.is_neutral_saddle())
             .unwrap_or_else(|| panic!("no NSS on {ntst} intervals: {:?}", curve.termination));
         let f = sp.parameters.as_ref().unwrap().get("F").unwrap();
         (sp.parameter, f)

@@ -522,7 +522,7 @@ pub fn plane_figure(stem: String, free: &str, planes: &[TwoParameter]) -> Option
         for sp in h
             .special_points
             .iter()
-            .filter(|s| s.kind == SpecialKind::NSS)
+            .filter(|s| s.kind.is_neutral_saddle())
         {
             if let Some(y) = sp.parameters.as_ref().and_then(|v| v.get(second)) {
                 quantity.markers.push(Marker {

@@ -124,7 +124,7 @@ pub fn section(out: &mut String, spec: &RunSpec, planes: &[TwoParameter], files:
                 .filter(|s| s.kind != SpecialKind::UZ)
             {
                 let what = match sp.kind {
-                    SpecialKind::NSS => format!(
+                    kind if kind.is_neutral_saddle() => format!(
                         "saddle quantity {:.1e}; saddle eigenvalues {}",
                         sp.derived.get("saddle_quantity").unwrap_or(f64::NAN),
                         eigenvalue_list(&sp.eigenvalues)
@@ -275,8 +275,9 @@ pub fn section(out: &mut String, spec: &RunSpec, planes: &[TwoParameter], files:
     let _ = writeln!(
         out,
         "\nThe saddle quantity is the leading unstable and the leading stable eigenvalues' real \
-         parts added; where the leading stable eigenvalues are a complex pair (a saddle-focus) \
-         the located zero is a neutral saddle-focus in HomCont's terms. The cycle born from the \
+         parts added; its zeros are labelled as HomCont names them: NSS (both leading \
+         eigenvalues real), NSF (a neutral saddle-focus: one of them a complex pair), NFF (both \
+         complex). The cycle born from the \
          homoclinic orbit (the long-period end of the family) is stable only where the saddle \
          quantity is negative; where it is positive at a saddle-focus (Shil'nikov's case) \
          infinitely many saddle cycles lie near the orbit.\n"
@@ -319,7 +320,7 @@ fn mesh_pairs(plane: &TwoParameter) -> Vec<MeshPair> {
     let nss = |b: &Branch| -> Vec<(String, (f64, f64))> {
         b.special_points
             .iter()
-            .filter(|s| s.kind == SpecialKind::NSS)
+            .filter(|s| s.kind.is_neutral_saddle())
             .map(|s| (s.label.clone(), at(s)))
             .collect()
     };

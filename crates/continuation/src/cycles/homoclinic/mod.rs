@@ -23,9 +23,9 @@
 //! on a mesh kept from the start the half car's curve was off by 1.4 in `sigma1` with 20
 //! intervals.
 //!
-//! Codimension-two points: the neutral saddle (`NSS`), where the saddle quantity (the
-//! leading unstable and stable eigenvalues' real parts added) vanishes, located by the
-//! tracer, and the saddle-node homoclinic point (`SNH`), where `det f_x(x0)` changes sign
+//! Codimension-two points: the neutral saddle (`NSS`; `NSF`, `NFF` where one or both
+//! leading eigenvalues are complex pairs), where the saddle quantity (the leading unstable
+//! and stable eigenvalues' real parts added) vanishes, located by the tracer, and the saddle-node homoclinic point (`SNH`), where `det f_x(x0)` changes sign
 //! (a real eigenvalue through zero), located and the curve's end. The curve also ends
 //! with a typed reason where the saddle nears non-hyperbolicity otherwise (a complex
 //! pair nears the imaginary axis: a Hopf point of the saddle; a step across it is
@@ -544,6 +544,11 @@ impl CurveSystem for Curve<'_> {
             return None;
         }
         let residual = self.test_value(crossing.test, &crossing.point)?.abs();
+        let kind = if kind == SpecialKind::NSS {
+            crossing.point.saddle.neutral_kind()
+        } else {
+            kind
+        };
         Some(Special {
             kind,
             point: crossing.point,

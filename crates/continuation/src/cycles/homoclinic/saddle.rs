@@ -21,6 +21,8 @@
 
 use nalgebra::{Complex, DMatrix};
 
+use crate::branch::SpecialKind;
+
 use crate::linalg::eigenvalues;
 
 /// Newton iterations allowed for the matrix sign function.
@@ -79,6 +81,24 @@ impl Saddle {
             .map(|l| l.re)
             .fold(f64::NEG_INFINITY, f64::max);
         unstable + stable
+    }
+
+    /// The kind of a zero of the saddle quantity here: `NSS` when the leading unstable and
+    /// stable eigenvalues are real, `NSF` when one of them is a complex pair, `NFF` when
+    /// both are (HomCont's neutral saddle, saddle-focus and bi-focus).
+    pub fn neutral_kind(&self) -> SpecialKind {
+        let leading = |unstable: bool| {
+            self.eigenvalues
+                .iter()
+                .filter(|l| (l.re > 0.0) == unstable && l.re != 0.0)
+                .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+                .is_some_and(|l| l.im != 0.0)
+        };
+        match (leading(true), leading(false)) {
+            (false, false) => SpecialKind::NSS,
+            (true, true) => SpecialKind::NFF,
+            _ => SpecialKind::NSF,
+        }
     }
 
     /// The product of the eigenvalues, `det f_x(x0)`: it changes sign where a real
@@ -177,5 +197,40 @@ mod tests {
         assert!((saddle.hyperbolicity() - 0.5 / 3.0).abs() < 1e-12);
         // A node is no saddle.
         assert!(Saddle::of(&DMatrix::from_diagonal_element(3, 3, -1.0)).is_none());
+    }
+
+    /// The block-diagonal matrix of the unstable `1`, a real `r` and the pair `re +- i im`.
+    fn blocks(r: f64, re: f64, im: f64) -> DMatrix<f64> {
+        let mut a = DMatrix::zeros(4, 4);
+        a[(0, 0)] = 1.0;
+        a[(1, 1)] = r;
+        a[(2, 2)] = re;
+        a[(3, 3)] = re;
+        a[(2, 3)] = im;
+        a[(3, 2)] = -im;
+        a
+    }
+
+    #[test]
+    fn a_neutral_saddle_is_named_by_whether_its_leading_eigenvalues_are_complex() {
+        // Leading stable eigenvalue the real -1 (nearer the axis than -2 +- 5i).
+        assert_eq!(
+            Saddle::of(&blocks(-1.0, -2.0, 5.0)).unwrap().neutral_kind(),
+            SpecialKind::NSS
+        );
+        // Leading stable eigenvalues the pair -1 +- 5i (nearer than the real -2).
+        assert_eq!(
+            Saddle::of(&blocks(-2.0, -1.0, 5.0)).unwrap().neutral_kind(),
+            SpecialKind::NSF
+        );
+        // Both leading eigenvalues complex pairs.
+        let a = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                1.0, 3.0, 0.0, 0.0, -3.0, 1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 2.0, 0.0, 0.0, -2.0, -1.0,
+            ],
+        );
+        assert_eq!(Saddle::of(&a).unwrap().neutral_kind(), SpecialKind::NFF);
     }
 }
