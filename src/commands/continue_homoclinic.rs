@@ -33,6 +33,14 @@ fn parameters(info: &ProblemInfo, args: &Args) -> Result<([usize; 2], (f64, f64)
     Ok((free, bounds2))
 }
 
+/// The context of a failed start at `name` in the parameters `free`.
+fn cannot_start(info: &ProblemInfo, name: &str, free: [usize; 2]) -> String {
+    format!(
+        "cannot start the homoclinic curve of '{}' at {name} in ({}, {})",
+        info.name, info.parameters[free[0]].name, info.parameters[free[1]].name
+    )
+}
+
 /// Continues the homoclinic orbit near the cycle `from` in `--param` and `--param2`,
 /// `--min/--max` bounding the first and `--min2/--max2` the second; `--ntst`/`--ncol` set
 /// the mesh of the truncated orbit.
@@ -48,12 +56,7 @@ pub fn run(from: &LoadedCycle, args: &Args) -> Result<Branch> {
         &super::continue_cycles::cycle_settings(args),
         bounds2,
     )
-    .with_context(|| {
-        format!(
-            "cannot start the homoclinic curve of '{}' at {} in ({}, {})",
-            info.name, from.name, args.param, info.parameters[free[1]].name
-        )
-    })
+    .with_context(|| cannot_start(info, &from.name, free))
 }
 
 /// Continues the homoclinic curve from the Bogdanov-Takens point `from` of a fold or Hopf
@@ -71,10 +74,5 @@ pub fn run_from_bogdanov_takens(from: &LoadedPoint, args: &Args) -> Result<Branc
         &super::continue_cycles::cycle_settings(args),
         bounds2,
     )
-    .with_context(|| {
-        format!(
-            "cannot start the homoclinic curve of '{}' at {} in ({}, {})",
-            info.name, from.point.label, args.param, info.parameters[free[1]].name
-        )
-    })
+    .with_context(|| cannot_start(info, &from.point.label, free))
 }

@@ -279,6 +279,14 @@ pub struct Termination {
 }
 
 impl Termination {
+    /// Whether an end of the run is a cycle family approaching a homoclinic orbit (its
+    /// last cycle then starts a homoclinic curve).
+    pub fn approaches_homoclinic(&self) -> bool {
+        self.ends
+            .iter()
+            .any(|e| matches!(e.stop, Stop::HomoclinicApproach { .. }))
+    }
+
     /// The record of a run whose ends stopped as `ends` (backward first).
     pub fn from_ends(ends: Vec<End>) -> Self {
         let labelled = ends.len() > 1 || ends.iter().any(|e| e.side == Side::Backward);

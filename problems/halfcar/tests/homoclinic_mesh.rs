@@ -4,7 +4,6 @@
 //! at the start and then kept, 20 intervals were off by 1.4 in sigma1 there.
 
 use continuation::cycles::CycleSettings;
-use continuation::termination::Stop;
 use continuation::{continue_homoclinic, Direction, DynProblem, LongPeriodCycle, Settings};
 use halfcar::reproduce::search::{problem_of, search, SeedDensity};
 use halfcar::reproduce::{cycles, thesis};
@@ -17,13 +16,7 @@ fn the_far_neutral_saddle_focus_is_mesh_independent_with_the_adapted_mesh() {
     let (families, _) = cycles::trace_families(&spec, &found.curves).unwrap();
     let family = families
         .iter()
-        .find(|f| {
-            f.branch
-                .termination
-                .ends
-                .iter()
-                .any(|e| matches!(e.stop, Stop::HomoclinicApproach { .. }))
-        })
+        .find(|f| f.branch.termination.approaches_homoclinic())
         .expect("the family from H1 of curve 2 ends at a homoclinic orbit");
     let last = family.branch.points.last().unwrap();
     let start = LongPeriodCycle {

@@ -154,16 +154,6 @@ pub fn trace_planes(
     Ok(planes)
 }
 
-/// Whether the family ended approaching a homoclinic orbit.
-fn ends_homoclinic(family: &CycleFamily) -> bool {
-    family
-        .branch
-        .termination
-        .ends
-        .iter()
-        .any(|e| matches!(e.stop, Stop::HomoclinicApproach { .. }))
-}
-
 /// Settings of the plane's curves: the run's range of the first parameter.
 fn plane_settings(spec: &RunSpec, steps: usize, at: Vec<ParameterValue>) -> Settings {
     Settings {
@@ -216,7 +206,7 @@ fn plane_of(
     f: usize,
     family: &CycleFamily,
 ) -> Option<TwoParameter> {
-    if !ends_homoclinic(family) {
+    if !family.branch.termination.approaches_homoclinic() {
         return None;
     }
     let last = family.branch.points.last()?;

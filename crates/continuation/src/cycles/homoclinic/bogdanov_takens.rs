@@ -16,7 +16,6 @@ use crate::equilibria::continue_branch;
 use crate::error::ContinuationError;
 use crate::problem::DynProblem;
 use crate::settings::{Direction, Settings};
-use crate::termination::Stop;
 
 use super::LongPeriodCycle;
 
@@ -156,12 +155,7 @@ fn long_period_cycle(
             hopf.parameter
         )
     })?;
-    let approaches = family
-        .termination
-        .ends
-        .iter()
-        .any(|e| matches!(e.stop, Stop::HomoclinicApproach { .. }));
-    if !approaches {
+    if !family.termination.approaches_homoclinic() {
         return Err(format!(
             "the cycles from the Hopf point at {:.6e} do not approach a homoclinic orbit ({})",
             hopf.parameter, family.termination.reason
