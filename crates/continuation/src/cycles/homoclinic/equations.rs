@@ -11,7 +11,10 @@ use crate::problem::DynProblem;
 
 use super::super::collocation::Discretisation;
 use super::super::sparse_system::Triplets;
-use super::saddle::Saddle;
+use super::saddle::{projectors, Saddle};
+
+/// Relative step of the central differences of the spectral projectors.
+const PROJECTOR_STEP: f64 = 1e-6;
 
 /// The linearised equations at an iterate: the Newton matrix, the residual and the
 /// saddle.
@@ -97,6 +100,7 @@ pub(super) fn linearise(
     let saddle = Saddle::of(&jac.columns(0, n).into_owned())?;
     // Projection boundary conditions at both ends.
     let end = (disc.nodes() - 1) * n;
+    basis_derivative(eval, &saddle, y, (col_x0, end), row0 + n, &mut t)?;
     let mut row = row0 + n;
     let mut boundary = 0.0f64;
     for (basis, node) in [(&saddle.left_stable, 0), (&saddle.left_unstable, end)] {
@@ -138,4 +142,45 @@ pub(super) fn linearise(
         saddle,
         size,
     })
+}
+
+/// The derivative of the boundary conditions' bases in `(x0, p)`, pushed into the rows
+/// from `first_row` (the stable basis's rows, then the unstable one's, as `linearise` orders
+/// them): for the condition `S^-1 U^T P_s v`, `v = u(0) - x0` (and `P_u` with `u(1) - x0`),
+/// the column of `z_k` gains `S^-1 U^T (dP_s / dz_k) v`, by central differences of the
+/// projectors of `f_x` at `z +- h e_k`. `at` holds the columns of `x0` and of `u(1)`.
+fn basis_derivative(
+    eval: &mut Eval2<dyn DynProblem + '_>,
+    saddle: &Saddle,
+    y: &[f64],
+    (col_x0, end): (usize, usize),
+    first_row: usize,
+    t: &mut Triplets,
+) -> Option<()> {
+    let n = saddle.eigenvalues.len();
+    let z0 = &y[col_x0..col_x0 + n + 2];
+    let v0: Vec<f64> = (0..n).map(|c| y[c] - z0[c]).collect();
+    let v1: Vec<f64> = (0..n).map(|c| y[end + c] - z0[c]).collect();
+    let mut f = vec![0.0; n];
+    let mut jac = DMatrix::zeros(n, n + 2);
+    let mut at = |z: &[f64]| {
+        eval.jacobian(z, &mut f, &mut jac);
+        projectors(&jac.columns(0, n).into_owned())
+    };
+    for k in 0..n + 2 {
+        let h = PROJECTOR_STEP * (1.0 + z0[k].abs());
+        let mut z = z0.to_vec();
+        z[k] = z0[k] + h;
+        let (sp, up) = at(&z)?;
+        z[k] = z0[k] - h;
+        let (sm, um) = at(&z)?;
+        let ds = (sp - sm) / (2.0 * h) * nalgebra::DVector::from_column_slice(&v0);
+        let du = (up - um) / (2.0 * h) * nalgebra::DVector::from_column_slice(&v1);
+        let stable = &saddle.stable_map * ds;
+        let unstable = &saddle.unstable_map * du;
+        for (r, value) in stable.iter().chain(unstable.iter()).enumerate() {
+            t.push(first_row + r, col_x0 + k, *value);
+        }
+    }
+    Some(())
 }

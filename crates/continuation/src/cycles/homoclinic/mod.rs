@@ -17,7 +17,9 @@
 //!
 //! The Newton matrix (`equations`) is assembled as a sparse matrix and factored by faer's sparse LU as
 //! for the curves of cycle bifurcations; its entries are exact (dual numbers) except for
-//! the derivative of the subspace bases, left out (see `saddle`). The mesh is adapted to the
+//! the derivative of the subspace bases, taken by central differences of the spectral
+//! projectors (see `saddle`; without it the null vector was 0.17 rad off the curve where
+//! the orbit's ends lie 1.5e-3 from the half car's saddle, and the steps collapsed). The mesh is adapted to the
 //! orbit at the start (uniform before it) and then every `adapt_every` steps of the cycle
 //! settings, as a cycle family's is: far along a curve the orbit changes its shape, and
 //! on a mesh kept from the start the half car's curve was off by 1.4 in `sigma1` with 20
@@ -351,22 +353,6 @@ impl Curve<'_> {
         Some(t)
     }
 
-    /// The unit secant from `from` to `y`: the direction of the next predictor. The
-    /// Newton matrix leaves out the derivative of the subspace bases (see `saddle`), so its
-    /// null vector is off the curve's tangent by an angle that does not shrink with the step
-    /// (0.17 rad on the half car's curve where the orbit's ends lie 1.5e-3 from the
-    /// saddle, where every step then failed the angle test); the secant of two corrected
-    /// points has only the curve's own turning in it.
-    fn secant(&self, from: &HomoclinicPoint, y: &[f64]) -> Option<Vec<f64>> {
-        let mut t: Vec<f64> = y.iter().zip(&from.y).map(|(a, b)| a - b).collect();
-        let norm = self.dot(&t, &t).sqrt();
-        if !(norm.is_finite() && norm > 0.0) {
-            return None;
-        }
-        t.iter_mut().for_each(|x| *x /= norm);
-        Some(t)
-    }
-
     /// The parameters at the curve point `y`.
     fn parameters_at(&self, y: &[f64]) -> Vec<f64> {
         let at = self.nodes() + self.disc.n;
@@ -475,7 +461,7 @@ impl CurveSystem for Curve<'_> {
         if saddle.split() != from.saddle.split() && same_determinant_sign {
             return None;
         }
-        let tangent = self.secant(from, &y)?;
+        let tangent = self.tangent(&y, &from.y, &arclength)?;
         let mesh = self.disc.mesh.clone();
         Some((
             HomoclinicPoint {

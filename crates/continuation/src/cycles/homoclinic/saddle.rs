@@ -14,10 +14,11 @@
 //! `Q^T (x(0) - x0) = 0` depend on the subspace only, not on the basis chosen for it
 //! (another orthonormal basis `Q R` gives the same equations multiplied by the invertible
 //! `R^T`), so no orientation along the curve is needed, and the subspace of a hyperbolic
-//! saddle is smooth in `(x0, p)`. The Jacobian leaves out the derivative of the bases,
-//! a term of the size of `|x(0) - x0|` (the small distance of the orbit's ends from the
-//! saddle), so Newton converges linearly with that small contraction factor, to the exact
-//! solution of the boundary conditions.
+//! saddle is smooth in `(x0, p)`. With `P_s = U S Q^T` (its singular value decomposition,
+//! rank `r`), `Q^T = S^-1 U^T P_s`: the Newton matrix differentiates `S^-1 U^T P_s(x0, p)
+//! v` with `U, S` held at the iterate, whose zero set near it is that of `P_s v`, and the
+//! spectral projector is smooth in `A`, so its derivative is taken by central differences
+//! of `P_s(f_x(x0 +- h, p +- h))` (see `equations`).
 
 use nalgebra::{Complex, DMatrix};
 
@@ -41,6 +42,11 @@ pub(crate) struct Saddle {
     pub left_stable: Vec<Vec<f64>>,
     /// Orthonormal basis (rows) of the left unstable subspace: `x(1) - x0` in `E^s`.
     pub left_unstable: Vec<Vec<f64>>,
+    /// `S^-1 U^T` of the stable projector's decomposition: `left_stable` is this times
+    /// `P_s`.
+    pub stable_map: DMatrix<f64>,
+    /// The same for the unstable projector.
+    pub unstable_map: DMatrix<f64>,
 }
 
 impl Saddle {
@@ -54,13 +60,14 @@ impl Saddle {
         if unstable == 0 || stable == 0 || unstable + stable != n {
             return None;
         }
-        let sign = sign(a)?;
-        let identity = DMatrix::<f64>::identity(n, n);
-        let p_stable = (&identity - &sign) * 0.5;
-        let p_unstable = (&identity + &sign) * 0.5;
+        let (p_stable, p_unstable) = projectors(a)?;
+        let (left_stable, stable_map) = row_basis(&p_stable, stable)?;
+        let (left_unstable, unstable_map) = row_basis(&p_unstable, unstable)?;
         Some(Saddle {
-            left_stable: row_basis(&p_stable, stable)?,
-            left_unstable: row_basis(&p_unstable, unstable)?,
+            left_stable,
+            left_unstable,
+            stable_map,
+            unstable_map,
             eigenvalues,
         })
     }
@@ -132,6 +139,14 @@ impl Saddle {
     }
 }
 
+/// The spectral projectors `(P_s, P_u)` of a hyperbolic `a` onto its stable and unstable
+/// subspaces; `None` when the sign iteration does not converge.
+pub(crate) fn projectors(a: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    let sign = sign(a)?;
+    let identity = DMatrix::<f64>::identity(a.nrows(), a.nrows());
+    Some(((&identity - &sign) * 0.5, (&identity + &sign) * 0.5))
+}
+
 /// `sign(a)` by the scaled Newton iteration; `None` when it does not converge.
 fn sign(a: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     let n = a.nrows();
@@ -158,18 +173,26 @@ fn sign(a: &DMatrix<f64>) -> Option<DMatrix<f64>> {
 }
 
 /// An orthonormal basis (as rows) of the row space of the projector `p` of rank `rank`:
-/// the right singular vectors of its `rank` largest singular values.
-fn row_basis(p: &DMatrix<f64>, rank: usize) -> Option<Vec<Vec<f64>>> {
-    let svd = p.clone().svd(false, true);
-    let v_t = svd.v_t?;
+/// the right singular vectors `Q^T` of its `rank` largest singular values, with the map
+/// `S^-1 U^T` that gives them from `p`.
+fn row_basis(p: &DMatrix<f64>, rank: usize) -> Option<(Vec<Vec<f64>>, DMatrix<f64>)> {
+    let svd = p.clone().svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
     let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
     order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
-    Some(
-        order[..rank]
-            .iter()
-            .map(|&i| v_t.row(i).iter().copied().collect())
-            .collect(),
-    )
+    let top = &order[..rank];
+    let basis = top
+        .iter()
+        .map(|&i| v_t.row(i).iter().copied().collect())
+        .collect();
+    let mut map = DMatrix::zeros(rank, p.nrows());
+    for (r, &i) in top.iter().enumerate() {
+        let s = svd.singular_values[i];
+        for c in 0..p.nrows() {
+            map[(r, c)] = u[(c, i)] / s;
+        }
+    }
+    Some((basis, map))
 }
 
 #[cfg(test)]
