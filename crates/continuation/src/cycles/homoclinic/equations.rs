@@ -148,7 +148,8 @@ pub(super) fn linearise(
 /// from `first_row` (the stable basis's rows, then the unstable one's, as `linearise` orders
 /// them): for the condition `S^-1 U^T P_s v`, `v = u(0) - x0` (and `P_u` with `u(1) - x0`),
 /// the column of `z_k` gains `S^-1 U^T (dP_s / dz_k) v`, by central differences of the
-/// projectors of `f_x` at `z +- h e_k`. `at` holds the columns of `x0` and of `u(1)`.
+/// projectors of `f_x` at `z +- h e_k`, `z = (x0, p)`; `(col_x0, end)` are the columns of
+/// `x0` and of `u(1)`.
 fn basis_derivative(
     eval: &mut Eval2<dyn DynProblem + '_>,
     saddle: &Saddle,
