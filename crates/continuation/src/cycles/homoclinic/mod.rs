@@ -15,20 +15,21 @@
 //! long-period cycle of a family near the saddle. The truncation error of the
 //! parameters decays like `exp(-2 mu T)` with `mu` the leading rates of the saddle.
 //!
-//! The Newton matrix (`equations`) is assembled as a sparse matrix and factored by faer's sparse LU as
-//! for the curves of cycle bifurcations; its entries are exact (dual numbers) except for
-//! the derivative of the subspace bases, taken by central differences of the spectral
-//! projectors (see `saddle`; without it the null vector was 0.17 rad off the curve where
-//! the orbit's ends lie 1.5e-3 from the half car's saddle, and the steps collapsed). The mesh is adapted to the
-//! orbit at the start (uniform before it) and then every `adapt_every` steps of the cycle
-//! settings, as a cycle family's is: far along a curve the orbit changes its shape, and
-//! on a mesh kept from the start the half car's curve was off by 1.4 in `sigma1` with 20
-//! intervals.
+//! The Newton matrix (`equations`) is assembled as a sparse matrix and factored by faer's
+//! sparse LU as for the curves of cycle bifurcations; its entries are exact (dual numbers)
+//! except for the derivative of the subspace bases, taken by central differences of the
+//! spectral projectors (see `saddle`; without it the null vector was 0.17 rad off the curve
+//! where the orbit's ends lie 1.5e-3 from the half car's saddle, and the steps collapsed).
+//! The mesh is adapted to the orbit at the start (uniform before it) and then every
+//! `adapt_every` steps of the cycle settings, as a cycle family's is: far along a curve the
+//! orbit changes its shape, and on a mesh kept from the start the half car's curve was off
+//! by 1.4 in `sigma1` with 20 intervals.
 //!
 //! Codimension-two points: the neutral saddle (`NSS`; `NSF`, `NFF` where one or both
 //! leading eigenvalues are complex pairs), where the saddle quantity (the leading unstable
-//! and stable eigenvalues' real parts added) vanishes, located by the tracer, and the saddle-node homoclinic point (`SNH`), where `det f_x(x0)` changes sign
-//! (a real eigenvalue through zero), located and the curve's end. The curve also ends
+//! and stable eigenvalues' real parts added) vanishes, located by the tracer, and the
+//! saddle-node homoclinic point (`SNH`), where `det f_x(x0)` changes sign (a real
+//! eigenvalue through zero), located and the curve's end. The curve also ends
 //! with a typed reason where the saddle nears non-hyperbolicity otherwise (a complex
 //! pair nears the imaginary axis: a Hopf point of the saddle; a step across it is
 //! refused) and where the orbit's ends leave the saddle's neighbourhood.
@@ -256,9 +257,8 @@ impl Curve<'_> {
         self.weights = self.disc.node_weights();
         let norm = self.dot(&point.tangent, &point.tangent).sqrt();
         point.tangent.iter_mut().for_each(|t| *t /= norm);
-        // Corrected on the new mesh with the second parameter fixed, so that the next
-        // secant holds no interpolation error (a secant from an interpolated point turned a
-        // coarse-mesh curve back on itself).
+        // Corrected on the new mesh with the second parameter fixed: the point recorded and
+        // the next step's start then solve the new mesh's equations, not an interpolation.
         let p2 = nodes + self.disc.n + 1;
         let mut fixed = vec![0.0; interpolated.len()];
         fixed[p2] = 1.0;
