@@ -118,6 +118,20 @@ fn chapter4(dir: &Path, density: SeedDensity, progress: &Progress) -> Result<Str
                 f.branch.termination.reason
             );
         }
+        for plane in &run.planes {
+            for c in plane.curves() {
+                eprintln!(
+                    "{}: {} curve from {} in ({}, F): {} points in {:.2} s ({})",
+                    run.spec.id,
+                    c.kind,
+                    c.from,
+                    run.spec.free,
+                    c.branch.points.len(),
+                    c.seconds,
+                    c.branch.termination.reason
+                );
+            }
+        }
         for f in &run.cycle_failures {
             eprintln!(
                 "{}: curve {} {}: no cycles: {}",

@@ -464,19 +464,20 @@ pub fn plane_figure(stem: String, free: &str, planes: &[TwoParameter]) -> Option
         ..Default::default()
     };
     for (k, two) in planes.iter().enumerate() {
-        let curves: [(&str, Option<&two_parameter::PlaneCurve>, usize); 3] = [
-            ("homoclinic", Some(&two.homoclinic), 1),
-            ("homoclinic", two.from_bogdanov_takens.as_ref(), 4),
-            ("Hopf", two.hopf.as_ref(), 2),
+        // Each curve in its colour: the homoclinic ones 1 and 4, Hopf 2, folds 3.
+        let colored = [
+            (Some(&two.homoclinic), 1),
+            (two.from_bogdanov_takens.as_ref(), 4),
+            (two.hopf.as_ref(), 2),
         ];
-        let folds = two.folds.iter().map(|c| ("fold", Some(c), 3));
-        for (name, curve, color) in curves.into_iter().chain(folds) {
+        let folds = two.folds.iter().map(|c| (Some(c), 3));
+        for (curve, color) in colored.into_iter().chain(folds) {
             let Some(curve) = curve else { continue };
-            if name == "Hopf" {
+            if curve.kind == two_parameter::PlaneKind::Hopf {
                 plane.series.extend(hopf_series(curve, color + 3 * k));
             } else {
                 plane.series.push(Series {
-                    label: format!("{name} curve from {}", curve.from),
+                    label: format!("{} curve from {}", curve.kind, curve.from),
                     points: plane_points(&curve.branch),
                     dashed: false,
                     color: color + 3 * k,

@@ -43,9 +43,32 @@ pub const HOMOCLINIC_CHECK_NTST: usize = 40;
 /// The second parameter's value of the check by a second cycle family.
 pub const CHECK_SECOND: f64 = 2.0;
 
+/// What a curve of the plane is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlaneKind {
+    /// Homoclinic orbits to a saddle.
+    Homoclinic,
+    /// Hopf points (and the neutral saddles the same equations continue past BT).
+    Hopf,
+    /// Folds of equilibria.
+    Fold,
+}
+
+impl std::fmt::Display for PlaneKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            PlaneKind::Homoclinic => "homoclinic",
+            PlaneKind::Hopf => "Hopf",
+            PlaneKind::Fold => "fold",
+        })
+    }
+}
+
 /// A curve of the plane and its file.
 #[derive(Clone, Debug)]
 pub struct PlaneCurve {
+    /// What the curve is.
+    pub kind: PlaneKind,
     /// The label of the point it starts from (`LP1`, `H1`, or the start cycle's index).
     pub from: String,
     /// Its branch file name.
@@ -60,8 +83,6 @@ pub struct PlaneCurve {
 /// checks.
 #[derive(Clone, Debug)]
 pub struct TwoParameter {
-    /// Index of the family in the run's families.
-    pub family: usize,
     /// The run's value of the second parameter.
     pub second_value: f64,
     /// The homoclinic curve, from the family's last cycle.
@@ -144,14 +165,10 @@ pub fn trace_planes(
                 run: spec.id,
                 name: SECOND.to_owned(),
             })?;
-    let mut planes = Vec::new();
-    for (f, family) in families.iter().enumerate() {
-        let Some(plane) = plane_of(&problem, &base, [free, second], spec, curves, f, family) else {
-            continue;
-        };
-        planes.push(plane);
-    }
-    Ok(planes)
+    Ok(families
+        .iter()
+        .filter_map(|family| plane_of(&problem, &base, [free, second], spec, curves, family))
+        .collect())
 }
 
 /// Settings of the plane's curves: the run's range of the first parameter.
@@ -195,7 +212,7 @@ fn at_second(branch: &Branch, value: f64, near: f64) -> Option<&SpecialPoint> {
         })
 }
 
-/// The plane of family `f`; `None` when it does not end at a homoclinic orbit or the
+/// The plane of `family`; `None` when it does not end at a homoclinic orbit or the
 /// homoclinic curve cannot start.
 fn plane_of(
     problem: &dyn DynProblem,
@@ -203,7 +220,6 @@ fn plane_of(
     free: [usize; 2],
     spec: &RunSpec,
     curves: &[Curve],
-    f: usize,
     family: &CycleFamily,
 ) -> Option<TwoParameter> {
     if !family.branch.termination.approaches_homoclinic() {
@@ -234,6 +250,7 @@ fn plane_of(
     let homoclinic = homoclinic_on(HOMOCLINIC_NTST, Direction::Both)?;
     let coarse = homoclinic_on(HOMOCLINIC_CHECK_NTST, Direction::Both);
     let homoclinic = PlaneCurve {
+        kind: PlaneKind::Homoclinic,
         from: format!("cycle {}", family.branch.points.len() - 1),
         file: family.file.replace("-cycles.json", "-homoclinic-F.json"),
         branch: homoclinic,
@@ -261,6 +278,7 @@ fn plane_of(
         )
         .ok()
         .map(|branch| PlaneCurve {
+            kind: PlaneKind::Hopf,
             from: family.hopf.clone(),
             file: family.file.replace("-cycles.json", "-hopf-F.json"),
             branch,
@@ -295,6 +313,7 @@ fn plane_of(
             )
             .ok()?;
             Some(PlaneCurve {
+                kind: PlaneKind::Fold,
                 from: lp.label.clone(),
                 file: equilibria
                     .file
@@ -367,6 +386,7 @@ fn plane_of(
         )
         .ok()?;
         Some(PlaneCurve {
+            kind: PlaneKind::Homoclinic,
             from: bt.label.clone(),
             file: fold
                 .file
@@ -381,7 +401,6 @@ fn plane_of(
         Some((a.parameter, b.parameter))
     });
     Some(TwoParameter {
-        family: f,
         second_value,
         homoclinic,
         hopf,

@@ -35,7 +35,7 @@ fn second_of(sp: &continuation::SpecialPoint) -> f64 {
 }
 
 /// One row of the table of curves.
-fn curve_row(out: &mut String, kind: &str, c: &PlaneCurve) {
+fn curve_row(out: &mut String, c: &PlaneCurve) {
     let ((a, b), (lo, hi)) = ranges(&c.branch);
     let labels: Vec<&str> = c
         .branch
@@ -46,7 +46,8 @@ fn curve_row(out: &mut String, kind: &str, c: &PlaneCurve) {
         .collect();
     let _ = writeln!(
         out,
-        "| {kind} | {} | [`{}`]({}) | {} | [{a:.6}, {b:.6}] | [{lo:.6}, {hi:.6}] | {} | {} |",
+        "| {} | {} | [`{}`]({}) | {} | [{a:.6}, {b:.6}] | [{lo:.6}, {hi:.6}] | {} | {} |",
+        c.kind,
         c.from,
         c.file,
         c.file,
@@ -100,15 +101,15 @@ pub fn section(out: &mut String, spec: &RunSpec, planes: &[TwoParameter], files:
         figure_markdown(files)
     );
     for plane in planes {
-        curve_row(out, "homoclinic", &plane.homoclinic);
+        curve_row(out, &plane.homoclinic);
         if let Some(h) = &plane.from_bogdanov_takens {
-            curve_row(out, "homoclinic", h);
+            curve_row(out, h);
         }
         if let Some(h) = &plane.hopf {
-            curve_row(out, "Hopf", h);
+            curve_row(out, h);
         }
         for f in &plane.folds {
-            curve_row(out, "fold", f);
+            curve_row(out, f);
         }
     }
     let _ = writeln!(
@@ -140,7 +141,7 @@ pub fn section(out: &mut String, spec: &RunSpec, planes: &[TwoParameter], files:
                 let _ = writeln!(
                     out,
                     "| {} from {} | {} | {:.10} | {:.10} | {what} |",
-                    kind_name(c, plane),
+                    c.kind,
                     c.from,
                     sp.label,
                     sp.parameter,
@@ -232,7 +233,7 @@ pub fn section(out: &mut String, spec: &RunSpec, planes: &[TwoParameter], files:
                     .map(move |s| {
                         format!(
                             "{} curve: ({:.10}, {:.10})",
-                            kind_name(c, plane),
+                            c.kind,
                             s.parameter,
                             second_of(s)
                         )
@@ -338,21 +339,6 @@ fn mesh_pairs(plane: &TwoParameter) -> Vec<MeshPair> {
         .collect()
 }
 
-/// The kind of plane curve `c` of `plane`, for tables.
-fn kind_name(c: &PlaneCurve, plane: &TwoParameter) -> &'static str {
-    let from_bt = plane
-        .from_bogdanov_takens
-        .as_ref()
-        .is_some_and(|h| std::ptr::eq(c, h));
-    if std::ptr::eq(c, &plane.homoclinic) || from_bt {
-        "homoclinic"
-    } else if plane.hopf.as_ref().is_some_and(|h| std::ptr::eq(c, h)) {
-        "Hopf"
-    } else {
-        "fold"
-    }
-}
-
 /// Eigenvalues as `a +- bi` (one entry per complex pair) and `a`.
 fn eigenvalue_list(eigenvalues: &[[f64; 2]]) -> String {
     eigenvalues
@@ -403,7 +389,7 @@ pub fn summary(planes: &[TwoParameter]) -> serde_json::Value {
                         })
                         .collect();
                     serde_json::json!({
-                        "kind": kind_name(c, plane),
+                        "kind": c.kind.to_string(),
                         "file": c.file,
                         "points": c.branch.points.len(),
                         "located": located,
