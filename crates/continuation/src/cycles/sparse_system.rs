@@ -29,6 +29,16 @@ impl Triplets {
         self.keys.push((col, row));
         self.values.push(value);
     }
+
+    /// The dense matrix, repeated entries added (for tests of the assembly).
+    #[cfg(test)]
+    pub fn to_dense(&self) -> nalgebra::DMatrix<f64> {
+        let mut a = nalgebra::DMatrix::zeros(self.dim, self.dim);
+        for (&(col, row), &v) in self.keys.iter().zip(&self.values) {
+            a[(row, col)] += v;
+        }
+        a
+    }
 }
 
 /// The compressed-column structure of a [`Triplets`] sequence and where each pushed entry

@@ -185,3 +185,90 @@ fn basis_derivative(
     }
     Some(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::{Problem, ProblemInfo, Scalar};
+
+    /// `x' = A(p) x + (x1^2, 0, 0)` with a non-normal `A(p)` whose subspaces turn with `p`:
+    /// the origin is a saddle for the parameters used.
+    struct Turning(ProblemInfo);
+
+    impl Problem for Turning {
+        fn info(&self) -> &ProblemInfo {
+            &self.0
+        }
+        fn rhs<S: Scalar>(&self, x: &[S], p: &[S], f: &mut [S]) {
+            f[0] = p[0] * x[0] + x[1] + x[0] * x[0];
+            f[1] = (p[1] + 1.0) * x[0] - x[1] + x[2] * 0.3;
+            f[2] = p[1] * x[1] - x[2] * 2.0 + x[0] * x[1];
+        }
+    }
+
+    /// The boundary-condition rows of the Newton matrix in the columns of `x0` and `p`
+    /// equal central differences of the conditions `S^-1 U^T P(x0, p) (u_end - x0)` (the
+    /// maps `S^-1 U^T` held at the point, as the equations hold them), the bases'
+    /// derivative included.
+    #[test]
+    fn the_boundary_rows_are_the_derivative_of_the_projected_ends() {
+        let problem = Turning(
+            ProblemInfo::builder("turning")
+                .variable("x", 0.0)
+                .variable("y", 0.0)
+                .variable("z", 0.0)
+                .parameter("a", 0.5, "")
+                .parameter("b", 0.2, "")
+                .build()
+                .unwrap(),
+        );
+        let params = [0.5, 0.2];
+        let n = 3;
+        let disc = Discretisation::uniform(n, 4, 2);
+        let nodes = disc.nodes() * n;
+        let mut y: Vec<f64> = (0..nodes + n + 2)
+            .map(|i| 0.01 * ((i as f64) * 0.7).sin())
+            .collect();
+        y[nodes + n] = params[0];
+        y[nodes + n + 1] = params[1];
+        let reference = y.clone();
+        let last = vec![0.0; y.len()];
+        let mut eval = Eval2::new(&problem as &dyn DynProblem, &params, 0, 1);
+        let lin = linearise(&mut eval, &disc, 3.0, &y, &reference, &last, 0.0).unwrap();
+        let matrix = lin.matrix.to_dense();
+        let saddle = lin.saddle;
+        let (stable, unstable) = (saddle.stable_map.nrows(), saddle.unstable_map.nrows());
+        assert_eq!((stable, unstable), (2, 1));
+        let first = disc.ntst() * disc.ncol() * n + n;
+        let end = (disc.nodes() - 1) * n;
+        // The conditions as functions of (x0, p), the ends u(0), u(1) fixed.
+        let conditions = |z: &[f64]| -> Vec<f64> {
+            let mut f = vec![0.0; n];
+            let mut jac = DMatrix::zeros(n, n + 2);
+            let mut e = Eval2::new(&problem as &dyn DynProblem, &params, 0, 1);
+            e.jacobian(z, &mut f, &mut jac);
+            let (ps, pu) = projectors(&jac.columns(0, n).into_owned()).unwrap();
+            let v0 = nalgebra::DVector::from_iterator(n, (0..n).map(|c| y[c] - z[c]));
+            let v1 = nalgebra::DVector::from_iterator(n, (0..n).map(|c| y[end + c] - z[c]));
+            let a = &saddle.stable_map * ps * v0;
+            let b = &saddle.unstable_map * pu * v1;
+            a.iter().chain(b.iter()).copied().collect()
+        };
+        let z0 = y[nodes..].to_vec();
+        let h = 1e-5;
+        for k in 0..n + 2 {
+            let (mut zp, mut zm) = (z0.clone(), z0.clone());
+            zp[k] += h;
+            zm[k] -= h;
+            let (gp, gm) = (conditions(&zp), conditions(&zm));
+            for r in 0..stable + unstable {
+                let fd = (gp[r] - gm[r]) / (2.0 * h);
+                let entry = matrix[(first + r, nodes + k)];
+                assert!(
+                    (entry - fd).abs() < 1e-7 * (1.0 + fd.abs()),
+                    "row {r}, column {k}: {entry} against {fd}"
+                );
+            }
+        }
+    }
+}
