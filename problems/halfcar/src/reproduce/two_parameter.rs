@@ -193,23 +193,24 @@ fn cycle_settings() -> CycleSettings {
     }
 }
 
-/// The user point of `branch` at `SECOND = value` nearest to `near` in the first parameter.
-fn at_second(branch: &Branch, value: f64, near: f64) -> Option<&SpecialPoint> {
-    branch
-        .special_points
-        .iter()
-        .filter(|s| s.kind == SpecialKind::UZ)
-        .filter(|s| {
-            s.parameters
+/// The user point of `branch` at `SECOND = value`, the one nearest to `near` in the first
+/// parameter when given (a curve may cross the value more than once), else the first.
+fn at_second(branch: &Branch, value: f64, near: Option<f64>) -> Option<&SpecialPoint> {
+    let mut at = branch.special_points.iter().filter(|s| {
+        s.kind == SpecialKind::UZ
+            && s.parameters
                 .as_ref()
                 .and_then(|p| p.get(SECOND))
                 .is_some_and(|v| v == value)
-        })
-        .min_by(|a, b| {
+    });
+    match near {
+        Some(near) => at.min_by(|a, b| {
             (a.parameter - near)
                 .abs()
                 .total_cmp(&(b.parameter - near).abs())
-        })
+        }),
+        None => at.next(),
+    }
 }
 
 /// The plane of `family`; `None` when it does not end at a homoclinic orbit or the
@@ -343,7 +344,7 @@ fn plane_of(
     let saddle_node = end.and_then(|(sigma, second, smallest)| {
         let fold = folds
             .iter()
-            .filter_map(|c| at_second(&c.branch, second, sigma))
+            .filter_map(|c| at_second(&c.branch, second, Some(sigma)))
             .min_by(|a, b| {
                 (a.parameter - sigma)
                     .abs()
@@ -396,8 +397,8 @@ fn plane_of(
         })
     });
     let two_starts = from_bogdanov_takens.as_ref().and_then(|bt| {
-        let a = at_second(&homoclinic.branch, CHECK_SECOND, f64::NAN)?;
-        let b = at_second(&bt.branch, CHECK_SECOND, a.parameter)?;
+        let a = at_second(&homoclinic.branch, CHECK_SECOND, None)?;
+        let b = at_second(&bt.branch, CHECK_SECOND, Some(a.parameter))?;
         Some((a.parameter, b.parameter))
     });
     Some(TwoParameter {
@@ -454,12 +455,7 @@ fn second_family_check(
     homoclinic: &Branch,
     hopf: &PlaneCurve,
 ) -> Option<EndCheck> {
-    let h = at_second(homoclinic, CHECK_SECOND, f64::NAN).or_else(|| {
-        homoclinic
-            .special_points
-            .iter()
-            .find(|s| s.kind == SpecialKind::UZ)
-    })?;
+    let h = at_second(homoclinic, CHECK_SECOND, None)?;
     // The Hopf points (a critical pair +-i omega, not a neutral saddle) at F = CHECK_SECOND.
     let point = hopf
         .branch
