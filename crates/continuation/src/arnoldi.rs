@@ -15,6 +15,8 @@
 //! of the subspace is taken from the Ritz vectors rather than from a reordered real Schur
 //! form; it is exact up to rounding wherever the wanted Ritz values are not defective.
 
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par};
 use nalgebra::{Complex, DMatrix};
 
 /// Restarts allowed before the iteration gives up.
@@ -22,6 +24,20 @@ const MAX_RESTARTS: usize = 200;
 
 /// Smallest basis: a few wanted eigenvalues still get room to converge.
 const MIN_BASIS: usize = 20;
+
+/// Dimension from which the Ritz pairs are also tested part-way through an expansion of
+/// the basis, every [`EARLY_EXIT_EVERY`] vectors from `2 k` on, and the iteration ends as
+/// soon as the wanted ones have converged: there a new basis vector (a sparse solve and
+/// its orthogonalisation, `O(n m)`) costs more than the test (the eigenvalues of the
+/// Rayleigh quotient, `O(m^3)`).
+const EARLY_EXIT_MIN_DIM: usize = 1000;
+
+/// A Gram-Schmidt pass that leaves less than this fraction of a vector's length is
+/// repeated ([`Basis::orthogonalise`]).
+const REORTHOGONALISE: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
+/// Basis vectors between two tests part-way through an expansion.
+const EARLY_EXIT_EVERY: usize = 2;
 
 /// A new basis vector shorter than this, relative to the vector it came from, means the
 /// Krylov space is invariant: the basis is continued with a fresh vector.
@@ -107,24 +123,23 @@ pub fn nearest_eigenvalues(
                 };
                 basis.set(j + 1, &next);
             }
+            let p = j + 1;
+            if n >= EARLY_EXIT_MIN_DIM && p < m && p >= 2 * k && p % EARLY_EXIT_EVERY == 0 {
+                if let Ok(values) = Ritz::of(&h, p)?.accepted(k, tolerance, shift) {
+                    return Ok(values);
+                }
+            }
         }
-        let ritz = Ritz::of(&h, m)?;
-        let wanted = ritz.leading(k);
-        converged = wanted
-            .iter()
-            .filter(|&&i| ritz.residual[i] <= tolerance * ritz.values[i].norm())
-            .count();
-        if converged == wanted.len() {
-            return Ok(wanted
-                .iter()
-                .map(|&i| Complex::new(shift, 0.0) + ritz.values[i].inv())
-                .collect());
+        match Ritz::of(&h, m)?.accepted(k, tolerance, shift) {
+            Ok(values) => return Ok(values),
+            Err(count) => converged = count,
         }
         if restart == MAX_RESTARTS {
             break;
         }
         // Restarts happen only when m < n, so m >= 2k + 10 and the kept values leave
         // room for new vectors.
+        let ritz = Ritz::of(&h, m)?;
         let q = ritz.real_basis(&ritz.leading((k + m) / 2));
         kept = q.ncols();
         let rayleigh = q.transpose() * h.rows(0, m) * &q;
@@ -171,18 +186,40 @@ impl Basis {
         self.columns[j * self.n..(j + 1) * self.n].copy_from_slice(v);
     }
 
-    /// Makes `w` orthogonal to the first `count` columns (classical Gram-Schmidt, twice)
-    /// and returns its coefficients on them.
+    /// The first `count` columns as an `n x count` matrix.
+    fn leading(&self, count: usize) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(&self.columns[..count * self.n], self.n, count)
+    }
+
+    /// Makes `w` orthogonal to the first `count` columns and returns its coefficients on
+    /// them: classical Gram-Schmidt as two matrix-vector products, repeated once where the
+    /// pass shortened `w` below [`REORTHOGONALISE`] of its length (the criterion of
+    /// Daniel, Gragg, Kaufman and Stewart, as ARPACK applies it): a shorter `w` has lost
+    /// digits to cancellation and is not orthogonal to working precision.
     fn orthogonalise(&self, w: &mut [f64], count: usize) -> Vec<f64> {
+        let basis = self.leading(count);
         let mut total = vec![0.0; count];
+        let mut pass = Mat::<f64>::zeros(count, 1);
+        let mut length = norm(w);
+        let mut w = MatMut::from_column_major_slice_mut(w, self.n, 1);
         for _ in 0..2 {
-            let pass: Vec<f64> = (0..count).map(|j| dot(self.column(j), w)).collect();
-            for (j, c) in pass.iter().enumerate() {
-                w.iter_mut()
-                    .zip(self.column(j))
-                    .for_each(|(x, v)| *x -= c * v);
-                total[j] += c;
+            matmul(
+                &mut pass,
+                Accum::Replace,
+                basis.transpose(),
+                w.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            matmul(w.as_mut(), Accum::Add, basis, &pass, -1.0, Par::Seq);
+            for (t, c) in total.iter_mut().zip(pass.col(0).iter()) {
+                *t += c;
             }
+            let after = w.as_ref().col(0).norm_l2();
+            if after >= REORTHOGONALISE * length {
+                break;
+            }
+            length = after;
         }
         total
     }
@@ -191,18 +228,16 @@ impl Basis {
     fn rotate(&mut self, q: &DMatrix<f64>) {
         let (m, p) = q.shape();
         let n = self.n;
+        let q = MatRef::from_column_major_slice(q.as_slice(), m, p);
         let mut rotated = vec![0.0; n * p];
-        for c in 0..p {
-            let out = &mut rotated[c * n..(c + 1) * n];
-            for j in 0..m {
-                let coefficient = q[(j, c)];
-                if coefficient != 0.0 {
-                    for (o, v) in out.iter_mut().zip(self.column(j)) {
-                        *o += coefficient * v;
-                    }
-                }
-            }
-        }
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut rotated, n, p),
+            Accum::Replace,
+            self.leading(m),
+            q,
+            1.0,
+            Par::Seq,
+        );
         let last = self.column(m).to_vec();
         self.columns[..n * p].copy_from_slice(&rotated);
         self.set(p, &last);
@@ -253,8 +288,8 @@ struct Ritz {
 }
 
 impl Ritz {
-    /// The Ritz pairs of the decomposition `h` ((m + 1) x m: the Rayleigh quotient over
-    /// the border row).
+    /// The Ritz pairs of the leading `m + 1` by `m` part of the decomposition `h` (the
+    /// Rayleigh quotient over the border row).
     fn of(h: &DMatrix<f64>, m: usize) -> Result<Self, ArnoldiError> {
         let quotient = faer::Mat::<f64>::from_fn(m, m, |i, j| h[(i, j)]);
         let eigen = quotient
@@ -287,6 +322,24 @@ impl Ritz {
             residual,
             order,
         })
+    }
+
+    /// The eigenvalues of `A` (`shift + 1 / theta`) of the `k` leading Ritz values (with
+    /// a partner left out of a complex pair) when each of them has converged (residual at
+    /// most `tolerance |theta|`), else how many have.
+    fn accepted(&self, k: usize, tolerance: f64, shift: f64) -> Result<Vec<Complex<f64>>, usize> {
+        let wanted = self.leading(k);
+        let converged = wanted
+            .iter()
+            .filter(|&&i| self.residual[i] <= tolerance * self.values[i].norm())
+            .count();
+        if converged < wanted.len() {
+            return Err(converged);
+        }
+        Ok(wanted
+            .iter()
+            .map(|&i| Complex::new(shift, 0.0) + self.values[i].inv())
+            .collect())
     }
 
     /// The index of the conjugate partner of the complex value `i`.
