@@ -25,19 +25,9 @@ const MAX_RESTARTS: usize = 200;
 /// Smallest basis: a few wanted eigenvalues still get room to converge.
 const MIN_BASIS: usize = 20;
 
-/// Dimension from which the Ritz pairs are also tested part-way through an expansion of
-/// the basis, every [`EARLY_EXIT_EVERY`] vectors from `2 k` on, and the iteration ends as
-/// soon as the wanted ones have converged: there a new basis vector (a sparse solve and
-/// its orthogonalisation, `O(n m)`) costs more than the test (the eigenvalues of the
-/// Rayleigh quotient, `O(m^3)`).
-const EARLY_EXIT_MIN_DIM: usize = 1000;
-
 /// A Gram-Schmidt pass that leaves less than this fraction of a vector's length is
 /// repeated ([`Basis::orthogonalise`]).
 const REORTHOGONALISE: f64 = std::f64::consts::FRAC_1_SQRT_2;
-
-/// Basis vectors between two tests part-way through an expansion.
-const EARLY_EXIT_EVERY: usize = 2;
 
 /// A new basis vector shorter than this, relative to the vector it came from, means the
 /// Krylov space is invariant: the basis is continued with a fresh vector.
@@ -123,14 +113,9 @@ pub fn nearest_eigenvalues(
                 };
                 basis.set(j + 1, &next);
             }
-            let p = j + 1;
-            if n >= EARLY_EXIT_MIN_DIM && p < m && p >= 2 * k && p % EARLY_EXIT_EVERY == 0 {
-                if let Ok(values) = Ritz::of(&h, p)?.accepted(k, tolerance, shift) {
-                    return Ok(values);
-                }
-            }
         }
-        match Ritz::of(&h, m)?.accepted(k, tolerance, shift) {
+        let ritz = Ritz::of(&h, m)?;
+        match ritz.accepted(k, tolerance, shift) {
             Ok(values) => return Ok(values),
             Err(count) => converged = count,
         }
@@ -139,7 +124,6 @@ pub fn nearest_eigenvalues(
         }
         // Restarts happen only when m < n, so m >= 2k + 10 and the kept values leave
         // room for new vectors.
-        let ritz = Ritz::of(&h, m)?;
         let q = ritz.real_basis(&ritz.leading((k + m) / 2));
         kept = q.ncols();
         let rayleigh = q.transpose() * h.rows(0, m) * &q;
