@@ -10,6 +10,7 @@
 use std::collections::HashMap;
 use std::fmt;
 
+use crate::indexed::{element_name, select, Scope, Slot, MAX_INTEGER};
 use crate::lexer::{lex, Tok, Token};
 use crate::program::{Func1, Func2, Op, Program};
 
@@ -26,6 +27,10 @@ pub struct ExprError {
     pub message: String,
     /// Whether the error is an unknown name (rather than bad syntax).
     pub unknown_name: bool,
+    /// The `[boundary]` entry (counted from 0 in file order) whose value holds the error,
+    /// when it lies there rather than in the expression that referred to it; `offset` is
+    /// then an offset into that value.
+    pub boundary: Option<usize>,
 }
 
 impl ExprError {
@@ -34,6 +39,7 @@ impl ExprError {
             offset,
             message,
             unknown_name: false,
+            boundary: None,
         }
     }
 }
@@ -129,7 +135,10 @@ enum Node {
 /// Collects the nodes of one or more expressions over the same inputs, then lays them out
 /// as a [`Program`].
 pub struct Builder {
-    inputs: Vec<String>,
+    /// The inputs an expression may name, with their registers (the elements of indexed
+    /// families are not named here: `u[3]` is found through the [`Scope`]).
+    inputs: Vec<(String, u32)>,
+    input_count: usize,
     nodes: Vec<Node>,
     memo: HashMap<Key, u32>,
     outputs: Vec<u32>,
@@ -139,9 +148,21 @@ impl Builder {
     /// A builder whose expressions may use the names in `inputs` (in register order:
     /// state variables, then parameters).
     pub fn new(inputs: &[String]) -> Self {
+        let named = inputs
+            .iter()
+            .enumerate()
+            .map(|(i, name)| (name.clone(), i as u32))
+            .collect();
+        Self::with_registers(named, inputs.len())
+    }
+
+    /// A builder over `count` input registers of which `named` can be named (the
+    /// elements of indexed families are reached through a [`Scope`] instead).
+    pub(crate) fn with_registers(named: Vec<(String, u32)>, count: usize) -> Self {
         Builder {
-            inputs: inputs.to_vec(),
-            nodes: vec![Node::Input; inputs.len()],
+            inputs: named,
+            input_count: count,
+            nodes: vec![Node::Input; count],
             memo: HashMap::new(),
             outputs: Vec::new(),
         }
@@ -150,26 +171,53 @@ impl Builder {
     /// Parses `src` and appends its value as the next output.
     pub fn add(&mut self, src: &str) -> Result<(), ExprError> {
         let tokens = lex(src)?;
-        let mut parser = Parser {
-            tokens: &tokens,
-            pos: 0,
-            builder: self,
-        };
-        let node = parser.expr(0)?;
-        let next = &parser.tokens[parser.pos];
-        if next.tok != Tok::End {
-            let msg = match &next.tok {
-                Tok::RParen => "unmatched ')'".to_string(),
-                Tok::Num(_) | Tok::Name(_) | Tok::LParen => format!(
-                    "expected an operator before {} (write '*' for products)",
-                    next.tok.describe()
-                ),
-                t => format!("unexpected {}", t.describe()),
-            };
-            return Err(ExprError::new(next.at, msg));
-        }
+        self.add_tokens(&tokens, &Scope::default(), &[])
+    }
+
+    /// Parses the lexed expression `tokens`, whose names may also be the sizes, constants
+    /// and families of `scope` and the integer indices `bound`, and appends its value as
+    /// the next output.
+    pub(crate) fn add_tokens(
+        &mut self,
+        tokens: &[Token],
+        scope: &Scope,
+        bound: &[(String, i64)],
+    ) -> Result<(), ExprError> {
+        let node = Parser::new(tokens, self, scope, bound).whole()?;
         self.outputs.push(node);
         Ok(())
+    }
+
+    /// The value of the lexed expression `tokens` when it is a constant (of the
+    /// numbers, `scope`'s constants and the indices `bound`), `None` when it reads an
+    /// input.
+    pub(crate) fn evaluate(
+        &mut self,
+        tokens: &[Token],
+        scope: &Scope,
+        bound: &[(String, i64)],
+    ) -> Result<Option<f64>, ExprError> {
+        let node = Parser::new(tokens, self, scope, bound).whole()?;
+        Ok(self.const_value(node))
+    }
+
+    /// Parses a declaration of variables from `tokens`: a name, or indexed families
+    /// `u[1..n]`, `(u, v)[1..n]` (interleaved), `u[1..n, 1..m]`, whose bounds are integer
+    /// expressions of `scope`'s constants. Returns the names with their offsets and the
+    /// ranges (none for a plain variable).
+    pub(crate) fn declaration(
+        &mut self,
+        tokens: &[Token],
+        scope: &Scope,
+    ) -> Result<Declaration, ExprError> {
+        Parser::new(tokens, self, scope, &[]).declaration()
+    }
+
+    /// Parses a key of a table over variables: a name, or a family's element pattern
+    /// `u[i]`, `u[1]`, `u[0, j]` (each index a fresh name, matching any value, or an
+    /// integer expression of `scope`'s constants).
+    pub(crate) fn key(&mut self, tokens: &[Token], scope: &Scope) -> Result<ParsedKey, ExprError> {
+        Parser::new(tokens, self, scope, &[]).key()
     }
 
     fn constant(&mut self, v: f64) -> u32 {
@@ -257,7 +305,7 @@ impl Builder {
     /// Lays out the registers: inputs, constants used by instructions or outputs, then the
     /// instructions needed by the outputs, in dependency order.
     pub fn finish(self) -> Program {
-        let n_in = self.inputs.len();
+        let n_in = self.input_count;
         // Mark what the outputs need (nodes only point to earlier nodes, so one reverse
         // sweep finds everything).
         let mut needed = vec![false; self.nodes.len()];
@@ -322,13 +370,295 @@ fn operands(key: OpKey) -> Vec<u32> {
     }
 }
 
+/// A parsed declaration of variables: the names (one, or the interleaved families of a
+/// group) with their byte offsets, and the inclusive ranges of an indexed declaration
+/// with the offset of each.
+pub(crate) struct Declaration {
+    pub names: Vec<(String, usize)>,
+    pub ranges: Option<Vec<(i64, i64, usize)>>,
+}
+
+/// A parsed key of a table over variables: the name, its byte offset, and the indices of
+/// an element pattern (with the offset of each).
+pub(crate) struct ParsedKey {
+    pub name: String,
+    pub at: usize,
+    pub slots: Option<Vec<(Slot, usize)>>,
+}
+
 struct Parser<'a> {
     tokens: &'a [Token],
     pos: usize,
     builder: &'a mut Builder,
+    scope: &'a Scope,
+    bound: &'a [(String, i64)],
+    /// Inside the value of this boundary rule, where out-of-range elements are refused.
+    in_boundary: Option<usize>,
 }
 
-impl Parser<'_> {
+impl<'a> Parser<'a> {
+    fn new(
+        tokens: &'a [Token],
+        builder: &'a mut Builder,
+        scope: &'a Scope,
+        bound: &'a [(String, i64)],
+    ) -> Self {
+        Parser {
+            tokens,
+            pos: 0,
+            builder,
+            scope,
+            bound,
+            in_boundary: None,
+        }
+    }
+
+    /// A whole expression: `expr` and then the end.
+    fn whole(&mut self) -> Result<u32, ExprError> {
+        let node = self.expr(0)?;
+        self.end()?;
+        Ok(node)
+    }
+
+    fn end(&self) -> Result<(), ExprError> {
+        let next = self.peek();
+        if next.tok == Tok::End {
+            return Ok(());
+        }
+        let msg = match &next.tok {
+            Tok::RParen => "unmatched ')'".to_string(),
+            Tok::Num(_) | Tok::Name(_) | Tok::LParen => format!(
+                "expected an operator before {} (write '*' for products)",
+                next.tok.describe()
+            ),
+            t => format!("unexpected {}", t.describe()),
+        };
+        Err(ExprError::new(next.at, msg))
+    }
+
+    /// An integer expression (of numbers, constants and bound indices) at `at`.
+    fn integer(&mut self, what: &str, depth: usize) -> Result<i64, ExprError> {
+        let at = self.peek().at;
+        let node = self.expr(depth + 1)?;
+        let Some(v) = self.builder.const_value(node) else {
+            return Err(ExprError::new(
+                at,
+                format!(
+                    "{what} must be an integer expression of numbers, sizes, constants and indices; this one reads a variable or parameter"
+                ),
+            ));
+        };
+        if v.fract() != 0.0 || v.abs() > MAX_INTEGER {
+            return Err(ExprError::new(
+                at,
+                format!("{what} is {v}, which is not an integer (or too large)"),
+            ));
+        }
+        Ok(v as i64)
+    }
+
+    fn expect(&mut self, tok: Tok, what: &str) -> Result<(), ExprError> {
+        let next = self.peek().clone();
+        if next.tok != tok {
+            return Err(ExprError::new(
+                next.at,
+                format!("expected {what}, found {}", next.tok.describe()),
+            ));
+        }
+        self.bump();
+        Ok(())
+    }
+
+    fn identifier(&mut self, what: &str) -> Result<(String, usize), ExprError> {
+        let token = self.bump();
+        match token.tok {
+            Tok::Name(name) => Ok((name, token.at)),
+            other => Err(ExprError::new(
+                token.at,
+                format!("expected {what}, found {}", other.describe()),
+            )),
+        }
+    }
+
+    /// declaration := name ['[' range {',' range} ']'] | '(' name {',' name} ')' '[' ... ']'
+    /// range := integer '..' integer
+    fn declaration(&mut self) -> Result<Declaration, ExprError> {
+        let mut names = Vec::new();
+        let group = self.peek().tok == Tok::LParen;
+        if group {
+            self.bump();
+            loop {
+                names.push(self.identifier("a variable name")?);
+                if self.peek().tok == Tok::Comma {
+                    self.bump();
+                    continue;
+                }
+                break;
+            }
+            self.expect(Tok::RParen, "',' or ')' after the names of a group")?;
+        } else {
+            names.push(self.identifier("a variable name")?);
+        }
+        if self.peek().tok != Tok::LBracket {
+            if group {
+                return Err(ExprError::new(
+                    self.peek().at,
+                    "a group of variables needs its ranges: (u, v)[1..n]".into(),
+                ));
+            }
+            self.end()?;
+            return Ok(Declaration {
+                names,
+                ranges: None,
+            });
+        }
+        self.bump();
+        let mut ranges = Vec::new();
+        loop {
+            let at = self.peek().at;
+            let lo = self.integer("the lower bound of a range", 0)?;
+            self.expect(Tok::DotDot, "'..' between the bounds of a range (1..n)")?;
+            let hi = self.integer("the upper bound of a range", 0)?;
+            ranges.push((lo, hi, at));
+            if self.peek().tok == Tok::Comma {
+                self.bump();
+                continue;
+            }
+            break;
+        }
+        self.expect(Tok::RBracket, "',' or ']' after a range")?;
+        self.end()?;
+        Ok(Declaration {
+            names,
+            ranges: Some(ranges),
+        })
+    }
+
+    /// key := name ['[' slot {',' slot} ']']; slot := fresh name | integer
+    fn key(&mut self) -> Result<ParsedKey, ExprError> {
+        let (name, at) = self.identifier("a variable name")?;
+        if self.peek().tok != Tok::LBracket {
+            self.end()?;
+            return Ok(ParsedKey {
+                name,
+                at,
+                slots: None,
+            });
+        }
+        self.bump();
+        let mut slots = Vec::new();
+        loop {
+            let token = self.peek().clone();
+            let next = self.tokens.get(self.pos + 1).map(|t| &t.tok);
+            let fresh = match &token.tok {
+                Tok::Name(n) if matches!(next, Some(Tok::Comma | Tok::RBracket)) => {
+                    (!self.scope.constants.iter().any(|(c, _)| c == n)).then(|| n.clone())
+                }
+                _ => None,
+            };
+            match fresh {
+                Some(n) => {
+                    self.bump();
+                    slots.push((Slot::Any(n), token.at));
+                }
+                None => {
+                    let v = self.integer("an index", 0)?;
+                    slots.push((Slot::Fixed(v), token.at));
+                }
+            }
+            if self.peek().tok == Tok::Comma {
+                self.bump();
+                continue;
+            }
+            break;
+        }
+        self.expect(Tok::RBracket, "',' or ']' after an index")?;
+        self.end()?;
+        Ok(ParsedKey {
+            name,
+            at,
+            slots: Some(slots),
+        })
+    }
+
+    /// The element `family[...]` whose name is at `at` (the '[' is next): its register,
+    /// or the value its boundary rule gives it outside the family's ranges.
+    fn element(&mut self, family: usize, at: usize, depth: usize) -> Result<u32, ExprError> {
+        let scope = self.scope;
+        let f = &scope.families[family];
+        self.bump();
+        let mut index = Vec::new();
+        loop {
+            index.push(self.integer("an index", depth)?);
+            if self.peek().tok == Tok::Comma {
+                self.bump();
+                continue;
+            }
+            break;
+        }
+        self.expect(Tok::RBracket, "',' or ']' after an index")?;
+        if index.len() != f.ranges.len() {
+            let plural = if f.ranges.len() == 1 { "" } else { "es" };
+            return Err(ExprError::new(
+                at,
+                format!(
+                    "'{}' has {} index{plural} ({}), found {}",
+                    f.name,
+                    f.ranges.len(),
+                    f.describe(),
+                    index.len()
+                ),
+            ));
+        }
+        if let Some(register) = f.register(&index) {
+            return Ok(register as u32);
+        }
+        let element = element_name(&f.name, &index);
+        if let Some(rule) = self.in_boundary {
+            return Err(ExprError::new(
+                at,
+                format!(
+                    "{element} is outside {}: the value of [boundary] \"{}\" may use only elements inside the ranges",
+                    f.describe(),
+                    scope.boundary[rule].text
+                ),
+            ));
+        }
+        let rule = match select(scope.boundary.iter().map(|r| &r.key), family, &index) {
+            Ok(Some(rule)) => rule,
+            Ok(None) => {
+                return Err(ExprError::new(
+                    at,
+                    format!(
+                        "{element} is outside {} (index {}) and no [boundary] entry gives its value",
+                        f.describe(),
+                        index
+                            .iter()
+                            .map(i64::to_string)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ))
+            }
+            Err((a, b)) => {
+                return Err(ExprError::new(
+                    at,
+                    format!(
+                        "{element} matches both [boundary] \"{}\" and \"{}\" (as many fixed indices); give it an entry of its own",
+                        scope.boundary[a].text, scope.boundary[b].text
+                    ),
+                ))
+            }
+        };
+        let bound = scope.boundary[rule].key.bindings(&index);
+        let mut inner = Parser::new(&scope.boundary[rule].tokens, self.builder, scope, &bound);
+        inner.in_boundary = Some(rule);
+        inner.whole().map_err(|mut e| {
+            e.boundary.get_or_insert(rule);
+            e
+        })
+    }
+
     fn peek(&self) -> &Token {
         &self.tokens[self.pos]
     }
@@ -505,18 +835,46 @@ impl Parser<'_> {
         if let Some(&(_, v)) = CONSTANTS.iter().find(|(c, _)| *c == name) {
             return Ok(self.builder.constant(v));
         }
-        if let Some(i) = self.builder.inputs.iter().position(|n| n == name) {
-            return Ok(i as u32);
+        if let Some(&(_, v)) = self.bound.iter().find(|(n, _)| n == name) {
+            return Ok(self.builder.constant(v as f64));
         }
-        let known = if self.builder.inputs.is_empty() {
+        if let Some(&(_, v)) = self.scope.constants.iter().find(|(n, _)| n == name) {
+            return Ok(self.builder.constant(v));
+        }
+        if let Some(&(_, register)) = self.builder.inputs.iter().find(|(n, _)| n == name) {
+            return Ok(register);
+        }
+        if let Some(family) = self.scope.families.iter().position(|f| f.name == name) {
+            if self.peek().tok == Tok::LBracket {
+                return self.element(family, at, depth);
+            }
+            return Err(ExprError::new(
+                at,
+                format!(
+                    "'{name}' is an indexed variable ({}): write one element, {name}[...]",
+                    self.scope.families[family].describe()
+                ),
+            ));
+        }
+        let mut known: Vec<String> = self.builder.inputs.iter().map(|(n, _)| n.clone()).collect();
+        known.extend(
+            self.scope
+                .families
+                .iter()
+                .map(|f| format!("{}[...]", f.name)),
+        );
+        known.extend(self.bound.iter().map(|(n, _)| n.clone()));
+        known.extend(self.scope.constants.iter().map(|(n, _)| n.clone()));
+        let known = if known.is_empty() {
             "none".to_string()
         } else {
-            self.builder.inputs.join(", ")
+            known.join(", ")
         };
         Err(ExprError {
             offset: at,
             message: format!("unknown name '{name}'; known names: {known}, pi, e"),
             unknown_name: true,
+            boundary: None,
         })
     }
 }

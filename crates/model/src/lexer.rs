@@ -14,6 +14,9 @@ pub(crate) enum Tok {
     Caret,
     LParen,
     RParen,
+    LBracket,
+    RBracket,
+    DotDot,
     Comma,
     End,
 }
@@ -31,6 +34,9 @@ impl Tok {
             Tok::Caret => "'^'".into(),
             Tok::LParen => "'('".into(),
             Tok::RParen => "')'".into(),
+            Tok::LBracket => "'['".into(),
+            Tok::RBracket => "']'".into(),
+            Tok::DotDot => "'..'".into(),
             Tok::Comma => "','".into(),
             Tok::End => "the end of the expression".into(),
         }
@@ -60,6 +66,8 @@ pub(crate) fn lex(src: &str) -> Result<Vec<Token>, ExprError> {
             b'^' => Some(Tok::Caret),
             b'(' => Some(Tok::LParen),
             b')' => Some(Tok::RParen),
+            b'[' => Some(Tok::LBracket),
+            b']' => Some(Tok::RBracket),
             b',' => Some(Tok::Comma),
             _ => None,
         };
@@ -72,11 +80,20 @@ pub(crate) fn lex(src: &str) -> Result<Vec<Token>, ExprError> {
             i += 1;
             continue;
         }
+        if c == b'.' && bytes.get(i + 1) == Some(&b'.') {
+            out.push(Token {
+                tok: Tok::DotDot,
+                at: start,
+            });
+            i += 2;
+            continue;
+        }
         if c.is_ascii_digit() || (c == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit)) {
             while i < bytes.len() && bytes[i].is_ascii_digit() {
                 i += 1;
             }
-            if i < bytes.len() && bytes[i] == b'.' {
+            // `1..n` is a range, not the number `1.` and a dot.
+            if i < bytes.len() && bytes[i] == b'.' && bytes.get(i + 1) != Some(&b'.') {
                 i += 1;
                 while i < bytes.len() && bytes[i].is_ascii_digit() {
                     i += 1;
@@ -166,6 +183,18 @@ mod tests {
         );
         assert_eq!(toks("2.")[0], Tok::Num(2.0));
         assert_eq!(toks("1E+2")[0], Tok::Num(100.0));
+        assert_eq!(
+            toks("u[1..n]"),
+            [
+                Tok::Name("u".into()),
+                Tok::LBracket,
+                Tok::Num(1.0),
+                Tok::DotDot,
+                Tok::Name("n".into()),
+                Tok::RBracket,
+                Tok::End
+            ]
+        );
     }
 
     #[test]

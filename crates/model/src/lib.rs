@@ -53,6 +53,7 @@
 
 mod expr;
 mod file;
+mod indexed;
 mod lexer;
 mod program;
 
@@ -61,6 +62,7 @@ pub use expr::{
     MAX_DEPTH,
 };
 pub use file::{ErrorKind, ModelError, ModelProblem};
+pub use indexed::MAX_UNKNOWNS;
 pub use program::{Func1, Func2, Op, Program};
 
 pub use continuation::Scalar;
