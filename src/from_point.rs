@@ -285,7 +285,8 @@ fn problem(
     }
     let (problem, text): (Box<dyn DynProblem>, _) = match (model, embedded) {
         (Some(file), _) => {
-            let (problem, text) = crate::registry::resolve_with_model(file)?;
+            let sizes = embedded.map_or(&[][..], |e| &e.sizes[..]);
+            let (problem, text) = crate::registry::resolve_with_model(file, sizes)?;
             if let Some(embedded) = embedded {
                 let Some(given) = &text else {
                     bail!("{shown}: the branch embeds its model file; --model {file} is not a model file");
@@ -302,10 +303,11 @@ fn problem(
             (problem, text)
         }
         (None, Some(embedded)) => {
-            let problem = model::ModelProblem::parse(
+            let problem = model::ModelProblem::parse_sized(
                 &embedded.text,
                 &format!("{shown} (embedded model)"),
                 &source.problem,
+                &embedded.sizes,
             )?;
             (Box::new(problem), Some(embedded.clone()))
         }

@@ -1,8 +1,6 @@
 //! The built-in problems and model files, by name or path: the `registry` crate with the
 //! command line's error type.
 
-use std::path::Path;
-
 use anyhow::Result;
 use continuation::branch::ModelSource;
 use continuation::DynProblem;
@@ -18,22 +16,30 @@ pub fn find(name: &str) -> Result<Box<dyn DynProblem>> {
 }
 
 /// The problem named on the command line: a model file when the argument ends in `.toml`
-/// or names an existing file (errors then give the file, line and column), otherwise a
-/// built-in problem name.
+/// or names an existing file (errors then give the file, line and column), or is one with
+/// sizes (`FILE.toml:n=1000`), otherwise a built-in problem name.
 pub fn resolve(name_or_path: &str) -> Result<Box<dyn DynProblem>> {
     Ok(registry::resolve(name_or_path)?)
 }
 
-/// [`resolve`], also returning the model file's text with its hash when the problem comes
-/// from a model file (for the branch files computed from it).
+/// [`resolve`], also returning the model file's text with its hash and sizes when the
+/// problem comes from a model file (for the branch files computed from it). A model file
+/// named without sizes takes `default_sizes` (those of the branch it restarts).
 pub fn resolve_with_model(
     name_or_path: &str,
+    default_sizes: &[(String, i64)],
 ) -> Result<(Box<dyn DynProblem>, Option<ModelSource>)> {
-    let path = Path::new(name_or_path);
-    // The rule of `registry::resolve`: a `.toml` name or an existing file is a model file.
-    if name_or_path.ends_with(".toml") || path.is_file() {
-        let (problem, text) = model::ModelProblem::load_with_text(path)?;
-        return Ok((Box::new(problem), Some(registry::embed_model(text))));
+    let Some(model) = registry::model_argument(name_or_path) else {
+        return Ok((find(name_or_path)?, None));
+    };
+    let (path, mut sizes) = model?;
+    if sizes.is_empty() {
+        sizes = default_sizes.to_vec();
     }
-    Ok((find(name_or_path)?, None))
+    let (problem, text) = model::ModelProblem::load_sized(path, &sizes)?;
+    let source = ModelSource {
+        sizes: problem.sizes().to_vec(),
+        ..registry::embed_model(text)
+    };
+    Ok((Box::new(problem), Some(source)))
 }

@@ -49,7 +49,7 @@ pub fn run(args: &Args) -> Result<()> {
         (None, _, Some(_)) => bail!("--out-dir names the folder of a --family run"),
         _ => {}
     }
-    let (problem, model) = crate::registry::resolve_with_model(&args.problem)?;
+    let (problem, model) = crate::registry::resolve_with_model(&args.problem, &[])?;
     let info = problem.info();
     // Names are resolved before the run, like --param: their errors need no run context.
     crate::assign::parameter_index(info, &args.param)?;

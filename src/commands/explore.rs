@@ -173,7 +173,7 @@ impl Args {
 
 /// Runs the exploration, writes the branch files and the index, and prints a summary.
 pub fn run(args: &Args) -> Result<()> {
-    let (problem, model) = crate::registry::resolve_with_model(&args.problem)?;
+    let (problem, model) = crate::registry::resolve_with_model(&args.problem, &[])?;
     let info = problem.info();
     crate::assign::parameter_index(info, &args.param)?;
     let params = parameters(info, &args.sets)?;

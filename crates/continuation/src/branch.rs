@@ -350,6 +350,11 @@ pub struct ModelSource {
     pub text: String,
     /// SHA-256 of `text` (its UTF-8 bytes) in lowercase hexadecimal.
     pub sha256: String,
+    /// The sizes the model was compiled with (its `[sizes]`, after any given on the
+    /// command line), so that the same problem is compiled again; absent for a model
+    /// without sizes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sizes: Vec<(String, i64)>,
 }
 
 /// Error reading or writing a branch file; names the file.

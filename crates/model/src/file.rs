@@ -283,7 +283,7 @@ impl<'a> Reader<'a> {
         }
         let entry = |name: &str| doc.iter().find(|(k, _)| k.get_ref() == name);
 
-        let mut name = match entry("name") {
+        let name = match entry("name") {
             Some((_, v)) => self.string(v, "name")?.to_owned(),
             None => default_name.to_owned(),
         };
@@ -295,10 +295,6 @@ impl<'a> Reader<'a> {
         // Names: sizes, constants, variables, parameters, derived quantities; all distinct.
         let mut names: Vec<(String, Range<usize>)> = Vec::new();
         let sizes = self.sizes(entry("sizes"), overrides, &mut names)?;
-        if !sizes.is_empty() {
-            let shown: Vec<String> = sizes.iter().map(|(k, v)| format!("{k}={v}")).collect();
-            name = format!("{name}:{}", shown.join(","));
-        }
         let mut scope = Scope {
             constants: sizes.iter().map(|(k, v)| (k.clone(), *v as f64)).collect(),
             ..Scope::default()

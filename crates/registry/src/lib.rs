@@ -37,13 +37,58 @@ pub enum RegistryError {
     /// The model file does not read or compile.
     #[error(transparent)]
     Model(#[from] model::ModelError),
+    /// The sizes after a model file's name (`FILE.toml:n=1000`) do not read.
+    #[error("'{argument}': {reason} (write sizes as FILE.toml:n=1000 or FILE.toml:n=40,m=60)")]
+    ModelSizes {
+        /// The argument as given.
+        argument: String,
+        /// What is wrong with the sizes.
+        reason: String,
+    },
+}
+
+/// A model file named on the command line, with the sizes to compile it with: the
+/// argument ends in `.toml` or names an existing file (no sizes), or is such a name
+/// followed by `:SIZE=N[,SIZE=N...]`, as `bratu-1d.toml:n=1000` (the way built-in sized
+/// problems take theirs). `None` when the argument names no model file.
+pub fn model_argument(
+    name_or_path: &str,
+) -> Option<Result<(&Path, Vec<(String, i64)>), RegistryError>> {
+    let path = Path::new(name_or_path);
+    if name_or_path.ends_with(".toml") || path.is_file() {
+        return Some(Ok((path, Vec::new())));
+    }
+    let cut = name_or_path.rfind(".toml:")? + ".toml".len();
+    let (file, options) = (&name_or_path[..cut], &name_or_path[cut + 1..]);
+    let error = |reason: String| RegistryError::ModelSizes {
+        argument: name_or_path.to_owned(),
+        reason,
+    };
+    let mut sizes: Vec<(String, i64)> = Vec::new();
+    for option in options.split(',') {
+        let Some((size, value)) = option.split_once('=') else {
+            return Some(Err(error(format!("'{option}' is no SIZE=N"))));
+        };
+        let Ok(value) = value.parse::<i64>() else {
+            return Some(Err(error(format!("size {size} = '{value}' is no integer"))));
+        };
+        if sizes.iter().any(|(s, _)| s == size) {
+            return Some(Err(error(format!("size {size} is given twice"))));
+        }
+        sizes.push((size.to_owned(), value));
+    }
+    Some(Ok((Path::new(file), sizes)))
 }
 
 /// The record a branch file carries of the model file it was computed from: the text and
 /// its SHA-256 (the command line and the Python package write the same bytes).
 pub fn embed_model(text: String) -> ModelSource {
     let sha256 = model_sha256(&text);
-    ModelSource { text, sha256 }
+    ModelSource {
+        text,
+        sha256,
+        sizes: Vec::new(),
+    }
 }
 
 /// SHA-256 of the UTF-8 bytes of a model text, in lowercase hexadecimal.
@@ -241,11 +286,12 @@ pub fn find(name: &str) -> Result<Box<dyn DynProblem>, RegistryError> {
 }
 
 /// A model file when `name_or_path` ends in `.toml` or names an existing file (errors then
-/// give the file, line and column), otherwise the built-in problem of that name.
+/// give the file, line and column), or is one with sizes (`FILE.toml:n=1000`, see
+/// [`model_argument`]), otherwise the built-in problem of that name.
 pub fn resolve(name_or_path: &str) -> Result<Box<dyn DynProblem>, RegistryError> {
-    let path = Path::new(name_or_path);
-    if name_or_path.ends_with(".toml") || path.is_file() {
-        return Ok(Box::new(model::ModelProblem::load(path)?));
+    if let Some(model) = model_argument(name_or_path) {
+        let (path, sizes) = model?;
+        return Ok(Box::new(model::ModelProblem::load_sized(path, &sizes)?.0));
     }
     find(name_or_path)
 }
@@ -302,6 +348,28 @@ mod tests {
         let mut y = [0.0; 2];
         eom.leading_order(&p, &[0.3, -0.4], 1.3, &mut y);
         assert_eq!(y, samples::DuffingEom::leading_order(&p, [0.3, -0.4], 1.3));
+    }
+
+    #[test]
+    fn a_model_file_takes_its_sizes_after_a_colon() {
+        let (path, sizes) = model_argument("m/bratu.toml:n=1000,m=-2").unwrap().unwrap();
+        assert_eq!(path, Path::new("m/bratu.toml"));
+        assert_eq!(sizes, [("n".to_owned(), 1000), ("m".to_owned(), -2)]);
+        let (path, sizes) = model_argument("bratu.toml").unwrap().unwrap();
+        assert_eq!((path, sizes.len()), (Path::new("bratu.toml"), 0));
+        assert!(model_argument("bratu-1d:n=10").is_none());
+        for (argument, reason) in [
+            ("b.toml:n", "'n' is no SIZE=N"),
+            ("b.toml:n=1.5", "size n = '1.5' is no integer"),
+            ("b.toml:n=1,n=2", "size n is given twice"),
+            ("b.toml:", "'' is no SIZE=N"),
+        ] {
+            let err = model_argument(argument).unwrap().unwrap_err().to_string();
+            assert_eq!(
+                err,
+                format!("'{argument}': {reason} (write sizes as FILE.toml:n=1000 or FILE.toml:n=40,m=60)")
+            );
+        }
     }
 
     #[test]
