@@ -665,10 +665,14 @@ impl<'a> Parser<'a> {
 
     fn bump(&mut self) -> Token {
         let t = self.tokens[self.pos].clone();
+        self.bump_index();
+        t
+    }
+
+    fn bump_index(&mut self) {
         if self.pos + 1 < self.tokens.len() {
             self.pos += 1;
         }
-        t
     }
 
     fn check_depth(&self, depth: usize) -> Result<(), ExprError> {
@@ -742,9 +746,13 @@ impl<'a> Parser<'a> {
 
     /// primary := number | name | function '(' args ')' | '(' expr ')'
     fn primary(&mut self, depth: usize) -> Result<u32, ExprError> {
-        let token = self.bump();
-        match token.tok {
-            Tok::Num(v) => Ok(self.builder.constant(v)),
+        // The token borrowed from the slice, not cloned: a name is read once per row of
+        // an indexed equation.
+        let tokens = self.tokens;
+        let token = &tokens[self.pos];
+        self.bump_index();
+        match &token.tok {
+            Tok::Num(v) => Ok(self.builder.constant(*v)),
             Tok::LParen => {
                 let inner = self.expr(depth + 1)?;
                 let close = self.peek().clone();
@@ -761,7 +769,7 @@ impl<'a> Parser<'a> {
                 self.bump();
                 Ok(inner)
             }
-            Tok::Name(name) => self.name(&name, token.at, depth),
+            Tok::Name(name) => self.name(name, token.at, depth),
             other => Err(ExprError::new(
                 token.at,
                 format!(

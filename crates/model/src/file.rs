@@ -820,7 +820,7 @@ impl<'a> Reader<'a> {
                 Some(at(parsed.at)),
                 ErrorKind::Invalid,
                 format!(
-                    "'{}' has {dims} indices ({}), the key '{text}' {}",
+                    "'{}' has {dims} indices ({}), the key '{text}' has {}",
                     parsed.name,
                     scope.families[family].describe(),
                     slots.len()

@@ -24,6 +24,29 @@
 //! p = 0.0
 //! ```
 //!
+//! # Indexed variables
+//! A discretised PDE declares families of variables over integer ranges instead of
+//! listing its unknowns:
+//! ```toml
+//! variables = ["u[1..n]"]             # also "(u, v)[1..n]" (interleaved), "u[1..n, 1..m]"
+//! [sizes]                             # integers; ModelProblem::parse_sized overrides them
+//! n = 100
+//! [constants]                         # numbers or expressions of sizes, earlier constants
+//! h = "1/(n+1)"
+//! [equations]                         # "u[i]" for every element, "u[1]" for one row
+//! "u[i]" = "u[i-1] - 2*u[i] + u[i+1] + h^2*lambda*exp(u[i])"
+//! [boundary]                          # values of the elements outside the ranges
+//! "u[0]" = 0
+//! "u[n+1]" = 0
+//! ```
+//! Elements are ordered row-major (the last index runs fastest), interleaved families
+//! element by element; an element is named `u[3]` (`u[2,5]`). Indices are integer
+//! expressions of numbers, sizes, constants and the key's index names. Of the keys of
+//! `[equations]`, `[boundary]` and `[start]` that match an element, the one with the most
+//! fixed indices applies (as many is an error). A boundary value may read elements inside
+//! the ranges only. Each equation is lexed once and instantiated per element into the one
+//! program, in time linear in the number of unknowns (at most [`MAX_UNKNOWNS`]).
+//!
 //! # The expression language
 //! - Numbers: `1`, `1.5`, `.5`, `2.`, `1e-3`, `1.5E+2` (no sign: `-1` is unary minus).
 //! - Names: a letter or `_`, then letters, digits or `_`: the variables, the parameters,

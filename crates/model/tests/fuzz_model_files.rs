@@ -2,7 +2,8 @@
 //! test`: the shipped model files (`problems/models/*.toml`) mutated byte by byte and line
 //! by line either compile or give an error naming the file (never a panic), and a model
 //! that compiles evaluates its right-hand side, derived quantities and events without
-//! panicking.
+//! panicking. Random indexed files (families over ranges, element keys, boundary values,
+//! sizes set from outside) do the same.
 //!
 //! By default 20,000 cases (about a second); run longer with, e.g.,
 //! `PROPTEST_CASES=200000 cargo test -p model --test fuzz_model_files`.
@@ -80,6 +81,17 @@ const SNIPPETS: &[&str] = &[
     "é",
     "\\",
     "\0",
+    "[i-1]",
+    "[i, j]",
+    "..",
+    "u[0]",
+    "(u, v)",
+    "[1..n]",
+    "[boundary]",
+    "[sizes]",
+    "[constants]",
+    "n",
+    "i",
 ];
 
 fn edit() -> impl Strategy<Value = Edit> {
@@ -161,6 +173,111 @@ proptest! {
             text = apply(&text, e);
         }
         exercise(&text)?;
+    }
+}
+
+/// One piece of an indexed file, from lists of valid and invalid forms.
+fn pick(options: &'static [&'static str]) -> impl Strategy<Value = &'static str> {
+    proptest::sample::select(options)
+}
+
+/// A random indexed model file: declarations, equations, boundary and start entries drawn
+/// from forms that are valid, out of range, reversed, non-integer, too large or malformed.
+fn indexed_file() -> impl Strategy<Value = String> {
+    let declaration = pick(&[
+        "u[1..n]",
+        "u[0..n+1]",
+        "(u, v)[1..n]",
+        "u[1..n, 1..n]",
+        "u[n..1]",
+        "u[1..n/2]",
+        "u[1..n]\", \"v[1..n]",
+        "u[1..10^9]",
+        "u[1..x]",
+        "u[1..n, 1..10^7+1]",
+        "(u)[1..n",
+        "u[]",
+    ]);
+    let key = pick(&[
+        "u[i]",
+        "u[1]",
+        "u[i, j]",
+        "v[i]",
+        "u[k]",
+        "u[n]",
+        "u",
+        "u[i, 1]",
+        "u[lambda]",
+    ]);
+    let term = pick(&[
+        "u[i-1]",
+        "u[i+1]",
+        "u[i]",
+        "v[i]",
+        "u[i, j-1]",
+        "u[2*i]",
+        "u[i/2]",
+        "lambda",
+        "i*h",
+        "exp(u[i])",
+        "u[0]",
+        "u[-100]",
+        "u[n+1, j]",
+        "u",
+        "u[i",
+    ]);
+    let boundary_key = pick(&[
+        "u[0]", "u[n+1]", "u[k]", "u[0, j]", "u[i, 0]", "v[k]", "u[1]", "x",
+    ]);
+    let boundary_value = pick(&[
+        "0",
+        "\"u[1]\"",
+        "\"u[-1]\"",
+        "\"lambda\"",
+        "\"k\"",
+        "\"u[k]\"",
+        "\"1/0\"",
+    ]);
+    (
+        prop_oneof![0i64..8, Just(-5i64), Just(10_000_001i64)],
+        declaration,
+        proptest::collection::vec((key, proptest::collection::vec(term, 1..4)), 1..4),
+        proptest::collection::vec((boundary_key, boundary_value), 0..4),
+        any::<bool>(),
+    )
+        .prop_map(|(n, declaration, equations, boundary, start)| {
+            let mut text = format!(
+                "variables = [\"{declaration}\"]\n[sizes]\nn = {n}\n[constants]\nh = \"1/(n+1)\"\n\
+                 [parameters]\nlambda = 1.5\n[equations]\n"
+            );
+            for (key, terms) in equations {
+                text.push_str(&format!("\"{key}\" = \"{}\"\n", terms.join(" + ")));
+            }
+            text.push_str("[boundary]\n");
+            for (key, value) in boundary {
+                text.push_str(&format!("\"{key}\" = {value}\n"));
+            }
+            if start {
+                text.push_str("[start]\n\"u[i]\" = \"i*lambda\"\n");
+            }
+            text
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(5000)))]
+
+    #[test]
+    fn random_indexed_files_compile_or_give_an_error(
+        text in indexed_file(),
+        size in prop_oneof![Just(None), (-3i64..30).prop_map(Some)],
+    ) {
+        exercise(&text)?;
+        if let Some(n) = size {
+            if let Err(e) = ModelProblem::parse_sized(&text, "fuzz.toml", "fuzz", &[("n".into(), n)]) {
+                prop_assert!(e.to_string().starts_with("fuzz.toml: "), "{e}");
+            }
+        }
     }
 }
 

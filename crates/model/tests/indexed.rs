@@ -71,7 +71,7 @@ fn the_1d_bratu_file_is_the_builtin_problem() {
     let model = load("bratu-1d.toml", &[("n", n as i64)]);
     let native = samples::Bratu1d::new(n);
     let info = model.info();
-    assert_eq!(info.name, "bratu-1d-model:n=9");
+    assert_eq!(info.name, "bratu-1d-model");
     assert_eq!(model.sizes(), [("n".to_string(), 9)]);
     assert_eq!(info.dim(), n);
     assert_eq!(info.variables[0], "u[1]");
@@ -422,6 +422,17 @@ fn sizes_and_constants_are_checked() {
         (6, 1),
         "name 'lambda' is used twice",
     );
+}
+
+#[test]
+fn derived_quantities_name_elements_with_fixed_indices() {
+    let text = format!("{BRATU}[boundary]\n\"u[k]\" = 0\n[derived]\nmiddle = \"u[n/2]\"\n");
+    let model = ModelProblem::parse(&text, "m.toml", "m").unwrap();
+    let mut out = [0.0];
+    model
+        .derived_program()
+        .eval(&[1.0, 2.0, 3.0, 4.0], &[0.5], &mut out);
+    assert_eq!(out, [2.0]);
 }
 
 #[test]
