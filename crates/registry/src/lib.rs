@@ -47,13 +47,14 @@ pub enum RegistryError {
     },
 }
 
+/// A model file's path and the sizes to compile it with, as [`model_argument`] reads them.
+pub type ModelArgument<'a> = (&'a Path, Vec<(String, i64)>);
+
 /// A model file named on the command line, with the sizes to compile it with: the
 /// argument ends in `.toml` or names an existing file (no sizes), or is such a name
 /// followed by `:SIZE=N[,SIZE=N...]`, as `bratu-1d.toml:n=1000` (the way built-in sized
 /// problems take theirs). `None` when the argument names no model file.
-pub fn model_argument(
-    name_or_path: &str,
-) -> Option<Result<(&Path, Vec<(String, i64)>), RegistryError>> {
+pub fn model_argument(name_or_path: &str) -> Option<Result<ModelArgument<'_>, RegistryError>> {
     let path = Path::new(name_or_path);
     if name_or_path.ends_with(".toml") || path.is_file() {
         return Some(Ok((path, Vec::new())));
