@@ -128,10 +128,8 @@ fn the_2d_bratu_file_is_the_builtin_problem_transposed() {
         .collect();
     let (fm, jm) = evaluate(&model, &x, &[2.5], 0);
     let (fn_, _) = evaluate(&native, &xn, &[2.5], 0);
-    let fm_native: Vec<f64> = (0..n * n).map(|k| fm[native_index(k)]).collect();
     let fn_model: Vec<f64> = (0..n * n).map(|k| fn_[native_index(k)]).collect();
     assert_close(&fm, &fn_model, 1e-15, "f");
-    assert_close(&fm_native, &fm_native, 0.0, "f");
     let pattern = Problem::jacobian_pattern(&model).unwrap();
     assert_eq!(pattern.nnz(), 5 * n * n - 4 * n);
     assert_eq!(entries(&pattern), non_zeros(&jm[..n * n * n * n], n * n));
