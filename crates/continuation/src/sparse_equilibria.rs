@@ -1,7 +1,9 @@
 //! Branches of equilibria of large sparse systems as a curve kind of the
 //! [tracer](crate::tracer): the pseudo-arclength corrector and the tangent on the sparse
-//! bordered Jacobian ([`SparseKernel`]), stability from the eigenvalues of `f_x` nearest
-//! the imaginary axis ([`ShiftedJacobian`]: shift-and-invert Arnoldi), folds from the sign
+//! bordered Jacobian ([`SparseKernel`]: block elimination on the LU of `f_x`), stability
+//! from the eigenvalues of `f_x` nearest the imaginary axis
+//! ([`ShiftedJacobian`](crate::sparse_spectrum::ShiftedJacobian): shift-and-invert
+//! Arnoldi on the same LU), folds from the sign
 //! change of the tangent's parameter component (no determinant), Hopf points from a
 //! complex pair of those eigenvalues crossing the imaginary axis, and branch points from a
 //! real one crossing zero where the tangent's parameter component keeps its sign.
@@ -34,7 +36,7 @@ use crate::linalg::sort_eigenvalues;
 use crate::problem::DynProblem;
 use crate::settings::Settings;
 use crate::sparse_kernel::SparseKernel;
-use crate::sparse_spectrum::{ShiftedJacobian, Spectrum};
+use crate::sparse_spectrum::Spectrum;
 use crate::sparsity::Pattern;
 use crate::termination::Stop;
 use crate::tracer::{assemble, trace, Crossing, CurveSystem, Detail, Header, Limit};
@@ -140,7 +142,6 @@ pub(crate) struct SparseSpecial {
 struct SparseEquilibria<'a, P: ?Sized> {
     eval: Evaluator<'a, P>,
     kernel: SparseKernel,
-    shifted: ShiftedJacobian,
     settings: Settings,
 }
 
@@ -169,8 +170,7 @@ impl<P: DynProblem + ?Sized> SparseEquilibria<'_, P> {
     /// The eigenvalues of `f_x` at `y` nearest the imaginary axis, at least `window` of
     /// them; `None` when Arnoldi fails (the point's stability is then unknown).
     fn spectrum(&mut self, y: &[f64], window: usize) -> Option<Spectrum> {
-        let fx = self.kernel.jacobian_x(&mut self.eval, y)?;
-        self.shifted.spectrum(fx, window).ok()
+        self.kernel.spectrum(&mut self.eval, y, window).ok()
     }
 
     /// The window of eigenvalues a step from `from` starts with: `from`'s (it only grows
@@ -526,13 +526,10 @@ pub(crate) fn run_sparse<P: DynProblem + ?Sized>(
     settings: &Settings,
 ) -> Result<Branch, ContinuationError> {
     let dim = pattern.dim() + 1;
-    let shifted =
-        ShiftedJacobian::new(&pattern).ok_or(ContinuationError::SparseAnalysis { dim: dim - 1 })?;
     let kernel = SparseKernel::new(pattern).ok_or(ContinuationError::SparseAnalysis { dim })?;
     let mut sys = SparseEquilibria {
         eval: Evaluator::new(problem, params, free),
         kernel,
-        shifted,
         settings: settings.clone(),
     };
     let start = sys.start(start)?;

@@ -51,6 +51,8 @@ pub(crate) struct ShiftedJacobian {
     /// Position in `values` of each diagonal entry.
     diagonal: Vec<usize>,
     lu: SparseLu,
+    /// The shift and the entries of `f_x` of the last successful factorisation.
+    factored: Option<(f64, Vec<f64>)>,
 }
 
 impl ShiftedJacobian {
@@ -95,12 +97,19 @@ impl ShiftedJacobian {
             from_pattern,
             diagonal,
             lu,
+            factored: None,
         })
     }
 
-    /// Factors `f_x - shift I` for the entries `fx` of `f_x` in the pattern's order;
-    /// `false` when the factorisation fails.
-    fn factor(&mut self, fx: &[f64], shift: f64) -> bool {
+    /// Factors `f_x - shift I` for the entries `fx` of `f_x` in the pattern's order,
+    /// unless the last factorisation was of the same matrix; `false` when it fails.
+    pub fn factor(&mut self, fx: &[f64], shift: f64) -> bool {
+        if let Some((s, values)) = &self.factored {
+            if *s == shift && values.as_slice() == fx {
+                return true;
+            }
+        }
+        self.factored = None;
         self.values.fill(0.0);
         for (&at, &v) in self.from_pattern.iter().zip(fx) {
             self.values[at] = v;
@@ -108,7 +117,17 @@ impl ShiftedJacobian {
         for &at in &self.diagonal {
             self.values[at] -= shift;
         }
-        self.lu.factor(&self.col_ptr, &self.row_idx, &self.values)
+        let ok = self.lu.factor(&self.col_ptr, &self.row_idx, &self.values);
+        if ok {
+            self.factored = Some((shift, fx.to_vec()));
+        }
+        ok
+    }
+
+    /// Solves `(f_x - shift I) x = b` in place with the last factorisation; `false` when
+    /// `x` is not finite.
+    pub fn solve(&mut self, b: &mut [f64]) -> bool {
+        self.lu.solve(b)
     }
 
     /// At least `window` eigenvalues of `f_x` (entries `fx` in the pattern's order)
