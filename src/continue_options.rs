@@ -3,7 +3,7 @@
 //! their values.
 
 use anyhow::{bail, Result};
-use continuation::{Direction, LinearAlgebra, ParameterValue, Settings, StopAt};
+use continuation::{Arclength, Direction, LinearAlgebra, ParameterValue, Settings, StopAt};
 
 use crate::assign::parse_assignment;
 use crate::numbers::shown;
@@ -149,6 +149,20 @@ pub struct Args {
     /// (at least 1; widened where they cannot decide stability).
     #[arg(long, value_name = "K", default_value_t = continuation::settings::SPARSE_EIGENVALUES)]
     pub eigenvalues: usize,
+    /// The state's norm in the arclength of a branch of equilibria on the sparse path:
+    /// euclidean, or rms (divided by the square root of the number of unknowns, so that
+    /// steps do not shrink as a grid is refined).
+    #[arg(long, value_enum, default_value = "euclidean")]
+    pub arclength: ArclengthArg,
+}
+
+/// `--arclength` values.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum ArclengthArg {
+    /// `ds^2 = |dx|^2 + dlambda^2`.
+    Euclidean,
+    /// `ds^2 = |dx|^2 / n + dlambda^2` (the discrete L2 norm of a field on a grid).
+    Rms,
 }
 
 /// `--method` values.
@@ -316,6 +330,10 @@ impl Args {
                 LinearAlgebraArg::Sparse => LinearAlgebra::Sparse,
             },
             eigenvalues: self.eigenvalues,
+            arclength: match self.arclength {
+                ArclengthArg::Euclidean => Arclength::Euclidean,
+                ArclengthArg::Rms => Arclength::Rms,
+            },
             ..defaults
         };
         self.steps.apply(settings)

@@ -137,4 +137,21 @@ fn bad_sizes_and_sparse_runs_without_a_pattern_are_clear_errors() {
         "{}",
         stderr(&out)
     );
+    // The root-mean-square arclength is the sparse path's; a dense run says so.
+    let out = bifurcar(&[
+        "continue",
+        "bratu-1d:n=50",
+        "--param",
+        "lambda",
+        "--arclength",
+        "rms",
+        "--out",
+        "-",
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("the arclength 'rms' applies to the sparse path only"),
+        "{}",
+        stderr(&out)
+    );
 }

@@ -18,7 +18,7 @@ use crate::input::{self, RunInputs};
 use crate::linalg::{count_unstable, real_null_vectors, smallest_singular_value, AugDim, Storage};
 use crate::normal_form::{first_lyapunov_coefficient, fold_coefficient};
 use crate::problem::DynProblem;
-use crate::settings::{Direction, LinearAlgebra, Settings};
+use crate::settings::{Arclength, Direction, LinearAlgebra, Settings};
 use crate::sparse_equilibria::run_sparse;
 use crate::termination::{Side, Stop};
 use crate::tracer::{
@@ -71,6 +71,11 @@ fn dispatch<P: DynProblem + ?Sized>(
     start: Start,
     settings: &Settings,
 ) -> Result<Branch, ContinuationError> {
+    if settings.arclength != Arclength::Euclidean {
+        return Err(ContinuationError::SparseOnly {
+            arclength: settings.arclength.name().into(),
+        });
+    }
     macro_rules! by_dimension {
         ($($m:literal),*) => {
             match problem.info().dim() + 1 {

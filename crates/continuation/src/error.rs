@@ -67,6 +67,16 @@ pub enum ContinuationError {
         /// The problem's name.
         problem: String,
     },
+    /// A setting of the sparse path on a run that takes the dense path.
+    #[error(
+        "the arclength '{arclength}' applies to the sparse path only, and this run takes the \
+         dense path (runs from a point and problems without a Jacobian pattern are dense; \
+         --linear-algebra sparse chooses the sparse path)"
+    )]
+    SparseOnly {
+        /// The setting's value.
+        arclength: String,
+    },
     /// The sparse LU's symbolic analysis of the bordered Jacobian failed (memory).
     #[error("the symbolic analysis of the sparse {dim} x {dim} bordered Jacobian failed (out of memory)")]
     SparseAnalysis {

@@ -101,6 +101,6 @@ pub use forced::{
     HarmonicBalanceSettings,
 };
 pub use problem::{DynProblem, Parameter, Problem, ProblemInfo, ResponseHarmonic, Scalar};
-pub use settings::{Detect, Direction, LinearAlgebra, ParameterValue, Settings};
+pub use settings::{Arclength, Detect, Direction, LinearAlgebra, ParameterValue, Settings};
 pub use special_kind::StopAt;
 pub use switching::switch_branch;

@@ -28,11 +28,35 @@ pub enum LinearAlgebra {
     Auto,
     /// Dense LU, eigenvalues at every point, every test function.
     Dense,
-    /// Sparse LU of the bordered Jacobian with compressed AD Jacobians (the problem must
-    /// declare a pattern): stability and Hopf points from the [`Settings::eigenvalues`]
-    /// eigenvalues nearest the imaginary axis (shift-and-invert Arnoldi), folds; no branch
-    /// points.
+    /// Sparse LU of `f_x` with compressed AD Jacobians (the problem must declare a
+    /// pattern): stability, Hopf and branch points from the [`Settings::eigenvalues`]
+    /// eigenvalues nearest the imaginary axis (shift-and-invert Arnoldi), folds.
     Sparse,
+}
+
+/// The norm of the state in the pseudo-arclength of a branch of equilibria on the sparse
+/// path (the dense path's is Euclidean).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Arclength {
+    /// `ds^2 = |dx|^2 + dlambda^2` (the default).
+    #[default]
+    Euclidean,
+    /// `ds^2 = |dx|^2 / n + dlambda^2`: the root-mean-square norm of the state, the
+    /// discrete `L2` norm of a field on a uniform grid, so that steps and step counts do
+    /// not grow with the grid (the Euclidean norm of a 2-D field on `N x N` points grows
+    /// like `N`). BifurcationKit.jl and pde2path weigh the state so by default.
+    Rms,
+}
+
+impl Arclength {
+    /// The name of the norm, as the command line and the branch file spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Arclength::Euclidean => "euclidean",
+            Arclength::Rms => "rms",
+        }
+    }
 }
 
 /// Smallest dimension for which `LinearAlgebra::Auto` takes the sparse path. The sparse
@@ -146,6 +170,9 @@ pub struct Settings {
     /// widened where it cannot decide). The dense path computes all of them.
     #[serde(default = "default_eigenvalues")]
     pub eigenvalues: usize,
+    /// The state's norm in the arclength on the sparse path (default Euclidean).
+    #[serde(default)]
+    pub arclength: Arclength,
 }
 
 impl Default for Settings {
@@ -169,6 +196,7 @@ impl Default for Settings {
             stop_at: Vec::new(),
             linear_algebra: LinearAlgebra::Auto,
             eigenvalues: SPARSE_EIGENVALUES,
+            arclength: Arclength::Euclidean,
         }
     }
 }
@@ -281,6 +309,9 @@ impl Settings {
         }
         if !self.stop_at.is_empty() {
             json["stop_at"] = serde_json::json!(self.stop_at);
+        }
+        if self.arclength != Arclength::Euclidean {
+            json["arclength"] = serde_json::json!(self.arclength);
         }
         json
     }

@@ -367,7 +367,12 @@ impl<P: DynProblem + ?Sized> CurveSystem for SparseEquilibria<'_, P> {
     }
 
     fn tangent_cosine(&self, a: &Self::Point, b: &Self::Point) -> f64 {
-        a.tangent.iter().zip(&b.tangent).map(|(u, v)| u * v).sum()
+        self.kernel.inner(&a.tangent, &b.tangent)
+    }
+
+    fn distance(&self, a: &Self::Point, b: &Self::Point) -> f64 {
+        let d: Vec<f64> = a.y.iter().zip(&b.y).map(|(u, v)| u - v).collect();
+        self.kernel.inner(&d, &d).sqrt()
     }
 
     fn reversed(&self, point: &Self::Point) -> Self::Point {
@@ -526,7 +531,8 @@ pub(crate) fn run_sparse<P: DynProblem + ?Sized>(
     settings: &Settings,
 ) -> Result<Branch, ContinuationError> {
     let dim = pattern.dim() + 1;
-    let kernel = SparseKernel::new(pattern).ok_or(ContinuationError::SparseAnalysis { dim })?;
+    let kernel = SparseKernel::new(pattern, settings.arclength)
+        .ok_or(ContinuationError::SparseAnalysis { dim })?;
     let mut sys = SparseEquilibria {
         eval: Evaluator::new(problem, params, free),
         kernel,

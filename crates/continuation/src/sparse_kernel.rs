@@ -1,7 +1,9 @@
 //! The Newton kernel of equilibria of large sparse systems: the pseudo-arclength corrector
 //! and the tangent on the bordered Jacobian `M = [f_x f_lambda; c^T d]` (`f_x` by
 //! compressed AD on its pattern), solved by block elimination on the sparse LU of `f_x`.
-//! No dense `n x n` matrix is formed.
+//! No dense `n x n` matrix is formed. The arclength is measured in the inner product
+//! `<a, b> = w a_x . b_x + a_lambda b_lambda` with the state weight `w` of the
+//! [`Arclength`] setting (1, or `1 / n` for the root-mean-square norm).
 //!
 //! **Block elimination.** With `v = f_x^{-1} f_lambda` (one solve per factorisation) and
 //! `delta = d - c^T v`, the system `M [x; xi] = [r; g]` has `xi = (g - c^T w) / delta`,
@@ -24,7 +26,7 @@ use crate::arnoldi::ArnoldiError;
 use crate::corrector::{converged, max_norm};
 use crate::eval::Evaluator;
 use crate::problem::DynProblem;
-use crate::settings::Settings;
+use crate::settings::{Arclength, Settings};
 use crate::sparse_lu::{SparseLu, Variant};
 use crate::sparse_spectrum::{ShiftedJacobian, Spectrum};
 use crate::sparsity::{Colouring, Pattern};
@@ -143,12 +145,14 @@ pub(crate) struct SparseKernel {
     /// The border `(c, d)` of the last factorisation.
     border: Vec<f64>,
     bordering: Bordering,
+    /// The weight `w` of the state in the arclength's inner product.
+    state_weight: f64,
 }
 
 impl SparseKernel {
-    /// The kernel for `f_x` of structure `pattern`; `None` when a symbolic analysis fails
-    /// (out of memory).
-    pub fn new(pattern: Pattern) -> Option<Self> {
+    /// The kernel for `f_x` of structure `pattern` with the arclength `arclength`; `None`
+    /// when a symbolic analysis fails (out of memory).
+    pub fn new(pattern: Pattern, arclength: Arclength) -> Option<Self> {
         let n = pattern.dim();
         Some(SparseKernel {
             n,
@@ -161,8 +165,26 @@ impl SparseKernel {
             whole: WholeBordered::new(&pattern)?,
             border: vec![0.0; n + 1],
             bordering: Bordering::None,
+            state_weight: match arclength {
+                Arclength::Euclidean => 1.0,
+                Arclength::Rms => 1.0 / n.max(1) as f64,
+            },
             pattern,
         })
+    }
+
+    /// The arclength's inner product `w a_x . b_x + a_lambda b_lambda`.
+    pub fn inner(&self, a: &[f64], b: &[f64]) -> f64 {
+        let n = self.n;
+        self.state_weight * dot(&a[..n], &b[..n]) + a[n] * b[n]
+    }
+
+    /// `W v`: the state part of `v` times the weight, its parameter part as it is.
+    fn weighted(&self, v: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut w = v.to_vec();
+        w[..n].iter_mut().for_each(|x| *x *= self.state_weight);
+        w
     }
 
     /// Evaluates `f`, `f_x` and `f_lambda` at `y` by compressed AD, unless they are those
@@ -329,7 +351,7 @@ impl SparseKernel {
     }
 
     /// Pseudo-arclength corrector: from the predictor `y0 + ds t`, Newton on
-    /// `[f(y); t.(y - y0) - ds] = 0` with the convergence test of the dense kernel. The
+    /// `[f(y); <t, y - y0> - ds] = 0` with the convergence test of the dense kernel. The
     /// corrected point and the iteration count, or `None`.
     pub fn correct<P: DynProblem + ?Sized>(
         &mut self,
@@ -343,12 +365,14 @@ impl SparseKernel {
         let mut y: Vec<f64> = y0.iter().zip(t).map(|(a, b)| a + ds * b).collect();
         let mut r = vec![0.0; n + 1];
         let mut residual = vec![0.0; n];
+        let border = self.weighted(t);
         for it in 1..=settings.max_newton_iterations {
-            if !self.factor(eval, &y, t) {
+            if !self.factor(eval, &y, &border) {
                 return None;
             }
             let constraint = -ds
-                + t.iter()
+                + border
+                    .iter()
                     .zip(y.iter().zip(y0))
                     .map(|(ti, (a, b))| ti * (a - b))
                     .sum::<f64>();
@@ -373,15 +397,17 @@ impl SparseKernel {
         None
     }
 
-    /// The unit null vector of `F_y` at `y` oriented along `reference`: the solution of
-    /// `[F_y; reference^T] t = e_(n+1)`, normalised; `None` when that matrix is singular.
+    /// The null vector of `F_y` at `y` of unit length in the arclength's norm, oriented
+    /// along `reference`: the solution of `[F_y; (W reference)^T] t = e_(n+1)`,
+    /// normalised; `None` when that matrix is singular.
     pub fn tangent<P: DynProblem + ?Sized>(
         &mut self,
         eval: &mut Evaluator<P>,
         y: &[f64],
         reference: &[f64],
     ) -> Option<Vec<f64>> {
-        if !self.factor(eval, y, reference) {
+        let border = self.weighted(reference);
+        if !self.factor(eval, y, &border) {
             return None;
         }
         let mut t = vec![0.0; self.n + 1];
@@ -389,7 +415,7 @@ impl SparseKernel {
         if !self.solve(&mut t) {
             return None;
         }
-        let norm = dot(&t, &t).sqrt();
+        let norm = self.inner(&t, &t).sqrt();
         if !(norm.is_finite() && norm > 0.0) {
             return None;
         }
@@ -446,7 +472,7 @@ mod tests {
         let n = 6;
         let problem = Fold::new(n);
         let mut eval = Evaluator::new(&problem, &[0.0], 0);
-        let mut kernel = SparseKernel::new(Pattern::banded(n, 1, 0)).unwrap();
+        let mut kernel = SparseKernel::new(Pattern::banded(n, 1, 0), Arclength::Euclidean).unwrap();
         // A point of the branch: x_i from the recursion, lambda = x_0^2.
         let mut y = vec![x0; n + 1];
         for i in 1..n {
@@ -479,12 +505,39 @@ mod tests {
     }
 
     #[test]
+    fn the_rms_arclength_weighs_the_state_by_one_over_n() {
+        let n = 6;
+        let problem = Fold::new(n);
+        let mut eval = Evaluator::new(&problem, &[0.0], 0);
+        let mut kernel = SparseKernel::new(Pattern::banded(n, 1, 0), Arclength::Rms).unwrap();
+        let mut y0 = vec![0.0; n + 1];
+        y0[0] = -0.3;
+        for i in 1..n {
+            y0[i] = -y0[i - 1] * y0[i - 1] / (i as f64 + 1.0);
+        }
+        y0[n] = 0.09;
+        let mut reference = vec![0.0; n + 1];
+        reference[0] = 1.0;
+        let t = kernel.tangent(&mut eval, &y0, &reference).unwrap();
+        // Unit in |t_x|^2 / n + t_lambda^2, and the closed-form direction.
+        let weighted = t[..n].iter().map(|v| v * v).sum::<f64>() / n as f64 + t[n] * t[n];
+        assert!((weighted - 1.0).abs() < 1e-14, "{weighted}");
+        assert!((t[n] / t[0] - 2.0 * y0[0]).abs() < 1e-14, "{t:?}");
+        let (y, _) = kernel
+            .correct(&mut eval, &y0, &t, 0.05, &Settings::default())
+            .unwrap();
+        let d: Vec<f64> = y.iter().zip(&y0).map(|(a, b)| a - b).collect();
+        let along = t[..n].iter().zip(&d).map(|(a, b)| a * b).sum::<f64>() / n as f64 + t[n] * d[n];
+        assert!((along - 0.05).abs() < 1e-12, "{along}");
+    }
+
+    #[test]
     fn the_corrector_lands_on_the_branch_across_the_fold() {
         // From x_0 = -0.1 along the tangent through the fold at x_0 = 0 to x_0 ~ 0.1.
         let n = 6;
         let problem = Fold::new(n);
         let mut eval = Evaluator::new(&problem, &[0.0], 0);
-        let mut kernel = SparseKernel::new(Pattern::banded(n, 1, 0)).unwrap();
+        let mut kernel = SparseKernel::new(Pattern::banded(n, 1, 0), Arclength::Euclidean).unwrap();
         let mut y0 = vec![0.0; n + 1];
         y0[0] = -0.1;
         for i in 1..n {
@@ -500,9 +553,7 @@ mod tests {
             ..Settings::default()
         };
         for ds in [0.1, 0.2] {
-            let (y, _) = kernel
-                .correct(&mut eval, &y0, &t, ds, &tight)
-                .unwrap();
+            let (y, _) = kernel.correct(&mut eval, &y0, &t, ds, &tight).unwrap();
             let mut f = vec![0.0; n];
             eval.residual(&y, &mut f);
             assert!(max_norm(&f) <= 1e-14, "ds = {ds}: {f:?}");

@@ -1,7 +1,9 @@
 //! The 2-D Bratu problem on the sparse path: the discrete folds converge to the continuum
 //! fold with order 2, and the sparse path agrees with the dense one.
 
-use continuation::{continue_branch, LinearAlgebra, Problem, Settings, SpecialKind, StopAt};
+use continuation::{
+    continue_branch, Arclength, LinearAlgebra, Problem, Settings, SpecialKind, StopAt,
+};
 use samples::Bratu2d;
 
 /// The continuum fold of `u_xx + u_yy + lambda e^u = 0` on the unit square (the
@@ -9,12 +11,18 @@ use samples::Bratu2d;
 const CONTINUUM_FOLD: f64 = 6.80812442;
 
 fn first_fold(n: usize, linear_algebra: LinearAlgebra) -> f64 {
+    fold_and_steps(n, linear_algebra, Arclength::Euclidean).0
+}
+
+/// The first fold on the `n x n` grid and the number of points up to it.
+fn fold_and_steps(n: usize, linear_algebra: LinearAlgebra, arclength: Arclength) -> (f64, usize) {
     let problem = Bratu2d::new(n);
     let settings = Settings {
         ds: 0.2,
         param_max: 8.0,
         stop_at: vec!["LP".parse::<StopAt>().unwrap()],
         linear_algebra,
+        arclength,
         ..Settings::default()
     };
     let info = Problem::info(&problem);
@@ -23,7 +31,31 @@ fn first_fold(n: usize, linear_algebra: LinearAlgebra) -> f64 {
     assert_eq!(folds.len(), 1, "n = {n}: {:?}", b.termination);
     // Below the fold the branch is stable; the fold's eigenvalue nearest 0 is 0.
     assert!(b.points.iter().all(|p| p.stable && p.unstable == 0));
-    folds[0].parameter
+    (folds[0].parameter, b.points.len())
+}
+
+#[test]
+fn the_rms_arclength_finds_the_same_folds_in_steps_that_do_not_grow_with_the_grid() {
+    let runs: Vec<_> = [15, 63]
+        .iter()
+        .map(|&n| {
+            let euclidean = fold_and_steps(n, LinearAlgebra::Sparse, Arclength::Euclidean);
+            let rms = fold_and_steps(n, LinearAlgebra::Sparse, Arclength::Rms);
+            assert!(
+                (euclidean.0 - rms.0).abs() < 1e-10,
+                "n = {n}: {euclidean:?} vs {rms:?}"
+            );
+            (euclidean.1, rms.1)
+        })
+        .collect();
+    eprintln!("points to the fold (euclidean, rms) at n = 15, 63: {runs:?}");
+    let [(e15, r15), (e63, r63)] = runs[..] else {
+        unreachable!()
+    };
+    // The Euclidean norm of the state grows like n, and the step count with it; the rms
+    // norm's does not.
+    assert!(e63 > 2 * e15, "{runs:?}");
+    assert!(r63.abs_diff(r15) <= r15 / 5, "{runs:?}");
 }
 
 #[test]
