@@ -483,22 +483,15 @@ impl<'a> Parser<'a> {
     /// declaration := name ['[' range {',' range} ']'] | '(' name {',' name} ')' '[' ... ']'
     /// range := integer '..' integer
     fn declaration(&mut self) -> Result<Declaration, ExprError> {
-        let mut names = Vec::new();
         let group = self.peek().tok == Tok::LParen;
-        if group {
+        let names = if group {
             self.bump();
-            loop {
-                names.push(self.identifier("a variable name")?);
-                if self.peek().tok == Tok::Comma {
-                    self.bump();
-                    continue;
-                }
-                break;
-            }
+            let names = self.comma_list(|p| p.identifier("a variable name"))?;
             self.expect(Tok::RParen, "',' or ')' after the names of a group")?;
+            names
         } else {
-            names.push(self.identifier("a variable name")?);
-        }
+            vec![self.identifier("a variable name")?]
+        };
         if self.peek().tok != Tok::LBracket {
             if group {
                 return Err(ExprError::new(
@@ -513,25 +506,32 @@ impl<'a> Parser<'a> {
             });
         }
         self.bump();
-        let mut ranges = Vec::new();
-        loop {
-            let at = self.peek().at;
-            let lo = self.integer("the lower bound of a range", 0)?;
-            self.expect(Tok::DotDot, "'..' between the bounds of a range (1..n)")?;
-            let hi = self.integer("the upper bound of a range", 0)?;
-            ranges.push((lo, hi, at));
-            if self.peek().tok == Tok::Comma {
-                self.bump();
-                continue;
-            }
-            break;
-        }
+        let ranges = self.comma_list(|p| {
+            let at = p.peek().at;
+            let lo = p.integer("the lower bound of a range", 0)?;
+            p.expect(Tok::DotDot, "'..' between the bounds of a range (1..n)")?;
+            let hi = p.integer("the upper bound of a range", 0)?;
+            Ok((lo, hi, at))
+        })?;
         self.expect(Tok::RBracket, "',' or ']' after a range")?;
         self.end()?;
         Ok(Declaration {
             names,
             ranges: Some(ranges),
         })
+    }
+
+    /// `item {',' item}`: the items of a comma-separated list, each parsed by `item`.
+    fn comma_list<T>(
+        &mut self,
+        mut item: impl FnMut(&mut Self) -> Result<T, ExprError>,
+    ) -> Result<Vec<T>, ExprError> {
+        let mut items = vec![item(self)?];
+        while self.peek().tok == Tok::Comma {
+            self.bump();
+            items.push(item(self)?);
+        }
+        Ok(items)
     }
 
     /// key := name ['[' slot {',' slot} ']']; slot := fresh name | integer
@@ -546,32 +546,23 @@ impl<'a> Parser<'a> {
             });
         }
         self.bump();
-        let mut slots = Vec::new();
-        loop {
-            let token = self.peek().clone();
-            let next = self.tokens.get(self.pos + 1).map(|t| &t.tok);
+        let slots = self.comma_list(|p| {
+            let token = p.peek().clone();
+            let next = p.tokens.get(p.pos + 1).map(|t| &t.tok);
             let fresh = match &token.tok {
                 Tok::Name(n) if matches!(next, Some(Tok::Comma | Tok::RBracket)) => {
-                    (!self.scope.constants.iter().any(|(c, _)| c == n)).then(|| n.clone())
+                    (!p.scope.constants.iter().any(|(c, _)| c == n)).then(|| n.clone())
                 }
                 _ => None,
             };
-            match fresh {
+            Ok(match fresh {
                 Some(n) => {
-                    self.bump();
-                    slots.push((Slot::Any(n), token.at));
+                    p.bump();
+                    (Slot::Any(n), token.at)
                 }
-                None => {
-                    let v = self.integer("an index", 0)?;
-                    slots.push((Slot::Fixed(v), token.at));
-                }
-            }
-            if self.peek().tok == Tok::Comma {
-                self.bump();
-                continue;
-            }
-            break;
-        }
+                None => (Slot::Fixed(p.integer("an index", 0)?), token.at),
+            })
+        })?;
         self.expect(Tok::RBracket, "',' or ']' after an index")?;
         self.end()?;
         Ok(ParsedKey {
@@ -587,15 +578,7 @@ impl<'a> Parser<'a> {
         let scope = self.scope;
         let f = &scope.families[family];
         self.bump();
-        let mut index = Vec::new();
-        loop {
-            index.push(self.integer("an index", depth)?);
-            if self.peek().tok == Tok::Comma {
-                self.bump();
-                continue;
-            }
-            break;
-        }
+        let index = self.comma_list(|p| p.integer("an index", depth))?;
         self.expect(Tok::RBracket, "',' or ']' after an index")?;
         if index.len() != f.ranges.len() {
             let plural = if f.ranges.len() == 1 { "" } else { "es" };
