@@ -466,6 +466,25 @@ mod tests {
         }
     }
 
+    /// The point of [`Fold`]'s branch (`n = 6`) at `x_0`: `x_i` from the recursion,
+    /// `lambda = x_0^2`.
+    fn on_branch(x0: f64) -> Vec<f64> {
+        let n = 6;
+        let mut y = vec![x0; n + 1];
+        for i in 1..n {
+            y[i] = -y[i - 1] * y[i - 1] / (i as f64 + 1.0);
+        }
+        y[n] = x0 * x0;
+        y
+    }
+
+    /// The reference direction `e_0` of the tangents.
+    fn along_x0() -> Vec<f64> {
+        let mut e = vec![0.0; 7];
+        e[0] = 1.0;
+        e
+    }
+
     /// The tangent `[F_y; r^T] t = e` at `(x, lambda)` by the kernel and by hand:
     /// `F_y t = 0` gives `t_lambda = 2 x_0 t_0` and `t_i = -2 x_{i-1} t_{i-1} / (i + 1)`.
     fn tangent_at(x0: f64) -> (Vec<f64>, Vec<f64>) {
@@ -473,15 +492,8 @@ mod tests {
         let problem = Fold::new(n);
         let mut eval = Evaluator::new(&problem, &[0.0], 0);
         let mut kernel = SparseKernel::new(Pattern::banded(n, 1, 0), Arclength::Euclidean).unwrap();
-        // A point of the branch: x_i from the recursion, lambda = x_0^2.
-        let mut y = vec![x0; n + 1];
-        for i in 1..n {
-            y[i] = -y[i - 1] * y[i - 1] / (i as f64 + 1.0);
-        }
-        y[n] = x0 * x0;
-        let mut reference = vec![0.0; n + 1];
-        reference[0] = 1.0;
-        let t = kernel.tangent(&mut eval, &y, &reference).unwrap();
+        let y = on_branch(x0);
+        let t = kernel.tangent(&mut eval, &y, &along_x0()).unwrap();
         let mut exact = vec![1.0; n + 1];
         for i in 1..n {
             exact[i] = -2.0 * y[i - 1] * exact[i - 1] / (i as f64 + 1.0);
@@ -510,15 +522,8 @@ mod tests {
         let problem = Fold::new(n);
         let mut eval = Evaluator::new(&problem, &[0.0], 0);
         let mut kernel = SparseKernel::new(Pattern::banded(n, 1, 0), Arclength::Rms).unwrap();
-        let mut y0 = vec![0.0; n + 1];
-        y0[0] = -0.3;
-        for i in 1..n {
-            y0[i] = -y0[i - 1] * y0[i - 1] / (i as f64 + 1.0);
-        }
-        y0[n] = 0.09;
-        let mut reference = vec![0.0; n + 1];
-        reference[0] = 1.0;
-        let t = kernel.tangent(&mut eval, &y0, &reference).unwrap();
+        let y0 = on_branch(-0.3);
+        let t = kernel.tangent(&mut eval, &y0, &along_x0()).unwrap();
         // Unit in |t_x|^2 / n + t_lambda^2, and the closed-form direction.
         let weighted = t[..n].iter().map(|v| v * v).sum::<f64>() / n as f64 + t[n] * t[n];
         assert!((weighted - 1.0).abs() < 1e-14, "{weighted}");
@@ -538,15 +543,8 @@ mod tests {
         let problem = Fold::new(n);
         let mut eval = Evaluator::new(&problem, &[0.0], 0);
         let mut kernel = SparseKernel::new(Pattern::banded(n, 1, 0), Arclength::Euclidean).unwrap();
-        let mut y0 = vec![0.0; n + 1];
-        y0[0] = -0.1;
-        for i in 1..n {
-            y0[i] = -y0[i - 1] * y0[i - 1] / (i as f64 + 1.0);
-        }
-        y0[n] = 0.01;
-        let mut reference = vec![0.0; n + 1];
-        reference[0] = 1.0;
-        let t = kernel.tangent(&mut eval, &y0, &reference).unwrap();
+        let y0 = on_branch(-0.1);
+        let t = kernel.tangent(&mut eval, &y0, &along_x0()).unwrap();
         let tight = Settings {
             tolerance: 1e-14,
             residual_tolerance: 1e-14,
