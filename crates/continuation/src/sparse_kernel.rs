@@ -7,9 +7,9 @@
 //!
 //! **Block elimination.** With `v = f_x^{-1} f_lambda` (one solve per factorisation) and
 //! `delta = d - c^T v`, the system `M [x; xi] = [r; g]` has `xi = (g - c^T w) / delta`,
-//! `x = w - xi v` for `w = f_x^{-1} r`. One step of iterative refinement on `M` follows,
-//! and the solution is accepted where its componentwise backward error on `M` is at most
-//! [`BACKWARD_ERROR`]. Near a fold `f_x` is nearly singular while `M` is not, and
+//! `x = w - xi v` for `w = f_x^{-1} r`. The solution is accepted where its componentwise
+//! backward error on `M` is at most [`BACKWARD_ERROR`], else after one step of iterative
+//! refinement on `M` where that one's is. Near a fold `f_x` is nearly singular while `M` is not, and
 //! elimination alone loses digits in the cancellation `w - xi v`; the refinement recovers
 //! them while `f_x` keeps a few digits of regularity. Where it does not (`f_x` singular to
 //! rounding, exactly at a fold) the bordered matrix is factored as a whole
@@ -262,7 +262,10 @@ impl SparseKernel {
             Bordering::Block { .. } => {
                 let rhs = b.to_vec();
                 if self.eliminate(b) {
-                    let mut correction = self.residual_of(b, &rhs).0;
+                    let (mut correction, error) = self.residual_of(b, &rhs);
+                    if error <= BACKWARD_ERROR {
+                        return true;
+                    }
                     if self.eliminate(&mut correction) {
                         b.iter_mut().zip(&correction).for_each(|(z, c)| *z += c);
                         if self.residual_of(b, &rhs).1 <= BACKWARD_ERROR {
