@@ -9,9 +9,9 @@
 //! `delta = d - c^T v`, the system `M [x; xi] = [r; g]` has `xi = (g - c^T w) / delta`,
 //! `x = w - xi v` for `w = f_x^{-1} r`. The solution is accepted where its componentwise
 //! backward error on `M` is at most [`BACKWARD_ERROR`], else after one step of iterative
-//! refinement on `M` where that one's is. Near a fold `f_x` is nearly singular while `M` is not, and
-//! elimination alone loses digits in the cancellation `w - xi v`; the refinement recovers
-//! them while `f_x` keeps a few digits of regularity. Where it does not (`f_x` singular to
+//! refinement on `M` where that one's is. Near a fold `f_x` is nearly singular while `M`
+//! is not, and elimination alone loses digits in the cancellation `w - xi v`; the
+//! refinement recovers them while `f_x` keeps a few digits of regularity. Where it does not (`f_x` singular to
 //! rounding, exactly at a fold) the bordered matrix is factored as a whole
 //! ([`WholeBordered`]) and solved directly.
 //!

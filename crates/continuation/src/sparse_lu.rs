@@ -3,11 +3,12 @@
 //! pivoting that reuse their storage, sequential.
 //!
 //! The factorisation is simplicial (left-looking, its fill found during the elimination)
-//! for the bordered Jacobians of the corrector: their dense border row makes the
-//! structure of `A^T A`, from which the supernodal variant predicts its fill, a full
-//! matrix, and the supernodal factor of a 2-D grid's bordered Jacobian was dense
-//! (2-D Bratu, 63 x 63 grid). The shifted Jacobians of the eigenvalue solver have no
-//! dense row, and faer chooses between the variants by its flop estimate.
+//! for the whole bordered Jacobians (the corrector's fallback where `f_x` is singular):
+//! their dense border row makes the structure of `A^T A`, from which the supernodal
+//! variant predicts its fill, a full matrix, and the supernodal factor of a 2-D grid's
+//! bordered Jacobian was dense (2-D Bratu, 63 x 63 grid). The LU of `f_x - s I` (block
+//! elimination and the eigenvalue solver) has no dense row, and faer chooses between the
+//! variants by its flop estimate with the threshold [`SUPERNODAL_ABOVE`].
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::factor::PartialPivLuParams;
